@@ -1,0 +1,8 @@
+add_library(tunnelsim_estimator
+  sensor_log.cpp
+  estimators.cpp
+  score.cpp
+)
+add_library(tunnelsim::estimator ALIAS tunnelsim_estimator)
+target_include_directories(tunnelsim_estimator PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tunnelsim_estimator PRIVATE fmt::fmt)

@@ -1,0 +1,107 @@
+#pragma once
+// Distance estimators of the paper (standard, prediction). Each reads one readout at a time,
+// exactly as the Teensy on the module would, and never sees ground truth.
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimator/sensor_log.hpp"
+
+namespace tunnelsim::estimator {
+
+/// Which flow component measures travel. `norm` is the path length in the image plane and does
+/// not depend on how the module is turned about its optical axis.
+enum class FlowAxis { Norm, X, Y };
+
+/// Options shared by every estimator: how the log's raw values become an angle and a range.
+struct MeasurementOptions {
+  FlowAxis axis = FlowAxis::Norm;     ///< flow component used for θ
+  double range_scale = 1.07;          ///< module calibration r = scale·raw + offset (cm)
+  double range_offset_cm = -100.0;    ///< module calibration offset (cm)
+  bool gyro_compensation = false;     ///< subtract the gyro integral from the flow integral
+};
+
+/// Turns one readout into the angle θ (rad) and tracks the last valid lidar range.
+class Measurement {
+ public:
+  explicit Measurement(MeasurementOptions options = {}) : options_(options) {}
+  double angleRad(const Readout& r) const;
+  /// Range in metres from this readout's lidar value; a zero (no return) keeps the last one.
+  double updateRange(const Readout& r);
+  const MeasurementOptions& options() const { return options_; }
+
+ private:
+  MeasurementOptions options_;
+  double range_m_ = 0.0;
+};
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  /// Consumes the next readout and returns the distance travelled so far (m).
+  virtual double update(const Readout& r) = 0;
+};
+
+/// s = Σ θ·r over every readout, whatever its quality.
+class StandardEstimator final : public Estimator {
+ public:
+  explicit StandardEstimator(MeasurementOptions m = {}) : measure_(m) {}
+  double update(const Readout& r) override;
+
+ private:
+  Measurement measure_;
+  double distance_m_ = 0.0;
+};
+
+/// How the per-sample predictions v_predicted[i] become one velocity.
+enum class PredictionCombine {
+  Mean,          ///< mean of v_predicted (the natural reading of the paper)
+  Median,        ///< median of v_predicted (robust to one bad sample)
+  LeastSquares,  ///< least-squares line through (t[i], v[i]), evaluated at t_p
+};
+
+struct PredictionOptions {
+  MeasurementOptions measurement;      ///< how θ and r are read
+  int quality_threshold = 100;         ///< readouts with quality above it are measured
+  int history = 10;                    ///< good velocities remembered (j+1 in the paper)
+  PredictionCombine combine = PredictionCombine::Mean;  ///< how predictions are combined
+  bool clamp_negative = true;          ///< a predicted speed below zero becomes zero
+};
+
+/// The paper's prediction algorithm: while quality is above the threshold, distance grows by
+/// θ·r and v = θ·r/Δt is remembered; below it, the velocity is extrapolated from the history
+/// (a[i] = (v[j]−v[i])/(t[j]−t[i]), v_pred[i] = v[i] + (t_p−t[i])·a[i]) and the readout's
+/// interval is bridged with it. Samples are stamped at their interval's midpoint and t_p is the
+/// midpoint of the bridged interval, so a linearly changing speed is bridged exactly.
+class PredictionEstimator final : public Estimator {
+ public:
+  explicit PredictionEstimator(PredictionOptions options = {});
+  double update(const Readout& r) override;
+  /// Velocity predicted for time t_p (s) from the current history; 0 without history.
+  double predict(double t_p) const;
+
+ private:
+  struct Sample {
+    double t_s;
+    double v_mps;
+  };
+  PredictionOptions options_;
+  Measurement measure_;
+  std::deque<Sample> history_;
+  double distance_m_ = 0.0;
+  int64_t last_t_us_ = 0;
+  bool started_ = false;
+};
+
+/// Distance over time, one value per readout.
+struct DistanceTrack {
+  std::vector<int64_t> t_us;
+  std::vector<double> distance_m;
+};
+
+DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log);
+
+}  // namespace tunnelsim::estimator

@@ -1,0 +1,47 @@
+#pragma once
+// The sensor log: one row per I2C readout of the PX4Flow integral frame, plus the latest
+// Lidar Lite reading, exactly what the real module's logger writes. Estimators read only this.
+
+#include <cstdint>
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tunnelsim::estimator {
+
+/// One readout of `i2c_integral_frame`, converted from its integer fields to SI units.
+struct Readout {
+  int64_t t_us = 0;                         ///< logger time of the read
+  uint16_t frame_count_since_last_readout = 0;
+  double pixel_flow_x_integral_rad = 0;     ///< int16 rad*10000 / 10000
+  double pixel_flow_y_integral_rad = 0;
+  double gyro_x_rate_integral_rad = 0;
+  double gyro_y_rate_integral_rad = 0;
+  double gyro_z_rate_integral_rad = 0;
+  uint32_t integration_timespan_us = 0;     ///< time covered by valid frames only
+  uint32_t sonar_timestamp_us = 0;
+  double ground_distance_m = 0;             ///< PX4Flow's own sonar (none on this module: 0)
+  double gyro_temperature_degc = 0;
+  int quality = 0;                          ///< 0..255, mean over valid frames
+  int range_raw_cm = 0;                     ///< Lidar Lite raw reading, 0 = no return
+};
+
+using SensorLog = std::vector<Readout>;
+
+/// Thrown for a log that cannot be parsed; the message carries file:line.
+class LogError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The CSV header, in column order.
+const std::vector<std::string>& logColumns();
+
+void writeLog(std::ostream& out, const SensorLog& log);
+/// Reads a log by column name (any order, extra columns ignored). `source` names the
+/// stream in error messages.
+SensorLog readLog(std::istream& in, const std::string& source);
+SensorLog readLogFile(const std::string& path);
+
+}  // namespace tunnelsim::estimator

@@ -1,0 +1,10 @@
+add_library(tunnelsim_render
+  gl_context.cpp
+  scene.cpp
+  renderer.cpp
+)
+add_library(tunnelsim::render ALIAS tunnelsim_render)
+target_include_directories(tunnelsim_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tunnelsim_render
+  PUBLIC Eigen3::Eigen opencv_core
+  PRIVATE PkgConfig::OSMESA assimp::assimp fmt::fmt)

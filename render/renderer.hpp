@@ -1,0 +1,70 @@
+#pragma once
+// Draws what a pinhole camera sees of a scene: linear radiance (W·m⁻²·sr⁻¹) and depth, as floats.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "render/gl_context.hpp"
+#include "render/scene.hpp"
+
+namespace tunnelsim::render {
+
+/// Pinhole intrinsics in pixels; image x right, y down, optical axis +z, pixel centres at i+0.5.
+struct Intrinsics {
+  int width = 256;
+  int height = 256;
+  double fx = 2666.67;
+  double fy = 2666.67;
+  double cx = 128.0;
+  double cy = 128.0;
+  /// A square image of `side` pixels with the principal point at its centre.
+  static Intrinsics centred(int side, double f_px);
+};
+
+/// A point light with a rotationally symmetric beam: I(θ) = intensity · cos^exponent θ.
+/// exponent 1 is a bare Lambertian LED; larger values model a reflector or lens.
+struct SpotLight {
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_world = Eigen::Vector3d::UnitZ();  ///< beam centre direction
+  double intensity_w_sr = 1.0;                            ///< radiant intensity on the axis
+  double cos_exponent = 1.0;
+};
+
+struct Lighting {
+  double ambient_irradiance_w_m2 = 0.0;  ///< uniform, on every surface
+  std::vector<SpotLight> spots;          ///< at most Renderer::kMaxSpots
+};
+
+/// One rendered view; row 0 is the top of the image.
+struct RenderedView {
+  cv::Mat radiance;  ///< CV_32F, W·m⁻²·sr⁻¹ leaving the surface towards the camera
+  cv::Mat depth_m;   ///< CV_32F, z in the camera frame; `far` where nothing was hit
+};
+
+class Renderer {
+ public:
+  static constexpr int kMaxSpots = 4;
+  static constexpr int kMaxMaterials = 16;
+
+  /// Creates its own headless GL context and uploads the scene; throws GlError / SceneError.
+  Renderer(const Scene& scene, Intrinsics intrinsics, double near_m = 0.02, double far_m = 500.0);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  RenderedView render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting);
+  const Intrinsics& intrinsics() const { return intrinsics_; }
+  std::string description() const { return context_->description(); }
+
+ private:
+  struct Gl;
+  std::unique_ptr<GlContext> context_;
+  std::unique_ptr<Gl> gl_;
+  Intrinsics intrinsics_;
+  double near_m_, far_m_;
+  std::vector<float> readback_;
+};
+
+}  // namespace tunnelsim::render

@@ -1,0 +1,192 @@
+#include "render/scene.hpp"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <Eigen/Geometry>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace tunnelsim::render {
+namespace {
+
+/// One straight piece of the cross-section in the (y, z) plane, with inward normals at its ends.
+struct Section {
+  Eigen::Vector2d a, b;
+  Eigen::Vector2d normal_a, normal_b;
+  std::string material;
+};
+
+Eigen::Vector2d inwardNormal(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = (b - a).normalized();
+  return {-d.y(), d.x()};  // the outline runs counter-clockwise, so the left side is inside
+}
+
+void addFlat(std::vector<Section>& out, Eigen::Vector2d a, Eigen::Vector2d b, const std::string& m) {
+  const Eigen::Vector2d n = inwardNormal(a, b);
+  out.push_back({a, b, n, n, m});
+}
+
+/// A circular arc from angle0 to angle1 (counter-clockwise), smooth normals towards the centre.
+/// Facets whose middle is within 45° of straight up take the ceiling material, of straight down
+/// the floor material, the rest the wall material.
+void addArc(std::vector<Section>& out, Eigen::Vector2d centre, double radius, double angle0,
+            double angle1, int segments, const SurfaceMaterials& m) {
+  for (int i = 0; i < segments; ++i) {
+    const double t0 = angle0 + (angle1 - angle0) * i / segments;
+    const double t1 = angle0 + (angle1 - angle0) * (i + 1) / segments;
+    const Eigen::Vector2d u0(std::cos(t0), std::sin(t0)), u1(std::cos(t1), std::sin(t1));
+    const double up = std::sin(0.5 * (t0 + t1));
+    const std::string& material = up > M_SQRT1_2 ? m.ceiling : up < -M_SQRT1_2 ? m.floor : m.walls;
+    out.push_back({centre + radius * u0, centre + radius * u1, -u0, -u1, material});
+  }
+}
+
+std::vector<Section> crossSection(const TunnelOptions& t, const SurfaceMaterials& m) {
+  const double hw = 0.5 * t.width_m;
+  std::vector<Section> out;
+  switch (t.shape) {
+    case TunnelShape::Rectangular:
+      addFlat(out, {-hw, 0}, {hw, 0}, m.floor);
+      addFlat(out, {hw, 0}, {hw, t.height_m}, m.walls);
+      addFlat(out, {hw, t.height_m}, {-hw, t.height_m}, m.ceiling);
+      addFlat(out, {-hw, t.height_m}, {-hw, 0}, m.walls);
+      break;
+    case TunnelShape::Horseshoe: {
+      const double spring = t.height_m - hw;  // height where the arch starts
+      if (spring < 0) throw SceneError("horseshoe tunnel: height_m must be at least width_m / 2");
+      addFlat(out, {-hw, 0}, {hw, 0}, m.floor);
+      if (spring > 0) addFlat(out, {hw, 0}, {hw, spring}, m.walls);
+      addArc(out, {0, spring}, hw, 0.0, M_PI, t.arch_segments, m);
+      if (spring > 0) addFlat(out, {-hw, spring}, {-hw, 0}, m.walls);
+      break;
+    }
+  }
+  return out;
+}
+
+int materialIndex(const std::string& name, const SceneOptions& options,
+                  std::vector<Material>& materials, std::vector<std::string>& names) {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  auto it = options.materials.find(name);
+  if (it == options.materials.end()) {
+    throw SceneError(fmt::format("scene: material '{}' is not defined under 'materials'", name));
+  }
+  names.push_back(name);
+  materials.push_back(it->second);
+  return static_cast<int>(names.size() - 1);
+}
+
+Eigen::Vector3f at(double x, const Eigen::Vector2d& yz) {
+  return Eigen::Vector3f(float(x), float(yz.x()), float(yz.y()));
+}
+
+}  // namespace
+
+Scene::Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
+             std::vector<std::string> material_names, double axis_height_m, double length_m)
+    : vertices_(std::move(vertices)),
+      materials_(std::move(materials)),
+      material_names_(std::move(material_names)),
+      axis_height_m_(axis_height_m),
+      length_m_(length_m) {}
+
+std::optional<RayHit> Scene::raycast(const Eigen::Vector3d& origin,
+                                     const Eigen::Vector3d& direction) const {
+  const Eigen::Vector3d d = direction.normalized();
+  std::optional<RayHit> best;
+  for (size_t i = 0; i + 2 < vertices_.size(); i += 3) {
+    // Möller–Trumbore ray/triangle intersection.
+    const Eigen::Vector3d v0 = vertices_[i].p_world.cast<double>();
+    const Eigen::Vector3d e1 = vertices_[i + 1].p_world.cast<double>() - v0;
+    const Eigen::Vector3d e2 = vertices_[i + 2].p_world.cast<double>() - v0;
+    const Eigen::Vector3d p = d.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-12) continue;
+    const Eigen::Vector3d s = origin - v0;
+    const double u = s.dot(p) / det;
+    if (u < 0 || u > 1) continue;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = d.dot(q) / det;
+    if (v < 0 || u + v > 1) continue;
+    const double t = e2.dot(q) / det;
+    if (t <= 1e-9 || (best && t >= best->distance_m)) continue;
+    Eigen::Vector3d n = e1.cross(e2).normalized();
+    if (n.dot(d) > 0) n = -n;
+    best = RayHit{t, n, vertices_[i].material};
+  }
+  return best;
+}
+
+Scene makeProceduralTunnel(const SceneOptions& options) {
+  const TunnelOptions& t = options.tunnel;
+  if (t.width_m <= 0 || t.height_m <= 0 || t.length_m <= 0 || t.segment_m <= 0) {
+    throw SceneError("scene.tunnel: width_m, height_m, length_m and segment_m must be positive");
+  }
+  std::vector<Material> materials;
+  std::vector<std::string> names;
+  std::vector<Vertex> vertices;
+  const int steps = std::max(1, static_cast<int>(std::ceil(t.length_m / t.segment_m)));
+  for (const Section& s : crossSection(t, options.surfaces)) {
+    const int m = materialIndex(s.material, options, materials, names);
+    const Eigen::Vector3f na(0.f, float(s.normal_a.x()), float(s.normal_a.y()));
+    const Eigen::Vector3f nb(0.f, float(s.normal_b.x()), float(s.normal_b.y()));
+    for (int k = 0; k < steps; ++k) {
+      const double x0 = t.length_m * k / steps, x1 = t.length_m * (k + 1) / steps;
+      const Vertex a0{at(x0, s.a), na, m}, b0{at(x0, s.b), nb, m};
+      const Vertex a1{at(x1, s.a), na, m}, b1{at(x1, s.b), nb, m};
+      vertices.insert(vertices.end(), {a0, b0, b1, a0, b1, a1});
+    }
+  }
+  const double axis = t.shape == TunnelShape::Rectangular ? 0.5 * t.height_m
+                                                          : t.height_m - 0.5 * t.width_m;
+  return Scene(std::move(vertices), std::move(materials), std::move(names), axis, t.length_m);
+}
+
+Scene loadMeshScene(const SceneOptions& options) {
+  const MeshOptions& mesh = options.mesh;
+  Assimp::Importer importer;
+  const aiScene* ai = importer.ReadFile(
+      mesh.file, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices);
+  if (!ai || !ai->mRootNode) {
+    throw SceneError(fmt::format("{}: cannot load mesh: {}", mesh.file, importer.GetErrorString()));
+  }
+  std::vector<Material> materials;
+  std::vector<std::string> names;
+  std::vector<Vertex> vertices;
+  float max_x = 0.f;
+  for (unsigned mi = 0; mi < ai->mNumMeshes; ++mi) {
+    const aiMesh* m = ai->mMeshes[mi];
+    const std::string mesh_name = m->mName.C_Str();
+    const std::string material_name = ai->mMaterials[m->mMaterialIndex]->GetName().C_Str();
+    std::string ours = mesh.default_material;
+    if (auto it = mesh.materials.find(mesh_name); it != mesh.materials.end()) ours = it->second;
+    else if (auto it2 = mesh.materials.find(material_name); it2 != mesh.materials.end()) ours = it2->second;
+    if (ours.empty()) {
+      throw SceneError(fmt::format("{}: mesh '{}' (material '{}') has no entry under mesh.materials "
+                                   "and there is no mesh.default_material",
+                                   mesh.file, mesh_name, material_name));
+    }
+    const int index = materialIndex(ours, options, materials, names);
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      for (unsigned k = 0; k < 3; ++k) {
+        const aiVector3D& p = m->mVertices[face.mIndices[k]];
+        const aiVector3D& n = m->mNormals[face.mIndices[k]];
+        vertices.push_back({Eigen::Vector3f(p.x, p.y, p.z), Eigen::Vector3f(n.x, n.y, n.z), index});
+        max_x = std::max(max_x, p.x);
+      }
+    }
+  }
+  if (vertices.empty()) throw SceneError(fmt::format("{}: mesh has no triangles", mesh.file));
+  return Scene(std::move(vertices), std::move(materials), std::move(names), mesh.axis_height_m, max_x);
+}
+
+Scene buildScene(const SceneOptions& options) {
+  return options.mesh.file.empty() ? makeProceduralTunnel(options) : loadMeshScene(options);
+}
+
+}  // namespace tunnelsim::render

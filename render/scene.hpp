@@ -1,0 +1,106 @@
+#pragma once
+// Tunnel geometry and materials: a straight procedural tunnel or a mesh made elsewhere.
+// World frame: x along the tunnel axis (the tunnel spans x in [0, length]), z up.
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tunnelsim::render {
+
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A procedural surface material, evaluated per fragment in world coordinates so that
+/// millimetre detail exists at any distance without a repeating texture.
+struct Material {
+  double albedo = 0.3;      ///< mean diffuse reflectance (0..1)
+  double contrast = 0.3;    ///< relative std of the albedo texture at full resolution
+  double grain_m = 0.002;   ///< finest texture wavelength (m)
+  int octaves = 6;          ///< texture octaves; each doubles the wavelength
+};
+
+enum class TunnelShape {
+  Rectangular,  ///< flat floor, vertical walls, flat ceiling
+  Horseshoe,    ///< flat floor, vertical walls, semicircular arch of radius width/2
+};
+
+/// A straight tunnel along +x; its cross-section is centred on y = 0 with the floor at z = 0.
+struct TunnelOptions {
+  TunnelShape shape = TunnelShape::Rectangular;  ///< cross-section
+  double width_m = 4.0;                          ///< wall to wall
+  double height_m = 3.0;                         ///< floor to crown
+  double length_m = 70.0;                        ///< along x, from x = 0
+  double segment_m = 1.0;                        ///< triangle length along x
+  int arch_segments = 24;                        ///< facets of the horseshoe arch
+};
+
+/// Which material covers which part of the procedural tunnel.
+struct SurfaceMaterials {
+  std::string floor = "concrete";    ///< material name of the floor
+  std::string walls = "concrete";    ///< material name of both side walls
+  std::string ceiling = "concrete";  ///< material name of the ceiling (or arch crown)
+};
+
+/// A mesh loaded through assimp (OBJ, glTF, PLY, ...), in metres, tunnel axis along x.
+struct MeshOptions {
+  std::string file;                               ///< empty: use the procedural tunnel
+  std::map<std::string, std::string> materials;   ///< mesh or material name -> our material
+  std::string default_material;                   ///< for names not listed (empty: error)
+  double axis_height_m = 1.5;                     ///< height of the tunnel axis (module placement)
+};
+
+struct SceneOptions {
+  TunnelOptions tunnel;                       ///< procedural geometry (when no mesh)
+  SurfaceMaterials surfaces;                  ///< procedural surface -> material
+  MeshOptions mesh;                           ///< mesh geometry (overrides the procedural one)
+  std::map<std::string, Material> materials;  ///< named materials
+  double ambient_irradiance_w_m2 = 0.0;       ///< uniform irradiance from distant lamps (W/m²)
+};
+
+struct Vertex {
+  Eigen::Vector3f p_world;
+  Eigen::Vector3f normal_world;  ///< points into the tunnel (towards the viewer)
+  int material = 0;
+};
+
+struct RayHit {
+  double distance_m;
+  Eigen::Vector3d normal_world;
+  int material;
+};
+
+/// Triangles (three vertices each) and the materials they index.
+class Scene {
+ public:
+  Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
+        std::vector<std::string> material_names, double axis_height_m, double length_m);
+
+  const std::vector<Vertex>& vertices() const { return vertices_; }
+  const std::vector<Material>& materials() const { return materials_; }
+  const std::vector<std::string>& materialNames() const { return material_names_; }
+  double axisHeight() const { return axis_height_m_; }
+  double length() const { return length_m_; }
+
+  /// Nearest surface along a ray (direction need not be unit length), if any.
+  std::optional<RayHit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+
+ private:
+  std::vector<Vertex> vertices_;
+  std::vector<Material> materials_;
+  std::vector<std::string> material_names_;
+  double axis_height_m_;
+  double length_m_;
+};
+
+/// Builds the scene the options describe (procedural or mesh); throws SceneError.
+Scene buildScene(const SceneOptions& options);
+Scene makeProceduralTunnel(const SceneOptions& options);
+Scene loadMeshScene(const SceneOptions& options);
+
+}  // namespace tunnelsim::render

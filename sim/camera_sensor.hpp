@@ -1,0 +1,54 @@
+#pragma once
+// MT9V034 as the PX4Flow runs it: a 256×256 window of 6 µm pixels behind a 16 mm lens, photon
+// and read noise (EMVA 1288), full-well saturation, 4×4 binning, 10-bit ADC, 8-bit frame.
+
+#include <opencv2/core.hpp>
+
+#include "render/renderer.hpp"
+
+namespace tunnelsim::sim {
+
+struct CameraOptions {
+  double focal_length_mm = 16.0;       ///< M12 lens of the PX4Flow
+  double pixel_pitch_um = 6.0;         ///< MT9V034 native pixel
+  int window_px = 256;                 ///< centred read-out window, native pixels
+  int binning = 4;                     ///< row and column binning
+  double frame_rate_hz = 400.0;        ///< camera frames per second
+  double exposure_s = 0.001;           ///< integration time (fixed; no auto exposure yet)
+  double analog_gain = 1.0;            ///< multiplies the conversion gain
+  double f_number = 1.4;               ///< lens aperture
+  double lens_transmission = 0.9;      ///< fraction of light through the lens and IR filter
+  double quantum_efficiency = 0.4;     ///< electrons per photon at the wavelength below
+  double wavelength_nm = 550.0;        ///< effective wavelength (the sensor is monochrome)
+  double full_well_e = 20000.0;        ///< saturation capacity per native pixel
+  double read_noise_e = 20.0;          ///< temporal dark noise σ per native pixel
+  double dark_current_e_per_s = 50.0;  ///< per native pixel
+  double conversion_gain_dn_per_e = 0.05;  ///< 10-bit DN per electron at analog gain 1
+  int adc_bits = 10;                   ///< ADC resolution; the firmware keeps the top 8 bits
+};
+
+class CameraSensor {
+ public:
+  explicit CameraSensor(CameraOptions options);
+
+  const CameraOptions& options() const { return o_; }
+  /// Intrinsics of the native window that the renderer draws.
+  render::Intrinsics nativeIntrinsics() const;
+  /// Focal length in binned pixels (16 mm / 24 µm = 666.67 px), as the firmware computes it.
+  double binnedFocalPx() const;
+  int binnedSide() const { return o_.window_px / o_.binning; }
+  int64_t framePeriod_us() const;
+
+  /// Mean signal electrons per native pixel per unit of scene radiance (W·m⁻²·sr⁻¹).
+  double electronsPerRadiance() const;
+  /// Mean 8-bit value for a uniform radiance, without noise (for tests and exposure tools).
+  double expectedDn8(double radiance) const;
+  /// Exposes, bins and digitises a native-resolution radiance image into the 8-bit frame.
+  cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng) const;
+
+ private:
+  CameraOptions o_;
+  double electrons_per_radiance_;
+};
+
+}  // namespace tunnelsim::sim

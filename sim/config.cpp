@@ -1,0 +1,301 @@
+#include "sim/config.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace tunnelsim::sim {
+
+namespace fs = std::filesystem;
+
+// ---- estimator options -------------------------------------------------------------------
+
+namespace {
+const std::vector<std::pair<std::string, estimator::FlowAxis>> kAxes = {
+    {"norm", estimator::FlowAxis::Norm}, {"x", estimator::FlowAxis::X}, {"y", estimator::FlowAxis::Y}};
+}
+
+}  // namespace tunnelsim::sim
+
+namespace tunnelsim::estimator {
+void bind(sim::Binder& b, MeasurementOptions& o) {
+  b.choice("axis", o.axis, sim::kAxes);
+  b.field("range_scale", o.range_scale, sim::Bounds::positive());
+  b.field("range_offset_cm", o.range_offset_cm);
+  b.field("gyro_compensation", o.gyro_compensation);
+}
+
+void bind(sim::Binder& b, PredictionOptions& o) {
+  bind(b, o.measurement);
+  b.field("quality_threshold", o.quality_threshold, sim::Bounds::between(0, 255));
+  b.field("history", o.history, sim::Bounds::between(1, 1000));
+  b.choice("combine", o.combine,
+           {{"mean", PredictionCombine::Mean},
+            {"median", PredictionCombine::Median},
+            {"least_squares", PredictionCombine::LeastSquares}});
+  b.field("clamp_negative", o.clamp_negative);
+}
+}  // namespace tunnelsim::estimator
+
+// ---- scene options -----------------------------------------------------------------------
+
+namespace tunnelsim::render {
+void bind(sim::Binder& b, Material& m) {
+  b.field("albedo", m.albedo, sim::Bounds::between(0, 1));
+  b.field("contrast", m.contrast, sim::Bounds::between(0, 5));
+  b.field("grain_m", m.grain_m, sim::Bounds::positive());
+  b.field("octaves", m.octaves, sim::Bounds::between(1, 16));
+}
+
+void bind(sim::Binder& b, TunnelOptions& t) {
+  b.choice("shape", t.shape, {{"rectangular", TunnelShape::Rectangular}, {"horseshoe", TunnelShape::Horseshoe}});
+  b.field("width_m", t.width_m, sim::Bounds::positive());
+  b.field("height_m", t.height_m, sim::Bounds::positive());
+  b.field("length_m", t.length_m, sim::Bounds::positive());
+  b.field("segment_m", t.segment_m, sim::Bounds::positive());
+  b.field("arch_segments", t.arch_segments, sim::Bounds::between(2, 512));
+}
+
+void bind(sim::Binder& b, SurfaceMaterials& s) {
+  b.field("floor", s.floor);
+  b.field("walls", s.walls);
+  b.field("ceiling", s.ceiling);
+}
+
+void bind(sim::Binder& b, MeshOptions& m) {
+  b.field("file", m.file);
+  b.stringMap("materials", m.materials);
+  b.field("default_material", m.default_material);
+  b.field("axis_height_m", m.axis_height_m);
+}
+}  // namespace tunnelsim::render
+
+namespace tunnelsim::sim {
+
+void bind(Binder& b, render::SceneOptions& s) {
+  b.section("tunnel", s.tunnel);
+  b.section("surfaces", s.surfaces);
+  b.section("mesh", s.mesh);
+  b.map("materials", s.materials);
+  b.field("ambient_irradiance_w_m2", s.ambient_irradiance_w_m2, Bounds::atLeast(0));
+}
+
+// ---- module options ----------------------------------------------------------------------
+
+void bind(Binder& b, TrajectoryOptions& t) {
+  b.choice("facing", t.facing,
+           {{"floor", Facing::Floor}, {"left_wall", Facing::LeftWall},
+            {"right_wall", Facing::RightWall}, {"ceiling", Facing::Ceiling}});
+  b.field("standoff_m", t.standoff_m, Bounds::positive());
+  b.field("start_x_m", t.start_x_m, Bounds::atLeast(0));
+  b.field("distance_m", t.distance_m, Bounds::positive());
+  b.field("speed_mps", t.speed_mps, Bounds::positive());
+  b.choice("profile", t.profile, {{"constant", SpeedProfile::Constant}, {"trapezoid", SpeedProfile::Trapezoid}});
+  b.field("accel_mps2", t.accel_mps2, Bounds::positive());
+  b.field("sway_amplitude_m", t.sway_amplitude_m, Bounds::atLeast(0));
+  b.field("sway_frequency_hz", t.sway_frequency_hz, Bounds::atLeast(0));
+  b.field("heave_amplitude_m", t.heave_amplitude_m, Bounds::atLeast(0));
+  b.field("heave_frequency_hz", t.heave_frequency_hz, Bounds::atLeast(0));
+  b.field("roll_amplitude_deg", t.roll_amplitude_deg, Bounds::between(0, 45));
+  b.field("roll_frequency_hz", t.roll_frequency_hz, Bounds::atLeast(0));
+}
+
+void bind(Binder& b, CameraOptions& c) {
+  b.field("focal_length_mm", c.focal_length_mm, Bounds::positive());
+  b.field("pixel_pitch_um", c.pixel_pitch_um, Bounds::positive());
+  b.field("window_px", c.window_px, Bounds::between(64, 752));
+  b.field("binning", c.binning, Bounds::between(1, 8));
+  b.field("frame_rate_hz", c.frame_rate_hz, Bounds::between(1, 1000));
+  b.field("exposure_s", c.exposure_s, Bounds::positive());
+  b.field("analog_gain", c.analog_gain, Bounds::between(1, 16));
+  b.field("f_number", c.f_number, Bounds::positive());
+  b.field("lens_transmission", c.lens_transmission, Bounds::between(0, 1));
+  b.field("quantum_efficiency", c.quantum_efficiency, Bounds::between(0, 1));
+  b.field("wavelength_nm", c.wavelength_nm, Bounds::between(300, 1100));
+  b.field("full_well_e", c.full_well_e, Bounds::positive());
+  b.field("read_noise_e", c.read_noise_e, Bounds::atLeast(0));
+  b.field("dark_current_e_per_s", c.dark_current_e_per_s, Bounds::atLeast(0));
+  b.field("conversion_gain_dn_per_e", c.conversion_gain_dn_per_e, Bounds::positive());
+  b.field("adc_bits", c.adc_bits, Bounds::between(8, 12));
+}
+
+void bind(Binder& b, Px4FlowOptions& p) {
+  b.field("search_size", p.search_size, Bounds::between(1, 16));
+  b.field("feature_threshold", p.feature_threshold, Bounds::atLeast(0));
+  b.field("value_threshold", p.value_threshold, Bounds::atLeast(0));
+  b.field("gyro_compensation", p.gyro_compensation);
+  b.field("gyro_compensation_threshold", p.gyro_compensation_threshold, Bounds::atLeast(0));
+  b.field("focal_length_mm", p.focal_length_mm, Bounds::positive());
+}
+
+void bind(Binder& b, KltOptions& k) {
+  b.field("num_features", k.num_features, Bounds::between(1, 500));
+  b.field("window_px", k.window_px, Bounds::between(3, 63));
+  b.field("pyramid_levels", k.pyramid_levels, Bounds::between(0, 5));
+  b.field("fast_threshold", k.fast_threshold, Bounds::between(1, 255));
+  b.field("detection_bins", k.detection_bins, Bounds::between(1, 16));
+  b.field("inlier_sigma", k.inlier_sigma, Bounds::positive());
+}
+
+void bind(Binder& b, FlowOptions& f) {
+  b.choice("method", f.method, {{"px4flow", FlowMethodKind::Px4Flow}, {"klt", FlowMethodKind::Klt}});
+  b.section("px4flow", f.px4flow);
+  b.section("klt", f.klt);
+}
+
+void bind(Binder& b, LedOptions& l) {
+  b.field("enabled", l.enabled);
+  b.field("intensity_w_sr", l.intensity_w_sr, Bounds::atLeast(0));
+  b.field("cos_exponent", l.cos_exponent, Bounds::between(0, 1000));
+  b.field("offset_m", l.offset_m);
+}
+
+void bind(Binder& b, LidarOptions& l) {
+  b.field("rate_hz", l.rate_hz, Bounds::between(0.1, 1000));
+  b.field("noise_m", l.noise_m, Bounds::atLeast(0));
+  b.field("min_range_m", l.min_range_m, Bounds::atLeast(0));
+  b.field("max_range_m", l.max_range_m, Bounds::positive());
+  b.field("calibration_scale", l.calibration_scale, Bounds::positive());
+  b.field("calibration_offset_cm", l.calibration_offset_cm);
+}
+
+void bind(Binder& b, GyroOptions& g) {
+  b.field("noise_rad_s", g.noise_rad_s, Bounds::atLeast(0));
+  b.field("bias_rad_s", g.bias_rad_s);
+  b.field("temperature_degc", g.temperature_degc, Bounds::between(-40, 85));
+}
+
+void bind(Binder& b, ModuleOptions& m) {
+  b.section("camera", m.camera);
+  b.section("flow", m.flow);
+  b.section("led", m.led);
+  b.section("lidar", m.lidar);
+  b.field("lidar_offset_m", m.lidar_offset_m);
+  b.section("gyro", m.gyro);
+  b.field("readout_rate_hz", m.readout_rate_hz, Bounds::between(0.1, 1000));
+}
+
+void bind(Binder& b, EstimatorsOptions& e) {
+  b.section("standard", e.standard);
+  b.section("prediction", e.prediction);
+}
+
+// ---- the scenario ------------------------------------------------------------------------
+
+namespace {
+
+YAML::Node parse(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({{source, e.mark.line + 1, "", "YAML syntax error: " + e.msg}});
+  }
+}
+
+std::string readText(const std::string& path, const std::string& named_by) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError({{named_by.empty() ? path : named_by, 0, "", fmt::format("cannot read '{}'", path)}});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Reads a scene file into `scene`; problems go to `issues`.
+void loadSceneFile(const std::string& path, render::SceneOptions& scene, std::vector<ConfigIssue>* issues) {
+  try {
+    const YAML::Node root = parse(readText(path, ""), path);
+    if (!root.IsMap()) {
+      issues->push_back({path, 1, "", "expected a map of scene keys"});
+      return;
+    }
+    Binder sb = Binder::reader(root, path, "", issues);
+    bind(sb, scene);
+    sb.finish();
+    if (!scene.mesh.file.empty() && fs::path(scene.mesh.file).is_relative()) {
+      scene.mesh.file = (fs::path(path).parent_path() / scene.mesh.file).lexically_normal().string();
+    }
+  } catch (const ConfigError& e) {
+    issues->insert(issues->end(), e.issues().begin(), e.issues().end());
+  }
+}
+
+/// `scene:` is a file name, a map with `file:` and overrides of that file's values, or a
+/// whole scene written inline (as `tunnelsim config` prints it).
+void bindScene(Binder& b, ScenarioConfig& c, const std::string& base_dir, std::vector<ConfigIssue>* issues) {
+  YAML::Node scene = b.raw("scene");
+  if (!scene) {
+    b.issue(scene, "scene", "missing: name a scene file (scene: path.yaml)");
+    return;
+  }
+  const bool names_file = scene.IsScalar() || (scene.IsMap() && scene["file"]);
+  if (names_file) {
+    const YAML::Node file_node = scene.IsScalar() ? scene : scene["file"];
+    if (!file_node.IsScalar()) {
+      b.issue(file_node, "scene.file", "expected a file name");
+      return;
+    }
+    const fs::path file = file_node.as<std::string>();
+    const std::string path = (file.is_absolute() ? file : fs::path(base_dir) / file).lexically_normal().string();
+    if (!fs::is_regular_file(path)) {
+      b.issue(file_node, scene.IsScalar() ? "scene" : "scene.file", fmt::format("cannot read scene file '{}'", path));
+      return;
+    }
+    c.scene_file = path;
+    loadSceneFile(path, c.scene, issues);
+  } else if (!scene.IsMap()) {
+    b.issue(scene, "scene", "expected a file name, or a map of scene keys");
+    return;
+  }
+  if (scene.IsMap()) {
+    Binder ob = Binder::reader(scene, b.file(), "scene", issues);
+    std::string ignored;
+    ob.field("file", ignored);
+    bind(ob, c.scene);
+    ob.finish();
+  }
+}
+
+}  // namespace
+
+void bind(Binder& b, ScenarioConfig& c) {
+  b.field("seed", c.seed);
+  b.section("trajectory", c.trajectory);
+  b.section("module", c.module);
+  b.section("estimators", c.estimators);
+}
+
+ScenarioConfig loadScenarioText(const std::string& text, const std::string& source, const std::string& base_dir) {
+  const YAML::Node root = parse(text, source);
+  if (!root.IsMap()) throw ConfigError({{source, 1, "", "expected a map of scenario keys"}});
+  std::vector<ConfigIssue> issues;
+  ScenarioConfig c;
+  Binder b = Binder::reader(root, source, "", &issues);
+  bindScene(b, c, base_dir, &issues);
+  bind(b, c);
+  b.finish();
+  if (!issues.empty()) throw ConfigError(issues);
+  return c;
+}
+
+ScenarioConfig loadScenario(const std::string& path) {
+  const std::string text = readText(path, "");
+  return loadScenarioText(text, path, fs::path(path).parent_path().string());
+}
+
+std::string dumpScenario(const ScenarioConfig& config) {
+  ScenarioConfig copy = config;
+  YAML::Node root(YAML::NodeType::Map);
+  Binder w = Binder::writer(root);
+  bind(w, copy);
+  YAML::Node scene(YAML::NodeType::Map);
+  Binder sw = Binder::writer(scene);
+  bind(sw, copy.scene);
+  root["scene"] = scene;
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace tunnelsim::sim

@@ -1,0 +1,24 @@
+#pragma once
+// Scenario configuration: YAML in (every problem reported at once), resolved YAML out.
+
+#include <string>
+
+#include "sim/config_binder.hpp"
+#include "sim/scenario.hpp"
+
+namespace tunnelsim::sim {
+
+/// Loads a scenario file and the scene file it names (relative paths are relative to the file
+/// that names them); throws ConfigError listing every problem found.
+ScenarioConfig loadScenario(const std::string& path);
+/// Same, from YAML text; `source` names it in messages and `base_dir` resolves relative paths.
+ScenarioConfig loadScenarioText(const std::string& text, const std::string& source,
+                                const std::string& base_dir);
+
+/// The resolved configuration, every default included, as YAML that loads back to the same.
+std::string dumpScenario(const ScenarioConfig& config);
+
+void bind(Binder& b, ScenarioConfig& c);
+void bind(Binder& b, render::SceneOptions& s);
+
+}  // namespace tunnelsim::sim

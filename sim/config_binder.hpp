@@ -1,0 +1,174 @@
+#pragma once
+// One description per options struct, used both to read YAML (collecting every problem with
+// file:line and key path, rejecting unknown keys with a "did you mean") and to write the
+// resolved values back. A struct S is described by `void bind(Binder&, S&)`.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tunnelsim::sim {
+
+struct ConfigIssue {
+  std::string file;
+  int line = 0;         ///< 1-based; 0 when unknown
+  std::string key;      ///< dotted key path
+  std::string message;
+  std::string text() const;
+};
+
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(std::vector<ConfigIssue> issues);
+  const std::vector<ConfigIssue>& issues() const { return issues_; }
+
+ private:
+  std::vector<ConfigIssue> issues_;
+};
+
+/// Allowed interval of a number; open ends exclude the bound.
+struct Bounds {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  static Bounds positive() { return {0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Bounds atLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+  static Bounds between(double lo, double hi) { return {lo, hi}; }
+  std::optional<std::string> violation(double v) const;
+};
+
+class Binder {
+ public:
+  /// Reads `node` (a map); problems go to `issues`.
+  static Binder reader(YAML::Node node, std::string file, std::string path, std::vector<ConfigIssue>* issues);
+  /// Writes values into `out`.
+  static Binder writer(YAML::Node out);
+
+  bool reading() const { return issues_ != nullptr; }
+
+  void field(const std::string& key, double& v, Bounds b = {});
+  void field(const std::string& key, float& v, Bounds b = {});
+  void field(const std::string& key, int& v, Bounds b = {});
+  void field(const std::string& key, uint64_t& v);
+  void field(const std::string& key, bool& v);
+  void field(const std::string& key, std::string& v);
+  void field(const std::string& key, Eigen::Vector3d& v);
+
+  template <class E>
+  void choice(const std::string& key, E& v, const std::vector<std::pair<std::string, E>>& names);
+
+  template <class S>
+  void section(const std::string& key, S& s) {
+    if (!reading()) {
+      YAML::Node child(YAML::NodeType::Map);
+      Binder w = writer(child);
+      bind(w, s);
+      out_[key] = child;
+      return;
+    }
+    known_.insert(key);
+    const YAML::Node child = node_[key];
+    if (!child) return;
+    if (!child.IsMap()) {
+      issue(child, key, "expected a map of keys");
+      return;
+    }
+    Binder sub = reader(child, file_, join(key), issues_);
+    bind(sub, s);
+    sub.finish();
+  }
+
+  /// A map of user-named entries (e.g. materials), each a struct S.
+  template <class S>
+  void map(const std::string& key, std::map<std::string, S>& m) {
+    if (!reading()) {
+      YAML::Node child(YAML::NodeType::Map);
+      for (auto& [name, s] : m) {
+        YAML::Node entry(YAML::NodeType::Map);
+        Binder w = writer(entry);
+        bind(w, s);
+        child[name] = entry;
+      }
+      out_[key] = child;
+      return;
+    }
+    known_.insert(key);
+    const YAML::Node child = node_[key];
+    if (!child) return;
+    if (!child.IsMap()) {
+      issue(child, key, "expected a map of named entries");
+      return;
+    }
+    for (const auto& kv : child) {
+      const std::string name = kv.first.as<std::string>();
+      if (!kv.second.IsMap()) {
+        issue(kv.second, key + "." + name, "expected a map of keys");
+        continue;
+      }
+      Binder sub = reader(kv.second, file_, join(key) + "." + name, issues_);
+      bind(sub, m[name]);  // an existing entry is overlaid, a new one starts from defaults
+      sub.finish();
+    }
+  }
+
+  /// A map from user names to strings (e.g. mesh material names).
+  void stringMap(const std::string& key, std::map<std::string, std::string>& m);
+
+  /// Reports keys of this map that no field asked for.
+  void finish();
+  /// Records a problem at a node of this map.
+  void issue(const YAML::Node& at, const std::string& key, const std::string& message);
+  /// The raw node of a key (reading only), marking it known.
+  YAML::Node raw(const std::string& key);
+  const std::string& file() const { return file_; }
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+ private:
+  Binder() = default;
+  template <class T>
+  bool readScalar(const std::string& key, T& v, const char* expected);
+  void write(const std::string& key, const YAML::Node& value) { out_[key] = value; }
+
+  YAML::Node node_;
+  YAML::Node out_;
+  std::string file_, path_;
+  std::vector<ConfigIssue>* issues_ = nullptr;
+  std::set<std::string> known_;
+};
+
+template <class E>
+void Binder::choice(const std::string& key, E& v, const std::vector<std::pair<std::string, E>>& names) {
+  if (!reading()) {
+    for (const auto& [name, value] : names)
+      if (value == v) out_[key] = name;
+    return;
+  }
+  std::string text;
+  for (const auto& [name, value] : names)
+    if (value == v) text = name;
+  if (!readScalar(key, text, "a name")) return;
+  for (const auto& [name, value] : names) {
+    if (name == text) {
+      v = value;
+      return;
+    }
+  }
+  std::string list;
+  for (const auto& [name, value] : names) list += (list.empty() ? "" : ", ") + name;
+  issue(node_[key], key, "expected one of " + list + ", got '" + text + "'");
+}
+
+/// Levenshtein distance, for "did you mean" hints.
+int editDistance(const std::string& a, const std::string& b);
+
+}  // namespace tunnelsim::sim

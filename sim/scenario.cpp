@@ -1,0 +1,183 @@
+#include "sim/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "sim/px4flow_i2c.hpp"
+#include "sim/random.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& o) {
+  switch (o.method) {
+    case FlowMethodKind::Klt: return std::make_unique<KltFlow>(o.klt);
+    case FlowMethodKind::Px4Flow: break;
+  }
+  return std::make_unique<Px4Flow>(o.px4flow);
+}
+
+int64_t periodUs(double rate_hz) { return static_cast<int64_t>(std::llround(1e6 / rate_hz)); }
+
+/// Camera centre at t = 0: on the tunnel axis at start_x, moved towards the faced surface
+/// until it is `standoff_m` away from it.
+Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOptions& t) {
+  const Eigen::Vector3d axis_point(t.start_x_m, 0.0, scene.axisHeight());
+  const Eigen::Vector3d dir = Trajectory::facingDirection(t.facing);
+  const auto hit = scene.raycast(axis_point, dir);
+  if (!hit) throw ScenarioError("scenario: no surface in the facing direction from the tunnel axis");
+  if (t.standoff_m >= hit->distance_m) {
+    throw ScenarioError(fmt::format(
+        "scenario: trajectory.standoff_m = {} puts the module beyond the tunnel axis "
+        "(the faced surface is {:.3f} m from it)", t.standoff_m, hit->distance_m));
+  }
+  return axis_point + (hit->distance_m - t.standoff_m) * dir;
+}
+
+}  // namespace
+
+Scenario::Scenario(ScenarioConfig config)
+    : config_(std::move(config)),
+      scene_(render::buildScene(config_.scene)),
+      camera_(config_.module.camera) {
+  const TrajectoryOptions& t = config_.trajectory;
+  trajectory_ = std::make_unique<Trajectory>(t, startPosition(scene_, t));
+  const double end_x = t.start_x_m + t.distance_m;
+  if (t.start_x_m < 0 || end_x > scene_.length()) {
+    throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
+                                    t.start_x_m, end_x, scene_.length()));
+  }
+  renderer_ = std::make_unique<render::Renderer>(scene_, camera_.nativeIntrinsics());
+}
+
+Scenario::~Scenario() = default;
+
+double Scenario::duration_s() const {
+  const double readout_s = 1.0 / config_.module.readout_rate_hz;
+  return (std::ceil(trajectory_->duration_s() / readout_s) + 1) * readout_s;
+}
+
+render::Lighting Scenario::lighting(const Eigen::Isometry3d& T_world_camera) const {
+  render::Lighting light;
+  light.ambient_irradiance_w_m2 = config_.scene.ambient_irradiance_w_m2;
+  const LedOptions& led = config_.module.led;
+  if (led.enabled) {
+    render::SpotLight spot;
+    spot.p_world = T_world_camera * led.offset_m;
+    spot.axis_world = T_world_camera.linear().col(2);
+    spot.intensity_w_sr = led.intensity_w_sr;
+    spot.cos_exponent = led.cos_exponent;
+    light.spots.push_back(spot);
+  }
+  return light;
+}
+
+double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
+  const auto hit = scene_.raycast(T * offset, T.linear().col(2));
+  return hit ? hit->distance_m : std::numeric_limits<double>::infinity();
+}
+
+Scenario::SensorView Scenario::view(double t_s) {
+  const Eigen::Isometry3d T = trajectory_->T_world_camera(t_s);
+  SensorView v;
+  v.native = renderer_->render(T, lighting(T));
+  cv::RNG rng(streamSeed(config_.seed, "camera_noise"));
+  v.frame = camera_.capture(v.native.radiance, rng);
+  return v;
+}
+
+RunResult Scenario::run() {
+  const ModuleOptions& m = config_.module;
+  const int64_t frame_us = camera_.framePeriod_us();
+  const int64_t readout_us = periodUs(m.readout_rate_hz);
+  const int64_t lidar_us = periodUs(m.lidar.rate_hz);
+  const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
+
+  cv::RNG camera_rng(streamSeed(config_.seed, "camera_noise"));
+  std::mt19937_64 gyro_rng(streamSeed(config_.seed, "gyro"));
+  std::normal_distribution<double> gyro_noise(0.0, m.gyro.noise_rad_s);
+  LidarLite lidar(m.lidar, streamSeed(config_.seed, "lidar"));
+  std::unique_ptr<FlowMethod> flow = makeFlowMethod(m.flow);
+  IntegralAccumulator integral(m.flow.px4flow.focal_length_mm);
+  integral.setGyroTemperature(static_cast<int16_t>(std::lround(m.gyro.temperature_degc * 100)));
+
+  RunResult result;
+  int64_t next_readout_us = readout_us, next_lidar_us = 0;
+  int range_raw_cm = 0;
+  int64_t valid_frames = 0;
+  for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
+    const double t = t_us * 1e-6;
+    const auto t0 = Clock::now();
+    const Eigen::Isometry3d T = trajectory_->T_world_camera(t);
+    const render::RenderedView view = renderer_->render(T, lighting(T));
+    const auto t1 = Clock::now();
+    const cv::Mat frame = camera_.capture(view.radiance, camera_rng);
+    const auto t2 = Clock::now();
+    const Eigen::Vector3d omega = trajectory_->omega_camera(t) + m.gyro.bias_rad_s;
+    const GyroRates gyro{float(omega.x() + gyro_noise(gyro_rng)), float(omega.y() + gyro_noise(gyro_rng)),
+                         float(omega.z() + gyro_noise(gyro_rng))};
+    const FlowOutput out = flow->process(frame, gyro, static_cast<uint32_t>(frame_us));
+    integral.onFrame(static_cast<uint32_t>(t_us), out, gyro);
+    valid_frames += out.quality > 0;
+    const auto t3 = Clock::now();
+
+    // Every read before the next frame sees the state this frame left.
+    while (next_readout_us < t_us + frame_us && next_readout_us <= end_us) {
+      for (; next_lidar_us <= next_readout_us; next_lidar_us += lidar_us) {
+        range_raw_cm = lidar.measure(rangeAlong(trajectory_->T_world_camera(next_lidar_us * 1e-6), m.lidar_offset_m));
+      }
+      result.log.push_back(toReadout(integral.read(), next_readout_us, range_raw_cm));
+      const double tr = next_readout_us * 1e-6;
+      const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
+      result.truth.push_back({next_readout_us, Tr.translation(), trajectory_->alongTrack(tr),
+                              trajectory_->speed(tr), rangeAlong(Tr, Eigen::Vector3d::Zero())});
+      next_readout_us += readout_us;
+    }
+    const auto t4 = Clock::now();
+    result.times.render_s += seconds(t0, t1);
+    result.times.camera_s += seconds(t1, t2);
+    result.times.flow_s += seconds(t2, t3);
+    result.times.other_s += seconds(t3, t4);
+    ++result.times.frames;
+  }
+
+  double quality_sum = 0;
+  int valid_readouts = 0;
+  for (const estimator::Readout& r : result.log) {
+    quality_sum += r.quality;
+    valid_readouts += r.frame_count_since_last_readout > 0;
+  }
+  if (!result.log.empty()) {
+    result.flow.mean_quality = quality_sum / result.log.size();
+    result.flow.valid_readout_fraction = double(valid_readouts) / result.log.size();
+  }
+  if (result.times.frames > 0) result.flow.valid_frame_fraction = double(valid_frames) / result.times.frames;
+  result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
+  score(result);
+  return result;
+}
+
+void Scenario::score(RunResult& result) const {
+  estimator::ReferenceTrack reference;
+  for (const TruthSample& s : result.truth) {
+    reference.t_us.push_back(s.t_us);
+    reference.distance_m.push_back(s.distance_m);
+  }
+  estimator::StandardEstimator standard(config_.estimators.standard);
+  estimator::PredictionEstimator prediction(config_.estimators.prediction);
+  result.tracks["standard"] = estimator::runEstimator(standard, result.log);
+  result.tracks["prediction"] = estimator::runEstimator(prediction, result.log);
+  for (const auto& [name, track] : result.tracks) {
+    result.scores[name] = estimator::score(track, reference);
+  }
+}
+
+}  // namespace tunnelsim::sim

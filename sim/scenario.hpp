@@ -1,0 +1,137 @@
+#pragma once
+// One scenario: a module moving through a tunnel, every sensor of it, the log it writes, and
+// the estimators scored against the truth.
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimator/estimators.hpp"
+#include "estimator/score.hpp"
+#include "render/renderer.hpp"
+#include "sim/camera_sensor.hpp"
+#include "sim/klt_flow.hpp"
+#include "sim/lidar.hpp"
+#include "sim/px4flow.hpp"
+#include "sim/trajectory.hpp"
+
+namespace tunnelsim::sim {
+
+/// The module's LED (Cree XHP-50): a spot on the module, aimed along the optical axis.
+struct LedOptions {
+  bool enabled = true;                          ///< switched on
+  double intensity_w_sr = 2.0;                  ///< radiant intensity on the beam axis (visible)
+  double cos_exponent = 1.0;                    ///< 1 = bare Lambertian die; more = narrowed beam
+  Eigen::Vector3d offset_m{0.04, 0.0, 0.0};     ///< from the lens, camera frame
+};
+
+enum class FlowMethodKind { Px4Flow, Klt };
+
+struct FlowOptions {
+  FlowMethodKind method = FlowMethodKind::Px4Flow;  ///< px4flow (firmware) or klt (PX4 Gazebo)
+  Px4FlowOptions px4flow;                           ///< firmware parameters
+  KltOptions klt;                                   ///< OpenCV tracker parameters
+};
+
+struct GyroOptions {
+  double noise_rad_s = 0.002;                   ///< white noise σ per frame sample
+  Eigen::Vector3d bias_rad_s{0.0, 0.0, 0.0};    ///< constant bias, camera frame
+  double temperature_degc = 25.0;               ///< reported gyro temperature
+};
+
+struct ModuleOptions {
+  CameraOptions camera;            ///< MT9V034 and lens
+  FlowOptions flow;                ///< flow computation
+  LedOptions led;                  ///< light on the module
+  LidarOptions lidar;              ///< rangefinder
+  Eigen::Vector3d lidar_offset_m{-0.04, 0.0, 0.0};  ///< from the lens, camera frame, parallel axis
+  GyroOptions gyro;                ///< PX4Flow's L3GD20
+  double readout_rate_hz = 10.0;   ///< Teensy reads the integral frame this often
+};
+
+struct EstimatorsOptions {
+  estimator::MeasurementOptions standard;     ///< the standard algorithm s = Σ θ·r
+  estimator::PredictionOptions prediction;    ///< the paper's prediction algorithm
+};
+
+struct ScenarioConfig {
+  uint64_t seed = 1;                  ///< scenario seed; every random stream derives from it
+  std::string scene_file;             ///< where the scene came from (for the record)
+  render::SceneOptions scene;         ///< tunnel and materials
+  TrajectoryOptions trajectory;       ///< ground-truth motion
+  ModuleOptions module;               ///< the measuring module
+  EstimatorsOptions estimators;       ///< algorithms run on the log
+};
+
+/// Ground truth at one readout time.
+struct TruthSample {
+  int64_t t_us = 0;
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
+  double distance_m = 0;  ///< along the tunnel axis since the start
+  double speed_mps = 0;
+  double range_m = 0;     ///< camera to the surface along the optical axis
+};
+
+struct FlowStats {
+  double mean_quality = 0;             ///< mean reported quality over readouts
+  double valid_readout_fraction = 0;   ///< readouts that contained at least one valid frame
+  double valid_frame_fraction = 0;     ///< camera frames with quality > 0
+};
+
+/// Wall time spent in each stage, summed over frames (seconds).
+struct StageTimes {
+  double render_s = 0, camera_s = 0, flow_s = 0, other_s = 0;
+  int64_t frames = 0;
+};
+
+struct RunResult {
+  estimator::SensorLog log;
+  std::vector<TruthSample> truth;
+  std::map<std::string, estimator::DistanceTrack> tracks;
+  std::map<std::string, estimator::Score> scores;
+  FlowStats flow;
+  StageTimes times;
+  double truth_distance_m = 0;
+};
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Scenario {
+ public:
+  /// Builds the scene, places the module and makes a renderer; throws ScenarioError.
+  explicit Scenario(ScenarioConfig config);
+  ~Scenario();
+
+  const ScenarioConfig& config() const { return config_; }
+  const Trajectory& trajectory() const { return *trajectory_; }
+  const CameraSensor& camera() const { return camera_; }
+  /// Duration simulated: the trajectory plus one readout period to flush the last frames.
+  double duration_s() const;
+
+  RunResult run();
+  /// What the camera sees at time t: radiance of the native window and the 8-bit frame.
+  struct SensorView {
+    render::RenderedView native;
+    cv::Mat frame;
+  };
+  SensorView view(double t_s);
+  /// Runs the estimators on a log and scores them against the truth.
+  void score(RunResult& result) const;
+
+ private:
+  render::Lighting lighting(const Eigen::Isometry3d& T_world_camera) const;
+  double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
+
+  ScenarioConfig config_;
+  render::Scene scene_;
+  CameraSensor camera_;
+  std::unique_ptr<Trajectory> trajectory_;
+  std::unique_ptr<render::Renderer> renderer_;
+};
+
+}  // namespace tunnelsim::sim

@@ -1,0 +1,25 @@
+# One executable per layer; every test is registered with ctest through gtest_discover_tests.
+function(tunnelsim_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE tunnelsim::sim GTest::gtest GTest::gtest_main fmt::fmt opencv_imgcodecs)
+  target_compile_definitions(${name} PRIVATE
+    TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TUNNELSIM_CLI="$<TARGET_FILE:tunnelsim>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+tunnelsim_test(estimator_tests
+  estimator/test_estimators.cpp
+  estimator/test_sensor_log.cpp)
+tunnelsim_test(render_tests
+  render/test_renderer.cpp)
+tunnelsim_test(sim_tests
+  sim/test_px4flow.cpp
+  sim/test_integral_frame.cpp
+  sim/test_config.cpp
+  sim/test_trajectory.cpp
+  sim/test_sensors.cpp
+  sim/test_end_to_end.cpp)
+tunnelsim_test(cli_tests
+  tools/test_cli.cpp)
+add_dependencies(cli_tests tunnelsim)

@@ -1,0 +1,199 @@
+// tunnelsim: the command line. Thin: parses arguments, calls the libraries, prints, and turns
+// errors into messages and exit codes (2 = bad input, 1 = failure while running).
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+
+#include "estimator/score.hpp"
+#include "render/gl_context.hpp"
+#include "sim/config.hpp"
+#include "sim/run_output.hpp"
+#include "tools/bench.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace tunnelsim;
+
+constexpr int kBadInput = 2;
+
+/// Bad input the user can fix: reported without a stack of context, exit code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+sim::ScenarioConfig load(const std::string& path, std::optional<uint64_t> seed) {
+  sim::ScenarioConfig config = sim::loadScenario(path);
+  if (seed) config.seed = *seed;
+  return config;
+}
+
+void printSummary(const sim::RunResult& r, double wall_s) {
+  fmt::print("truth {:.3f} m over {} readouts, {} frames; mean quality {:.1f}, valid readouts {:.1f} %\n",
+             r.truth_distance_m, r.log.size(), r.times.frames, r.flow.mean_quality,
+             100 * r.flow.valid_readout_fraction);
+  for (const auto& [name, s] : r.scores) {
+    fmt::print("  {:<10} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %)  rmse {:.3f} m\n", name, s.distance_m,
+               s.error_m, s.error_pct, s.rmse_m);
+  }
+  const double f = std::max<int64_t>(r.times.frames, 1);
+  fmt::print("per frame: render {:.3f} ms, camera {:.3f} ms, flow {:.3f} ms, rest {:.3f} ms; wall {:.1f} s\n",
+             1e3 * r.times.render_s / f, 1e3 * r.times.camera_s / f, 1e3 * r.times.flow_s / f,
+             1e3 * r.times.other_s / f, wall_s);
+}
+
+int cmdRun(const std::string& scenario_path, const std::string& out_dir, std::optional<uint64_t> seed) {
+  const sim::ScenarioConfig config = load(scenario_path, seed);
+  const auto start = std::chrono::steady_clock::now();
+  sim::Scenario scenario(config);
+  const sim::RunResult result = scenario.run();
+  sim::writeRunOutputs(out_dir, config, result);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  printSummary(result, wall);
+  fmt::print("wrote {}/{{log.csv,truth.csv,result.json}}\n", out_dir);
+  return 0;
+}
+
+int cmdRender(const std::string& scenario_path, double time_s, const std::string& out,
+              const std::string& raw, std::optional<uint64_t> seed) {
+  const sim::ScenarioConfig config = load(scenario_path, seed);
+  sim::Scenario scenario(config);
+  if (time_s < 0 || time_s > scenario.duration_s()) {
+    throw UsageError(fmt::format("--time {} is outside the scenario's 0 .. {:.3f} s", time_s, scenario.duration_s()));
+  }
+  const sim::Scenario::SensorView view = scenario.view(time_s);
+  if (!out.empty()) {
+    if (!cv::imwrite(out, view.frame)) throw std::runtime_error(fmt::format("{}: cannot write PNG", out));
+    fmt::print("wrote {} ({}x{} 8-bit, what the PX4Flow sees at t = {} s)\n", out, view.frame.cols,
+               view.frame.rows, time_s);
+  }
+  if (!raw.empty()) {
+    // Full scale = the radiance that fills a native pixel's well in one exposure.
+    const double full_scale = config.module.camera.full_well_e / scenario.camera().electronsPerRadiance();
+    cv::Mat raw16;
+    view.native.radiance.convertTo(raw16, CV_16U, 65535.0 / full_scale);
+    if (!cv::imwrite(raw, raw16)) throw std::runtime_error(fmt::format("{}: cannot write PNG", raw));
+    fmt::print("wrote {} ({}x{} 16-bit radiance, 65535 = {:.4g} W/m²/sr)\n", raw, raw16.cols, raw16.rows,
+               full_scale);
+  }
+  return 0;
+}
+
+int cmdReplay(const std::string& log_path, const std::string& truth_path, const std::string& scenario_path) {
+  const estimator::SensorLog log = estimator::readLogFile(log_path);
+  sim::EstimatorsOptions options;
+  if (!scenario_path.empty()) options = sim::loadScenario(scenario_path).estimators;
+  estimator::StandardEstimator standard(options.standard);
+  estimator::PredictionEstimator prediction(options.prediction);
+  const std::map<std::string, estimator::DistanceTrack> tracks = {
+      {"standard", estimator::runEstimator(standard, log)},
+      {"prediction", estimator::runEstimator(prediction, log)}};
+  std::optional<estimator::ReferenceTrack> reference;
+  if (!truth_path.empty()) {
+    std::ifstream in(truth_path);
+    if (!in) throw UsageError(fmt::format("{}: cannot open truth", truth_path));
+    reference.emplace();
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      std::string t, x, y, z, d;
+      std::getline(row, t, ','), std::getline(row, x, ','), std::getline(row, y, ','),
+          std::getline(row, z, ','), std::getline(row, d, ',');
+      reference->t_us.push_back(std::stoll(t));
+      reference->distance_m.push_back(std::stod(d));
+    }
+  }
+  fmt::print("{} readouts from {}\n", log.size(), log_path);
+  for (const auto& [name, track] : tracks) {
+    if (reference) {
+      const estimator::Score s = estimator::score(track, *reference);
+      fmt::print("  {:<10} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %)  rmse {:.3f} m\n", name, s.distance_m,
+                 s.error_m, s.error_pct, s.rmse_m);
+    } else {
+      fmt::print("  {:<10} {:8.3f} m\n", name, track.distance_m.empty() ? 0.0 : track.distance_m.back());
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"TunnelSim: optical-flow distance measurement in dark tunnels, simulated"};
+  app.require_subcommand(1);
+  std::string scenario, out, raw, log_path, truth_path, config_path = "configs/floor_leds.yaml";
+  std::optional<uint64_t> seed;
+  double time_s = 0;
+
+  CLI::App* run = app.add_subcommand("run", "Simulate one scenario, write log.csv, truth.csv, result.json");
+  run->add_option("scenario", scenario, "scenario YAML")->required();
+  run->add_option("--out", out, "output folder")->required();
+  run->add_option("--seed", seed, "override the scenario seed");
+
+  CLI::App* render = app.add_subcommand("render", "Write the 64x64 frame the PX4Flow sees at a time");
+  render->add_option("scenario", scenario, "scenario YAML")->required();
+  render->add_option("--time", time_s, "time in seconds")->required();
+  render->add_option("--out", out, "8-bit 64x64 PNG");
+  render->add_option("--raw", raw, "16-bit 256x256 radiance PNG");
+  render->add_option("--seed", seed, "override the scenario seed");
+
+  CLI::App* config = app.add_subcommand("config", "Print the resolved scenario with every default");
+  config->add_option("scenario", scenario, "scenario YAML")->required();
+  config->add_option("--seed", seed, "override the scenario seed");
+
+  CLI::App* replay = app.add_subcommand("replay", "Run the estimators on a log.csv (simulated or recorded)");
+  replay->add_option("log", log_path, "log.csv")->required();
+  replay->add_option("--truth", truth_path, "truth.csv to score against");
+  replay->add_option("--config", scenario, "scenario YAML whose estimator options to use");
+
+  CLI::App* bench = app.add_subcommand("bench", "Google Benchmark of each pipeline stage");
+  bench->add_option("--config", config_path, "scenario YAML to benchmark on");
+  bench->allow_extras();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kBadInput;
+  }
+
+  try {
+    if (*run) return cmdRun(scenario, out, seed);
+    if (*render) {
+      if (out.empty() && raw.empty()) throw UsageError("render: give --out and/or --raw");
+      return cmdRender(scenario, time_s, out, raw, seed);
+    }
+    if (*config) {
+      std::cout << sim::dumpScenario(load(scenario, seed));
+      return 0;
+    }
+    if (*replay) return cmdReplay(log_path, truth_path, scenario);
+    if (*bench) return tools::runBenchmarks(config_path, bench->remaining());
+  } catch (const sim::ConfigError& e) {
+    for (const sim::ConfigIssue& issue : e.issues()) std::cerr << "error: " << issue.text() << "\n";
+    return kBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const estimator::LogError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const render::SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const sim::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
