@@ -80,19 +80,20 @@ double PredictionEstimator::update(const Readout& r) {
   const double range_m = measure_.updateRange(r);
   const double step_m = measure_.angleRad(r) * range_m;
   const int64_t interval_us = started_ ? r.t_us - last_t_us_ : 0;
-  const double mid_s = (r.t_us - interval_us / 2.0) * 1e-6;
   started_ = true;
   last_t_us_ = r.t_us;
 
   const bool good = r.quality > options_.quality_threshold && r.integration_timespan_us > 0;
   if (good) {
+    // The measured speed is the mean over the valid frames, which end at the read.
+    const double span_s = r.integration_timespan_us * 1e-6;
     distance_m_ += step_m;
-    history_.push_back({mid_s, step_m / (r.integration_timespan_us * 1e-6)});
+    history_.push_back({r.t_us * 1e-6 - 0.5 * span_s, step_m / span_s});
     while (static_cast<int>(history_.size()) > std::max(options_.history, 1)) history_.pop_front();
-  } else if (history_.empty()) {
+  } else if (history_.empty() || interval_us == 0) {
     distance_m_ += step_m;  // nothing to predict from yet: take what the sensor says
   } else {
-    distance_m_ += predict(mid_s) * interval_us * 1e-6;
+    distance_m_ += predict((r.t_us - 0.5 * interval_us) * 1e-6) * interval_us * 1e-6;
   }
   return distance_m_;
 }

@@ -23,7 +23,7 @@ struct CameraOptions {
   double full_well_e = 20000.0;        ///< saturation capacity per native pixel
   double read_noise_e = 20.0;          ///< temporal dark noise σ per native pixel
   double dark_current_e_per_s = 50.0;  ///< per native pixel
-  double conversion_gain_dn_per_e = 0.05;  ///< 10-bit DN per electron at analog gain 1
+  double conversion_gain_dn_per_e = 0.0512;  ///< 10-bit DN per e⁻ at gain 1: full well fills the ADC
   int adc_bits = 10;                   ///< ADC resolution; the firmware keeps the top 8 bits
 };
 

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <tuple>
 #include <fstream>
 #include <sstream>
 
@@ -100,6 +102,10 @@ void bind(Binder& b, TrajectoryOptions& t) {
   b.field("heave_frequency_hz", t.heave_frequency_hz, Bounds::atLeast(0));
   b.field("roll_amplitude_deg", t.roll_amplitude_deg, Bounds::between(0, 45));
   b.field("roll_frequency_hz", t.roll_frequency_hz, Bounds::atLeast(0));
+  b.field("nod_amplitude_deg", t.nod_amplitude_deg, Bounds::between(0, 45));
+  b.field("nod_frequency_hz", t.nod_frequency_hz, Bounds::atLeast(0));
+  b.field("surge_fraction", t.surge_fraction, Bounds::between(0, 0.9));
+  b.field("surge_frequency_hz", t.surge_frequency_hz, Bounds::atLeast(0));
 }
 
 void bind(Binder& b, CameraOptions& c) {
@@ -275,7 +281,12 @@ ScenarioConfig loadScenarioText(const std::string& text, const std::string& sour
   bindScene(b, c, base_dir, &issues);
   bind(b, c);
   b.finish();
-  if (!issues.empty()) throw ConfigError(issues);
+  if (!issues.empty()) {
+    std::stable_sort(issues.begin(), issues.end(), [](const ConfigIssue& x, const ConfigIssue& y) {
+      return std::tie(x.file, x.line) < std::tie(y.file, y.line);
+    });
+    throw ConfigError(issues);
+  }
   return c;
 }
 

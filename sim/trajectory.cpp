@@ -1,5 +1,6 @@
 #include "sim/trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tunnelsim::sim {
@@ -46,25 +47,50 @@ Trajectory::Trajectory(const TrajectoryOptions& options, const Eigen::Vector3d& 
   }
 }
 
-double Trajectory::alongTrack(double t) const {
-  if (t <= 0) return 0.0;
-  if (t >= duration_s_) return o_.distance_m;
-  if (o_.profile == SpeedProfile::Constant) return o_.speed_mps * t;
-  const double a = o_.accel_mps2;
-  if (t < t_accel_) return 0.5 * a * t * t;
-  const double t_brake = duration_s_ - t_accel_;
-  if (t <= t_brake) return 0.5 * a * t_accel_ * t_accel_ + v_peak_ * (t - t_accel_);
-  const double left = duration_s_ - t;
-  return o_.distance_m - 0.5 * a * left * left;
-}
-
-double Trajectory::speed(double t) const {
+/// The speed profile without surge: constant, or trapezoid.
+double Trajectory::baseSpeed(double t) const {
   if (t < 0 || t > duration_s_) return 0.0;
   if (o_.profile == SpeedProfile::Constant) return o_.speed_mps;
   const double a = o_.accel_mps2;
   if (t < t_accel_) return a * t;
   if (t <= duration_s_ - t_accel_) return v_peak_;
   return a * (duration_s_ - t);
+}
+
+double Trajectory::surgeIntegral(double t) const {
+  const double w = twoPi(o_.surge_frequency_hz);
+  if (o_.surge_fraction == 0.0 || w == 0.0) return 0.0;
+  t = std::clamp(t, 0.0, duration_s_);
+  // The base speed is linear on each piece: v = α + β·τ. ∫ (α+βτ) sin ωτ dτ =
+  // −(α+βτ) cos ωτ / ω + β sin ωτ / ω².
+  auto piece = [w](double alpha, double beta, double t0, double t1) {
+    auto F = [&](double tau) { return -(alpha + beta * tau) * std::cos(w * tau) / w + beta * std::sin(w * tau) / (w * w); };
+    return F(t1) - F(t0);
+  };
+  if (o_.profile == SpeedProfile::Constant) return piece(o_.speed_mps, 0.0, 0.0, t);
+  const double a = o_.accel_mps2, t_brake = duration_s_ - t_accel_;
+  double sum = piece(0.0, a, 0.0, std::min(t, t_accel_));
+  if (t > t_accel_) sum += piece(v_peak_, 0.0, t_accel_, std::min(t, t_brake));
+  if (t > t_brake) sum += piece(a * duration_s_, -a, t_brake, t);
+  return sum;
+}
+
+double Trajectory::alongTrack(double t) const {
+  t = std::clamp(t, 0.0, duration_s_);
+  double base;
+  if (o_.profile == SpeedProfile::Constant) {
+    base = o_.speed_mps * t;
+  } else {
+    const double a = o_.accel_mps2, t_brake = duration_s_ - t_accel_;
+    if (t < t_accel_) base = 0.5 * a * t * t;
+    else if (t <= t_brake) base = 0.5 * a * t_accel_ * t_accel_ + v_peak_ * (t - t_accel_);
+    else base = o_.distance_m - 0.5 * a * (duration_s_ - t) * (duration_s_ - t);
+  }
+  return base + o_.surge_fraction * surgeIntegral(t);
+}
+
+double Trajectory::speed(double t) const {
+  return baseSpeed(t) * (1.0 + o_.surge_fraction * std::sin(twoPi(o_.surge_frequency_hz) * t));
 }
 
 Eigen::Isometry3d Trajectory::T_world_camera(double t) const {
@@ -74,15 +100,20 @@ Eigen::Isometry3d Trajectory::T_world_camera(double t) const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = p_start_ + Eigen::Vector3d::UnitX() * alongTrack(t) + R_rest_.col(1) * sway +
                     R_rest_.col(2) * heave;
-  T.linear() = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()).toRotationMatrix() * R_rest_;
+  const double nod = o_.nod_amplitude_deg * M_PI / 180.0 * std::sin(twoPi(o_.nod_frequency_hz) * t);
+  T.linear() = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()).toRotationMatrix() * R_rest_ *
+               Eigen::AngleAxisd(nod, Eigen::Vector3d::UnitY()).toRotationMatrix();
   return T;
 }
 
 Eigen::Vector3d Trajectory::omega_camera(double t) const {
-  const double w = twoPi(o_.roll_frequency_hz);
-  const double roll_rate = o_.roll_amplitude_deg * M_PI / 180.0 * w * std::cos(w * t);
-  // Roll is about world x, which is camera x at every roll angle.
-  return Eigen::Vector3d(roll_rate, 0.0, 0.0);
+  const double deg = M_PI / 180.0;
+  const double wr = twoPi(o_.roll_frequency_hz), wn = twoPi(o_.nod_frequency_hz);
+  const double roll_rate = o_.roll_amplitude_deg * deg * wr * std::cos(wr * t);
+  const double nod = o_.nod_amplitude_deg * deg * std::sin(wn * t);
+  const double nod_rate = o_.nod_amplitude_deg * deg * wn * std::cos(wn * t);
+  // R = Rx(roll)·R_rest·Ry(nod): body rate = roll'·Ry(nod)ᵀ·x + nod'·y (R_rest keeps x as x).
+  return roll_rate * Eigen::Vector3d(std::cos(nod), 0.0, std::sin(nod)) + nod_rate * Eigen::Vector3d::UnitY();
 }
 
 }  // namespace tunnelsim::sim

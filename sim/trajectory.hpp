@@ -27,6 +27,10 @@ struct TrajectoryOptions {
   double heave_frequency_hz = 0.2;
   double roll_amplitude_deg = 0.0;           ///< rotation about the tunnel axis
   double roll_frequency_hz = 0.5;
+  double nod_amplitude_deg = 0.0;            ///< rotation about camera y: tilts the view along the tunnel
+  double nod_frequency_hz = 1.8;
+  double surge_fraction = 0.0;               ///< speed modulation: v(t)·(1 + surge·sin 2πft), a carrier's gait
+  double surge_frequency_hz = 1.8;
 };
 
 /// Camera frame: x along the tunnel (+x world), z towards the faced surface, y = z × x.
@@ -49,6 +53,10 @@ class Trajectory {
   static Eigen::Matrix3d restRotation(Facing facing);
 
  private:
+  double baseSpeed(double t) const;
+  /// ∫₀ᵗ baseSpeed(τ)·sin(ωτ) dτ, the distance the surge adds, in closed form.
+  double surgeIntegral(double t) const;
+
   TrajectoryOptions o_;
   Eigen::Vector3d p_start_;
   Eigen::Matrix3d R_rest_;

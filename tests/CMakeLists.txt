@@ -2,6 +2,7 @@
 function(tunnelsim_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE tunnelsim::sim GTest::gtest GTest::gtest_main fmt::fmt opencv_imgcodecs)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TUNNELSIM_CLI="$<TARGET_FILE:tunnelsim>")

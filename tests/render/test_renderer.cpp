@@ -1,1 +1,158 @@
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "render/renderer.hpp"
+#include "sim/trajectory.hpp"
+
+namespace tunnelsim::render {
+namespace {
+
+SceneOptions uniformTunnel() {
+  SceneOptions o;
+  Material plain;
+  plain.albedo = 0.5;
+  plain.contrast = 0.0;  // no texture: radiance is the lighting alone
+  o.materials["plain"] = plain;
+  o.surfaces = {"plain", "plain", "plain"};
+  o.tunnel.length_m = 20;
+  return o;
+}
+
+Eigen::Isometry3d lookingAt(sim::Facing facing, const Eigen::Vector3d& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = sim::Trajectory::restRotation(facing);
+  T.translation() = p;
+  return T;
+}
+
+float centre(const cv::Mat& m) {
+  // Mean of the four pixels around the principal point.
+  return 0.25f * (m.at<float>(127, 127) + m.at<float>(127, 128) + m.at<float>(128, 127) + m.at<float>(128, 128));
+}
+
+TEST(Renderer, DepthAtTheCentreIsTheDistanceToTheSurface) {
+  const Scene scene = buildScene(uniformTunnel());
+  Renderer renderer(scene, Intrinsics::centred(256, 2666.67));
+  for (double h : {0.3, 1.0, 2.2}) {
+    const RenderedView v = renderer.render(lookingAt(sim::Facing::Floor, {5, 0.2, h}), {});
+    EXPECT_NEAR(centre(v.depth_m), h, 1e-4) << h;
+  }
+  // Ceiling at 3 m, side wall at y = +2 m.
+  EXPECT_NEAR(centre(renderer.render(lookingAt(sim::Facing::Ceiling, {5, 0, 1.2}), {}).depth_m), 1.8, 1e-4);
+  EXPECT_NEAR(centre(renderer.render(lookingAt(sim::Facing::LeftWall, {5, 0.5, 1.5}), {}).depth_m), 1.5, 1e-4);
+}
+
+TEST(Renderer, DepthMatchesTheCpuRaycast) {
+  const Scene scene = buildScene(uniformTunnel());
+  Renderer renderer(scene, Intrinsics::centred(256, 2666.67));
+  Eigen::Isometry3d T = lookingAt(sim::Facing::Floor, {5, 0.3, 1.0});
+  T.linear() = T.linear() * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const RenderedView v = renderer.render(T, {});
+  const auto hit = scene.raycast(T.translation(), T.linear().col(2));
+  ASSERT_TRUE(hit);
+  // The raycast measures along the ray; the depth image holds z, which on the axis is the same.
+  EXPECT_NEAR(centre(v.depth_m), hit->distance_m, 1e-3);
+  EXPECT_NEAR(hit->distance_m, 1.0 / std::cos(0.3), 1e-9);
+}
+
+TEST(Renderer, LedIrradianceFallsAsInverseSquare) {
+  const Scene scene = buildScene(uniformTunnel());
+  Renderer renderer(scene, Intrinsics::centred(256, 2666.67));
+  auto radianceAt = [&](double h) {
+    const Eigen::Isometry3d T = lookingAt(sim::Facing::Floor, {5, 0, h});
+    SpotLight led;
+    led.p_world = T.translation();
+    led.axis_world = T.linear().col(2);
+    led.intensity_w_sr = 2.0;
+    return double(centre(renderer.render(T, {0.0, {led}}).radiance));
+  };
+  const double r1 = radianceAt(0.5), r2 = radianceAt(1.0), r3 = radianceAt(2.0);
+  EXPECT_NEAR(r1 / r2, 4.0, 0.01);
+  EXPECT_NEAR(r2 / r3, 4.0, 0.01);
+  // Absolute: L = ρ/π · I / d² for a Lambertian surface on the beam axis.
+  EXPECT_NEAR(r2, 0.5 / M_PI * 2.0 / 1.0, 1e-4);
+}
+
+TEST(Renderer, LedBeamAndIncidenceFollowCosines) {
+  const Scene scene = buildScene(uniformTunnel());
+  Renderer renderer(scene, Intrinsics::centred(256, 2666.67));
+  // The light is 1 m straight above the floor point seen at the centre, its beam tilted by 40°:
+  // that point is 40° off the beam axis and lit at normal incidence.
+  const Eigen::Isometry3d T = lookingAt(sim::Facing::Floor, {5, 0, 1.0});
+  SpotLight led;
+  led.p_world = T.translation();
+  const double tilt = 40 * M_PI / 180;
+  led.axis_world = Eigen::Vector3d(std::sin(tilt), 0, -std::cos(tilt));
+  led.cos_exponent = 3.0;
+  const double r = centre(renderer.render(T, {0.0, {led}}).radiance);
+  EXPECT_NEAR(r, 0.5 / M_PI * std::pow(std::cos(tilt), 3.0), 1e-4);
+}
+
+TEST(Renderer, AmbientLightIsUniformIrradiance) {
+  const Scene scene = buildScene(uniformTunnel());
+  Renderer renderer(scene, Intrinsics::centred(256, 2666.67));
+  const RenderedView v = renderer.render(lookingAt(sim::Facing::Floor, {5, 0, 1.0}), {3.0, {}});
+  double lo, hi;
+  cv::minMaxLoc(v.radiance, &lo, &hi);
+  EXPECT_NEAR(lo, 0.5 / M_PI * 3.0, 1e-5);
+  EXPECT_NEAR(hi, 0.5 / M_PI * 3.0, 1e-5);
+}
+
+TEST(Renderer, TextureHasTheConfiguredContrastAndDoesNotRepeat) {
+  SceneOptions o = uniformTunnel();
+  o.materials["plain"].contrast = 0.3;
+  o.materials["plain"].grain_m = 0.003;
+  o.materials["plain"].octaves = 5;
+  const Scene scene = buildScene(o);
+  Renderer renderer(scene, Intrinsics::centred(256, 2666.67));
+  const cv::Mat a = renderer.render(lookingAt(sim::Facing::Floor, {5, 0, 0.5}), {2.0, {}}).radiance;
+  const cv::Mat b = renderer.render(lookingAt(sim::Facing::Floor, {15, 0, 0.5}), {2.0, {}}).radiance;
+  cv::Scalar mean, sd;
+  cv::meanStdDev(a, mean, sd);
+  EXPECT_NEAR(sd[0] / mean[0], 0.3, 0.1);
+  // Ten metres on, the texture is different (no tiling), though statistically alike.
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  EXPECT_GT(cv::mean(diff)[0], 0.1 * mean[0]);
+}
+
+TEST(Scene, LoadsAMeshThroughAssimp) {
+  const std::filesystem::path obj = std::filesystem::temp_directory_path() / "tunnelsim_floor.obj";
+  std::ofstream(obj) << "o FloorMesh\nusemtl Floor\nv 0 -2 0\nv 20 -2 0\nv 20 2 0\nv 0 2 0\nf 1 2 3\nf 1 3 4\n";
+  SceneOptions o = uniformTunnel();
+  o.mesh.file = obj.string();
+  o.mesh.materials["FloorMesh"] = "plain";
+  const Scene scene = buildScene(o);
+  EXPECT_EQ(scene.vertices().size(), 6u);
+  EXPECT_EQ(scene.materialNames(), std::vector<std::string>{"plain"});
+  Renderer renderer(scene, Intrinsics::centred(256, 2666.67));
+  EXPECT_NEAR(centre(renderer.render(lookingAt(sim::Facing::Floor, {5, 0, 0.8}), {}).depth_m), 0.8, 1e-4);
+
+  o.mesh.materials.clear();
+  try {
+    buildScene(o);
+    FAIL() << "expected SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no entry under mesh.materials"), std::string::npos);
+  }
+}
+
+TEST(Scene, HorseshoeArchHasTheRightCrownAndWalls) {
+  SceneOptions o = uniformTunnel();
+  o.tunnel.shape = TunnelShape::Horseshoe;
+  o.tunnel.width_m = 4;
+  o.tunnel.height_m = 3.5;  // walls to 1.5 m, arch of radius 2 above
+  const Scene scene = buildScene(o);
+  const auto up = scene.raycast({5, 0, 1}, {0, 0, 1});
+  ASSERT_TRUE(up);
+  EXPECT_NEAR(up->distance_m, 2.5, 0.01);  // faceted arch: within the facet sagitta
+  const auto side = scene.raycast({5, 0, 1}, {0, 1, 0});
+  ASSERT_TRUE(side);
+  EXPECT_NEAR(side->distance_m, 2.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace tunnelsim::render

@@ -1,1 +1,119 @@
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sim/config.hpp"
+#include "support.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+ScenarioConfig fromText(const std::string& text) {
+  return loadScenarioText(text, "s.yaml", test::sourcePath("configs"));
+}
+
+std::vector<std::string> issuesOf(const std::string& text) {
+  try {
+    fromText(text);
+  } catch (const ConfigError& e) {
+    std::vector<std::string> out;
+    for (const ConfigIssue& i : e.issues()) out.push_back(i.text());
+    return out;
+  }
+  return {};
+}
+
+const std::string kScene = "scene: ../scenes/concrete_tunnel.yaml\n";
+
+TEST(Config, ShippedScenarioLoads) {
+  const ScenarioConfig c = loadScenario(test::sourcePath("configs/floor_leds.yaml"));
+  EXPECT_EQ(c.trajectory.facing, Facing::Floor);
+  EXPECT_DOUBLE_EQ(c.trajectory.standoff_m, 1.0);
+  EXPECT_DOUBLE_EQ(c.trajectory.distance_m, 50.0);
+  EXPECT_DOUBLE_EQ(c.trajectory.speed_mps, 0.5);
+  EXPECT_TRUE(c.module.led.enabled);
+  EXPECT_EQ(c.scene.materials.count("concrete_floor"), 1u);
+}
+
+TEST(Config, UnknownKeyGetsLineAndSuggestion) {
+  const auto issues = issuesOf(kScene + "trajectory:\n  speed_mp: 0.5\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0], "s.yaml:3: trajectory.speed_mp: unknown key (did you mean 'speed_mps'?)");
+}
+
+TEST(Config, EveryProblemIsReportedAtOnce) {
+  const auto issues = issuesOf(kScene +
+                               "trajectory:\n"
+                               "  speed_mps: -1\n"
+                               "  facing: roof\n"
+                               "module:\n"
+                               "  camera:\n"
+                               "    exposure_s: fast\n"
+                               "  flow:\n"
+                               "    px4flow: {search_size: 40}\n"
+                               "bogus: 1\n");
+  ASSERT_EQ(issues.size(), 5u);
+  EXPECT_EQ(issues[0], "s.yaml:3: trajectory.speed_mps: expected a number > 0, got -1");
+  EXPECT_EQ(issues[1], "s.yaml:4: trajectory.facing: expected one of floor, left_wall, right_wall, "
+                       "ceiling, got 'roof'");
+  EXPECT_EQ(issues[2], "s.yaml:7: module.camera.exposure_s: expected a number, got 'fast'");
+  EXPECT_EQ(issues[3], "s.yaml:9: module.flow.px4flow.search_size: expected a number in [1, 16], got 40");
+  EXPECT_EQ(issues[4], "s.yaml:10: bogus: unknown key");
+}
+
+TEST(Config, WrongShapeOfValue) {
+  const auto issues = issuesOf(kScene + "module:\n  led:\n    offset_m: [1, 2]\n  camera: 3\n");
+  ASSERT_EQ(issues.size(), 2u);
+  EXPECT_EQ(issues[0], "s.yaml:4: module.led.offset_m: expected a list of 3 numbers");
+  EXPECT_EQ(issues[1], "s.yaml:5: module.camera: expected a map of keys");
+}
+
+TEST(Config, SyntaxErrorHasItsLine) {
+  const auto issues = issuesOf(kScene + "trajectory:\n  speed_mps: [0.5\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_NE(issues[0].find("s.yaml:"), std::string::npos);
+  EXPECT_NE(issues[0].find("YAML syntax error"), std::string::npos);
+}
+
+TEST(Config, MissingSceneFileIsReported) {
+  const auto issues = issuesOf("scene: nowhere.yaml\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_NE(issues[0].find("s.yaml:1: scene: cannot read scene file"), std::string::npos);
+  EXPECT_EQ(issuesOf("seed: 3\n"),
+            std::vector<std::string>{"s.yaml:1: scene: missing: name a scene file (scene: path.yaml)"});
+}
+
+TEST(Config, ProblemsInTheSceneFileNameThatFile) {
+  const fs::path dir = fs::temp_directory_path() / "tunnelsim_config_test";
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad_scene.yaml") << "tunnel:\n  width_m: 4\n  hieght_m: 3\n";
+  try {
+    loadScenarioText("scene: bad_scene.yaml\n", "s.yaml", dir.string());
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 1u);
+    EXPECT_EQ(e.issues()[0].text(),
+              (dir / "bad_scene.yaml").string() + ":3: tunnel.hieght_m: unknown key (did you mean 'height_m'?)");
+  }
+}
+
+TEST(Config, SceneOverridesApplyOnTopOfTheFile) {
+  const ScenarioConfig c = fromText(
+      "scene:\n  file: ../scenes/concrete_tunnel.yaml\n  materials:\n    concrete_floor: {contrast: 0.9}\n");
+  EXPECT_DOUBLE_EQ(c.scene.materials.at("concrete_floor").contrast, 0.9);
+  EXPECT_DOUBLE_EQ(c.scene.materials.at("concrete_floor").albedo, 0.30);  // from the file
+}
+
+TEST(Config, ResolvedDumpLoadsBackToTheSame) {
+  const ScenarioConfig c = loadScenario(test::sourcePath("configs/floor_leds.yaml"));
+  const std::string once = dumpScenario(c);
+  const ScenarioConfig again = loadScenarioText(once, "dump.yaml", "/");
+  EXPECT_EQ(dumpScenario(again), once);
+  EXPECT_NE(once.find("feature_threshold: 40"), std::string::npos);  // defaults are printed
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim

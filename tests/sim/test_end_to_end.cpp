@@ -1,1 +1,82 @@
 #include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "sim/scenario.hpp"
+#include "support.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+TEST(EndToEnd, FlowRateTimesRangeIsTheTrueSpeedOnALitFloor) {
+  // 0.6 m/s at 1 m is exactly one binned pixel per 2.5 ms frame. At that speed the firmware's
+  // half-pixel quantisation (pinned in Px4Flow tests) is exact, so what remains to check is the
+  // geometry: focal length, axis swap, rad×10000 units, range calibration.
+  ScenarioConfig c = test::floorLeds(3.0);
+  c.trajectory.speed_mps = 0.6;
+  Scenario scenario(c);
+  const RunResult r = scenario.run();
+  estimator::Measurement measure;
+  double speed_sum = 0;
+  int n = 0;
+  for (const estimator::Readout& row : r.log) {
+    const double range = measure.updateRange(row);
+    if (row.t_us < 200000 || row.t_us > 4900000 || row.integration_timespan_us == 0) continue;
+    speed_sum += measure.angleRad(row) * range / (row.integration_timespan_us * 1e-6);
+    ++n;
+  }
+  ASSERT_GT(n, 40);
+  EXPECT_NEAR(speed_sum / n, 0.6, 0.6 * 0.02);
+  EXPECT_EQ(r.flow.mean_quality > 250, true);
+}
+
+TEST(EndToEnd, FloorWithLedsStandardWithinThreePercentOverTenMetres) {
+  Scenario scenario(test::floorLeds(10.0));
+  const RunResult r = scenario.run();
+  ASSERT_EQ(r.truth_distance_m, r.truth.back().distance_m);
+  const estimator::Score s = r.scores.at("standard");
+  EXPECT_LT(std::abs(s.error_pct), 3.0) << "standard " << s.distance_m << " m of " << r.truth_distance_m;
+  EXPECT_GT(r.flow.valid_readout_fraction, 0.95);
+}
+
+std::string logText(const RunResult& r) {
+  std::ostringstream out;
+  estimator::writeLog(out, r.log);
+  return out.str();
+}
+
+TEST(EndToEnd, SameScenarioTwiceGivesAByteIdenticalLog) {
+  const ScenarioConfig c = test::floorLeds(0.5);
+  const std::string a = logText(Scenario(c).run());
+  const std::string b = logText(Scenario(c).run());
+  EXPECT_EQ(a, b);
+  ScenarioConfig other = c;
+  other.seed = c.seed + 1;
+  EXPECT_NE(logText(Scenario(other).run()), a);  // the seed reaches the noise
+}
+
+TEST(EndToEnd, KltMethodRunsBehindTheSameInterface) {
+  ScenarioConfig c = test::floorLeds(2.0);
+  c.module.flow.method = FlowMethodKind::Klt;
+  const RunResult r = Scenario(c).run();
+  EXPECT_GT(r.flow.mean_quality, 100);
+  // LK is sub-pixel by construction: no half-pixel snapping, so it lands close to the truth.
+  EXPECT_LT(std::abs(r.scores.at("standard").error_pct), 5.0) << r.scores.at("standard").distance_m;
+}
+
+TEST(EndToEnd, ModulePlacedAtItsStandoffFromTheFacedSurface) {
+  for (Facing f : {Facing::Floor, Facing::LeftWall, Facing::Ceiling}) {
+    ScenarioConfig c = test::floorLeds(0.2);
+    c.trajectory.facing = f;
+    c.trajectory.standoff_m = 0.8;
+    Scenario scenario(c);
+    const RunResult r = scenario.run();
+    EXPECT_NEAR(r.truth.front().range_m, 0.8, 1e-9);
+  }
+  ScenarioConfig far = test::floorLeds(0.2);
+  far.trajectory.standoff_m = 5.0;
+  EXPECT_THROW(Scenario{far}, ScenarioError);
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim

@@ -1,1 +1,137 @@
 #include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "support.hpp"
+
+namespace tunnelsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tunnelsim_cli_" + std::string(
+        ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  Outcome run(const std::string& args) {
+    const std::string cmd = std::string(TUNNELSIM_CLI) + " " + args + " > " + (dir_ / "stdout").string() +
+                            " 2> " + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    return {WEXITSTATUS(status), slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
+  }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  std::string shortScenario(double distance_m = 0.3) {
+    return "scene: " + test::sourcePath("scenes/concrete_tunnel.yaml") +
+           "\ntrajectory: {facing: floor, standoff_m: 1.0, distance_m: " + std::to_string(distance_m) + "}\n";
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, RunWritesLogTruthAndResult) {
+  const fs::path scenario = write("s.yaml", shortScenario());
+  const Outcome o = run("run " + scenario.string() + " --out " + (dir_ / "out").string() + " --seed 4");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("standard"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "out/result.json"));
+  for (const char* e : {"standard", "prediction"}) {
+    for (const char* k : {"distance_m", "error_m", "rmse_m"}) EXPECT_TRUE(j["estimators"][e].contains(k));
+  }
+  EXPECT_TRUE(j["flow"].contains("mean_quality"));
+  EXPECT_TRUE(j["flow"].contains("valid_readout_fraction"));
+  EXPECT_NEAR(j["truth_distance_m"].get<double>(), 0.3, 1e-9);
+  EXPECT_EQ(j["seed"].get<int>(), 4);
+  const std::string log = slurp(dir_ / "out/log.csv");
+  EXPECT_EQ(log.substr(0, log.find('\n')),
+            "t_us,frame_count_since_last_readout,pixel_flow_x_integral_rad,pixel_flow_y_integral_rad,"
+            "gyro_x_rate_integral_rad,gyro_y_rate_integral_rad,gyro_z_rate_integral_rad,"
+            "integration_timespan_us,sonar_timestamp_us,ground_distance_m,gyro_temperature_degc,qual,"
+            "range_raw_cm");
+  EXPECT_TRUE(fs::exists(dir_ / "out/truth.csv"));
+
+  // The same log replayed gives the same standard distance.
+  const Outcome replay = run("replay " + (dir_ / "out/log.csv").string() + " --truth " +
+                             (dir_ / "out/truth.csv").string());
+  ASSERT_EQ(replay.code, 0) << replay.err;
+  const double standard = j["estimators"]["standard"]["distance_m"].get<double>();
+  EXPECT_NE(replay.out.find(fmt::format("{:8.3f} m", standard)), std::string::npos) << replay.out;
+}
+
+TEST_F(Cli, BadInputExitsTwoWithFileLineAndWritesNothing) {
+  struct Case {
+    std::string yaml, expected;
+  };
+  const std::vector<Case> cases = {
+      {shortScenario() + "trajectory_: 1\n", ":3: trajectory_: unknown key (did you mean 'trajectory'?)"},
+      {shortScenario() + "seed: many\n", ":3: seed: expected a non-negative integer, got 'many'"},
+      {"scene: " + test::sourcePath("scenes/concrete_tunnel.yaml") + "\ntrajectory: {standoff_m: 0}\n",
+       ":2: trajectory.standoff_m: expected a number > 0, got 0"},
+      {"scene: [\n", "YAML syntax error"},
+  };
+  for (const Case& c : cases) {
+    const fs::path scenario = write("bad.yaml", c.yaml);
+    const Outcome o = run("run " + scenario.string() + " --out " + (dir_ / "out").string());
+    EXPECT_EQ(o.code, 2) << c.yaml;
+    EXPECT_NE(o.err.find(scenario.string()), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find(c.expected), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out"));
+  }
+  const Outcome missing = run("run " + (dir_ / "nope.yaml").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("nope.yaml"), std::string::npos);
+  EXPECT_EQ(run("run").code, 2);  // usage error
+}
+
+TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
+  const Outcome o = run("config " + test::sourcePath("configs/floor_leds.yaml"));
+  ASSERT_EQ(o.code, 0) << o.err;
+  const fs::path printed = write("printed.yaml", o.out);
+  const Outcome again = run("config " + printed.string());
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(again.out, o.out);
+  EXPECT_NE(o.out.find("value_threshold: 5000"), std::string::npos);
+}
+
+TEST_F(Cli, RenderWritesTheSensorFrameAndRawRadiance) {
+  const fs::path scenario = write("s.yaml", shortScenario());
+  const Outcome o = run("render " + scenario.string() + " --time 0.2 --out " + (dir_ / "f.png").string() +
+                        " --raw " + (dir_ / "raw.png").string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const cv::Mat frame = cv::imread((dir_ / "f.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = cv::imread((dir_ / "raw.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(frame.type(), CV_8U);
+  EXPECT_EQ(frame.size(), cv::Size(64, 64));
+  EXPECT_EQ(raw.type(), CV_16U);
+  EXPECT_EQ(raw.size(), cv::Size(256, 256));
+  EXPECT_GT(cv::mean(frame)[0], 20);
+  EXPECT_EQ(run("render " + scenario.string() + " --time 999 --out " + (dir_ / "g.png").string()).code, 2);
+}
+
+}  // namespace
+}  // namespace tunnelsim
