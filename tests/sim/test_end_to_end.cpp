@@ -69,6 +69,8 @@ TEST(EndToEnd, ModulePlacedAtItsStandoffFromTheFacedSurface) {
     ScenarioConfig c = test::floorLeds(0.2);
     c.trajectory.facing = f;
     c.trajectory.standoff_m = 0.8;
+    c.trajectory.heave_amplitude_m = 0.0;  // the carrier's bobbing would move the range
+    c.trajectory.nod_amplitude_deg = 0.0;
     Scenario scenario(c);
     const RunResult r = scenario.run();
     EXPECT_NEAR(r.truth.front().range_m, 0.8, 1e-9);
