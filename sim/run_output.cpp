@@ -38,6 +38,17 @@ void writeTruthCsv(std::ostream& out, const std::vector<TruthSample>& truth) {
   }
 }
 
+void writeEstimatesCsv(std::ostream& out, const RunResult& result) {
+  out << "t_us,truth_m";
+  for (const auto& [name, track] : result.tracks) out << "," << name << "_m";
+  out << "\n";
+  for (size_t i = 0; i < result.truth.size(); ++i) {
+    out << fmt::format("{},{:.6f}", result.truth[i].t_us, result.truth[i].distance_m);
+    for (const auto& [name, track] : result.tracks) out << fmt::format(",{:.6f}", track.distance_m.at(i));
+    out << "\n";
+  }
+}
+
 void writeFileAtomic(const std::string& path, const std::string& content) {
   const std::string temporary = path + ".tmp";
   {
@@ -53,11 +64,13 @@ void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const
   fs::create_directories(dir);
   const fs::path base(dir);
   fs::remove(base / "result.json");  // a stale result must not vouch for new files
-  std::ostringstream log, truth;
+  std::ostringstream log, truth, estimates;
   estimator::writeLog(log, result.log);
   writeTruthCsv(truth, result.truth);
+  writeEstimatesCsv(estimates, result);
   writeFileAtomic((base / "log.csv").string(), log.str());
   writeFileAtomic((base / "truth.csv").string(), truth.str());
+  writeFileAtomic((base / "estimates.csv").string(), estimates.str());
   writeFileAtomic((base / "result.json").string(), resultJson(config, result).dump(2) + "\n");
 }
 

@@ -56,7 +56,7 @@ int cmdRun(const std::string& scenario_path, const std::string& out_dir, std::op
   sim::writeRunOutputs(out_dir, config, result);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   printSummary(result, wall);
-  fmt::print("wrote {}/{{log.csv,truth.csv,result.json}}\n", out_dir);
+  fmt::print("wrote {}/{{log.csv,truth.csv,estimates.csv,result.json}}\n", out_dir);
   return 0;
 }
 
