@@ -70,10 +70,7 @@ class Binder {
   template <class S>
   void section(const std::string& key, S& s) {
     if (!reading()) {
-      YAML::Node child(YAML::NodeType::Map);
-      Binder w = writer(child);
-      bind(w, s);
-      out_[key] = child;
+      out_[key] = written(s);
       return;
     }
     known_.insert(key);
@@ -93,12 +90,7 @@ class Binder {
   void map(const std::string& key, std::map<std::string, S>& m) {
     if (!reading()) {
       YAML::Node child(YAML::NodeType::Map);
-      for (auto& [name, s] : m) {
-        YAML::Node entry(YAML::NodeType::Map);
-        Binder w = writer(entry);
-        bind(w, s);
-        child[name] = entry;
-      }
+      for (auto& [name, s] : m) child[name] = written(s);
       out_[key] = child;
       return;
     }
@@ -135,6 +127,14 @@ class Binder {
 
  private:
   Binder() = default;
+  /// A struct's values as a YAML map.
+  template <class S>
+  static YAML::Node written(S& s) {
+    YAML::Node out(YAML::NodeType::Map);
+    Binder w = writer(out);
+    bind(w, s);
+    return out;
+  }
   template <class T>
   bool readScalar(const std::string& key, T& v, const char* expected);
   void write(const std::string& key, const YAML::Node& value) { out_[key] = value; }

@@ -123,6 +123,18 @@ int cmdReplay(const std::string& log_path, const std::string& truth_path, const 
   return 0;
 }
 
+/// Prints an error; returns 2 for input the user can fix, 1 for a failure while running.
+int reportError(const std::exception& e) {
+  if (const auto* config = dynamic_cast<const sim::ConfigError*>(&e)) {
+    for (const sim::ConfigIssue& issue : config->issues()) std::cerr << "error: " << issue.text() << "\n";
+    return kBadInput;
+  }
+  std::cerr << "error: " << e.what() << "\n";
+  const bool bad_input = dynamic_cast<const UsageError*>(&e) || dynamic_cast<const estimator::LogError*>(&e) ||
+                         dynamic_cast<const render::SceneError*>(&e) || dynamic_cast<const sim::ScenarioError*>(&e);
+  return bad_input ? kBadInput : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -176,24 +188,8 @@ int main(int argc, char** argv) {
     }
     if (*replay) return cmdReplay(log_path, truth_path, scenario);
     if (*bench) return tools::runBenchmarks(config_path, bench->remaining());
-  } catch (const sim::ConfigError& e) {
-    for (const sim::ConfigIssue& issue : e.issues()) std::cerr << "error: " << issue.text() << "\n";
-    return kBadInput;
-  } catch (const UsageError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const estimator::LogError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const render::SceneError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const sim::ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return reportError(e);
   }
   return 0;
 }

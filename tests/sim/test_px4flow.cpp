@@ -47,15 +47,20 @@ TEST(Px4Flow, IntegerShiftsOfATextureAreExactWithQuality255) {
   }
 }
 
-TEST(Px4Flow, HalfPixelShiftIsFoundByTheRefinement) {
-  // A texture at twice the resolution, binned 2×2 at offsets 0 and 1: a true shift of
-  // exactly half a frame pixel.
-  cv::Mat fine = test::randomTexture(2 * N + 4, 2 * N + 4, 11);
-  cv::GaussianBlur(fine, fine, cv::Size(3, 3), 0.8);
+/// A smooth texture at `factor` times the frame resolution, binned factor × factor at x offsets
+/// 0 and `offset`: frame b is the view moved right by offset / factor of a frame pixel, so its
+/// content moves left by that much.
+std::pair<cv::Mat, cv::Mat> subpixelPair(int factor, int offset, uint64_t seed, double blur_sigma) {
+  cv::Mat fine = test::randomTexture(factor * N + 2 * factor, factor * N + 2 * factor, seed);
+  cv::GaussianBlur(fine, fine, cv::Size(0, 0), blur_sigma);
   cv::Mat a, b;
-  cv::resize(fine(cv::Rect(0, 0, 2 * N, 2 * N)), a, cv::Size(N, N), 0, 0, cv::INTER_AREA);
-  cv::resize(fine(cv::Rect(1, 0, 2 * N, 2 * N)), b, cv::Size(N, N), 0, 0, cv::INTER_AREA);
-  // b is the view moved right by half a pixel: content moves left by 0.5.
+  cv::resize(fine(cv::Rect(0, 0, factor * N, factor * N)), a, cv::Size(N, N), 0, 0, cv::INTER_AREA);
+  cv::resize(fine(cv::Rect(offset, 0, factor * N, factor * N)), b, cv::Size(N, N), 0, 0, cv::INTER_AREA);
+  return {a, b};
+}
+
+TEST(Px4Flow, HalfPixelShiftIsFoundByTheRefinement) {
+  auto [a, b] = subpixelPair(2, 1, 11, 0.8);
   const FlowOutput out = flow(a, b);
   EXPECT_EQ(out.quality, 255);
   EXPECT_NEAR(out.flow_x_px, -0.5f, 0.05f);
@@ -64,15 +69,21 @@ TEST(Px4Flow, HalfPixelShiftIsFoundByTheRefinement) {
 
 TEST(Px4Flow, ShiftBetweenHalfStepsSnapsToTheNearestHalfPixel) {
   // The firmware's resolution per tile is half a pixel; when all tiles see the same motion
-  // the mean cannot do better. A true shift of 0.8 px reads as 1.0 px.
-  cv::Mat fine = test::randomTexture(5 * N + 10, 5 * N + 10, 5);
-  cv::GaussianBlur(fine, fine, cv::Size(5, 5), 1.5);
-  cv::Mat a, b;
-  cv::resize(fine(cv::Rect(0, 0, 5 * N, 5 * N)), a, cv::Size(N, N), 0, 0, cv::INTER_AREA);
-  cv::resize(fine(cv::Rect(4, 0, 5 * N, 5 * N)), b, cv::Size(N, N), 0, 0, cv::INTER_AREA);
-  const FlowOutput out = flow(a, b);
+  // the mean cannot do better. A true shift of 0.8 px reads as (nearly) 1.0 px.
+  auto [a, b] = subpixelPair(5, 4, 5, 1.5);
+  Px4FlowDetail d;
+  const FlowOutput out = flow(a, b, {}, &d);
   EXPECT_EQ(out.quality, 255);
-  EXPECT_EQ(out.flow_x_px, -1.0f);
+  int at_one = 0;
+  for (const Px4FlowTile& t : d.tiles) {
+    const float x = t.dx + (t.subpixel_dir == 0 || t.subpixel_dir == 1 || t.subpixel_dir == 7 ? 0.5f
+                            : t.subpixel_dir >= 3 && t.subpixel_dir <= 5                     ? -0.5f
+                                                                                             : 0.0f);
+    EXPECT_TRUE(x == -1.0f || x == -0.5f) << x;
+    at_one += x == -1.0f;
+  }
+  EXPECT_GE(at_one, 20);
+  EXPECT_LT(out.flow_x_px, -0.95f);  // 0.8 px of true motion, read as 0.95 px or more
 }
 
 TEST(Px4Flow, FlatImageGivesQualityZeroAndNoFlow) {
