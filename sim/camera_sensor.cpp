@@ -41,20 +41,29 @@ double CameraSensor::expectedDn8(double radiance) const {
   return std::floor(dn / std::pow(2.0, o_.adc_bits - 8));
 }
 
-cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) const {
+cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
   CV_Assert(radiance.type() == CV_32F && radiance.rows == o_.window_px && radiance.cols == o_.window_px);
-  // Mean electrons, then shot + dark + read noise as one Gaussian of the summed variance
-  // (Poisson is Gaussian to within a few percent at the tens of electrons and above seen here).
-  cv::Mat mean_e = radiance * electrons_per_radiance_ + o_.dark_current_e_per_s * o_.exposure_s;
-  cv::Mat sigma;
-  cv::sqrt(cv::max(mean_e, 0.0) + o_.read_noise_e * o_.read_noise_e, sigma);
-  cv::Mat noise(mean_e.size(), CV_32F);
+  // Mean electrons per native pixel, clipped at the full well, then averaged 4×4 as the chip
+  // bins. Shot, dark and read noise are drawn after binning: the mean of 16 independent
+  // Gaussians is one Gaussian of 1/16 their summed variance, so this is the per-pixel
+  // distribution at a sixteenth of the random draws. A full well has no noise left, so saturated
+  // pixels add none. (Poisson is Gaussian to within a few percent at the tens of electrons and
+  // above seen here.) Native-size work goes into kept buffers: fresh 256 KiB temporaries would
+  // cost more in page faults than the arithmetic.
+  Scratch& k = scratch_;
+  radiance.convertTo(k.unclipped, CV_32F, electrons_per_radiance_, o_.dark_current_e_per_s * o_.exposure_s);
+  cv::min(k.unclipped, o_.full_well_e, k.mean);
+  cv::add(k.mean, o_.read_noise_e * o_.read_noise_e, k.variance);
+  cv::compare(k.unclipped, o_.full_well_e, k.saturated, cv::CMP_GE);
+  k.variance.setTo(0.0, k.saturated);
+  const cv::Size binned_size(binnedSide(), binnedSide());
+  cv::Mat binned_mean, binned_variance, sigma;
+  cv::resize(k.mean, binned_mean, binned_size, 0, 0, cv::INTER_AREA);
+  cv::resize(k.variance, binned_variance, binned_size, 0, 0, cv::INTER_AREA);
+  cv::sqrt(binned_variance / (double(o_.binning) * o_.binning), sigma);
+  cv::Mat noise(binned_size, CV_32F);
   rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
-  cv::Mat electrons = mean_e + noise.mul(sigma);
-  electrons = cv::min(cv::max(electrons, 0.0), o_.full_well_e);
-
-  cv::Mat binned;
-  cv::resize(electrons, binned, cv::Size(binnedSide(), binnedSide()), 0, 0, cv::INTER_AREA);
+  const cv::Mat binned = cv::min(cv::max(binned_mean + noise.mul(sigma), 0.0), o_.full_well_e);
 
   // 10-bit ADC, then the top 8 bits go to the firmware's frame buffer.
   const double full_scale = std::pow(2.0, o_.adc_bits) - 1;

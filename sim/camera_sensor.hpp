@@ -44,11 +44,16 @@ class CameraSensor {
   /// Mean 8-bit value for a uniform radiance, without noise (for tests and exposure tools).
   double expectedDn8(double radiance) const;
   /// Exposes, bins and digitises a native-resolution radiance image into the 8-bit frame.
-  cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng) const;
+  cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng);
 
  private:
+  /// Native-resolution working images, kept between frames.
+  struct Scratch {
+    cv::Mat unclipped, mean, variance, saturated;
+  };
   CameraOptions o_;
   double electrons_per_radiance_;
+  Scratch scratch_;
 };
 
 }  // namespace tunnelsim::sim

@@ -110,6 +110,7 @@ class Scenario {
   const ScenarioConfig& config() const { return config_; }
   const Trajectory& trajectory() const { return *trajectory_; }
   const CameraSensor& camera() const { return camera_; }
+  CameraSensor& camera() { return camera_; }
   /// Duration simulated: the trajectory plus one readout period to flush the last frames.
   double duration_s() const;
 

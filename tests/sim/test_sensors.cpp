@@ -61,7 +61,7 @@ TEST(CameraSensor, MeanLevelFollowsTheModelAndSaturates) {
   CameraOptions o;
   o.read_noise_e = 0;
   o.dark_current_e_per_s = 0;
-  const CameraSensor cam(o);
+  CameraSensor cam(o);
   cv::RNG rng(3);
   const double radiance = 100.0 * 4 / (o.conversion_gain_dn_per_e * cam.electronsPerRadiance());
   const cv::Mat frame = cam.capture(cv::Mat(256, 256, CV_32F, cv::Scalar(radiance)), rng);
@@ -74,7 +74,7 @@ TEST(CameraSensor, MeanLevelFollowsTheModelAndSaturates) {
 }
 
 TEST(CameraSensor, SameGeneratorStateGivesTheSameFrame) {
-  const CameraSensor cam({});
+  CameraSensor cam({});
   const cv::Mat radiance(256, 256, CV_32F, cv::Scalar(0.1));
   cv::RNG a(9), b(9);
   const cv::Mat fa = cam.capture(radiance, a), fb = cam.capture(radiance, b);
