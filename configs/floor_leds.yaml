@@ -1,4 +1,4 @@
-# The module 1 m above a textured concrete floor, LED on, 50 m at 0.5 m/s.
+# The module 1 m above a textured concrete floor, LEDs on, 50 m at 0.5 m/s.
 seed: 1
 scene: ../scenes/concrete_tunnel.yaml
 trajectory:
@@ -17,9 +17,4 @@ trajectory:
   nod_amplitude_deg: 0.5
   nod_frequency_hz: 1.8
 module:
-  led:
-    enabled: true
-    intensity_w_sr: 2.0
-  camera:
-    exposure_s: 0.002
-    analog_gain: 1.5
+  lighting: leds

@@ -8,13 +8,40 @@
 
 #include "render/shaders.hpp"
 
+#include <cmath>
+
 namespace tunnelsim::render {
 
 Intrinsics Intrinsics::centred(int side, double f_px) {
   return Intrinsics{side, side, f_px, f_px, 0.5 * side, 0.5 * side};
 }
 
+double Projector::peakIntensity() const {
+  const double span = 2 * std::tan(half_fov_rad);      // pattern width in tangent-plane units
+  const double elements = span / pitch_rad;            // dots (or lines) across
+  if (pattern == PatternKind::Lines) {
+    // Each line carries power/elements along its length `span`, Gaussian across.
+    return power_w / elements / (span * std::sqrt(2 * M_PI) * sigma_rad);
+  }
+  return power_w / (elements * elements) / (2 * M_PI * sigma_rad * sigma_rad);
+}
+
 namespace {
+
+/// The noise level above which a point is wet, for a wet share `fraction` of a unit-σ field
+/// (the inverse of the normal CDF).
+double wetThreshold(double fraction) {
+  if (fraction <= 0) return 1e9;
+  if (fraction >= 1) return -1e9;
+  // Bisection on the normal CDF: exact to 1e-6, and this runs once per material.
+  double lo = -8, hi = 8;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const double above = 0.5 * std::erfc(mid / std::sqrt(2.0));
+    (above > fraction ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 GLuint compile(GLenum kind, const char* source) {
   const GLuint shader = glCreateShader(kind);
@@ -105,15 +132,22 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   }
 
   glUseProgram(gl_->program);
-  GLfloat materials[kMaxMaterials][4] = {};
+  GLfloat materials[kMaxMaterials * 4][4] = {};
   for (size_t i = 0; i < scene.materials().size(); ++i) {
     const Material& m = scene.materials()[i];
-    materials[i][0] = float(m.albedo);
-    materials[i][1] = float(m.contrast);
-    materials[i][2] = float(m.grain_m);
-    materials[i][3] = float(m.octaves);
+    const GLfloat packed[4][4] = {
+        {float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves)},
+        {float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness)},
+        {float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo), float(wetThreshold(m.wet_fraction))},
+        {float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f}};
+    std::copy(&packed[0][0], &packed[0][0] + 16, &materials[4 * i][0]);
   }
-  glUniform4fv(gl_->u("u_material"), kMaxMaterials, &materials[0][0]);
+  glUniform4fv(gl_->u("u_material"), kMaxMaterials * 4, &materials[0][0]);
+  const LampOptions& lamps = scene.lamps();
+  glUniform4f(gl_->u("u_lamps"), float(lamps.spacing_m), float(lamps.first_x_m), float(lamps.y_m),
+              float(lamps.z_m));
+  glUniform1f(gl_->u("u_lamp_intensity"), lamps.spacing_m > 0 ? float(lamps.intensity_w_sr) : 0.f);
+  glUniform1f(gl_->u("u_scene_length"), float(scene.length()));
   glUniform4f(gl_->u("u_intrinsics"), float(intrinsics.fx), float(intrinsics.fy),
               float(intrinsics.cx), float(intrinsics.cy));
   glUniform2f(gl_->u("u_size"), float(intrinsics.width), float(intrinsics.height));
@@ -158,6 +192,19 @@ RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lig
     glUniform3fv(gl_->u(("u_spot_axis" + index).c_str()), 1, axis.data());
     glUniform2f(gl_->u(("u_spot_beam" + index).c_str()), float(spot.intensity_w_sr),
                 float(spot.cos_exponent));
+  }
+
+  const bool projecting = lighting.projector.has_value();
+  glUniform1i(gl_->u("u_sl_on"), projecting);
+  if (projecting) {
+    const Projector& p = *lighting.projector;
+    const Eigen::Matrix3f R_projector_world = p.T_world_projector.linear().transpose().cast<float>();
+    const Eigen::Vector3f origin = p.T_world_projector.translation().cast<float>();
+    glUniformMatrix3fv(gl_->u("u_sl_R"), 1, GL_FALSE, R_projector_world.data());
+    glUniform3fv(gl_->u("u_sl_pos"), 1, origin.data());
+    glUniform1i(gl_->u("u_sl_pattern"), static_cast<GLint>(p.pattern));
+    glUniform4f(gl_->u("u_sl_shape"), float(p.pitch_rad), float(p.sigma_rad), float(std::tan(p.half_fov_rad)),
+                float(p.peakIntensity()));
   }
 
   glClearColor(0.f, float(far_m_), float(far_m_), -1.f);

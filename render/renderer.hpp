@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -32,9 +33,25 @@ struct SpotLight {
   double cos_exponent = 1.0;
 };
 
+enum class PatternKind { DotGrid, Speckle, Lines };
+
+/// A laser pattern projector (structured light): a projective light whose intensity over
+/// direction is a pattern of Gaussian dots or lines.
+struct Projector {
+  Eigen::Isometry3d T_world_projector = Eigen::Isometry3d::Identity();  ///< projects along +z
+  PatternKind pattern = PatternKind::DotGrid;
+  double pitch_rad = 0.01;      ///< angular spacing of dots or lines
+  double sigma_rad = 0.001;     ///< angular 1σ radius of a dot or half-width of a line
+  double half_fov_rad = 0.35;   ///< the pattern covers ±this about the axis (square)
+  double power_w = 0.005;       ///< optical power leaving the projector
+  /// Peak radiant intensity (W/sr) of one dot or line, from the power spread over the pattern.
+  double peakIntensity() const;
+};
+
 struct Lighting {
   double ambient_irradiance_w_m2 = 0.0;  ///< uniform, on every surface
   std::vector<SpotLight> spots;          ///< at most Renderer::kMaxSpots
+  std::optional<Projector> projector;    ///< structured light, if on
 };
 
 /// One rendered view; row 0 is the top of the image.

@@ -62,6 +62,9 @@ std::vector<Section> crossSection(const TunnelOptions& t, const SurfaceMaterials
       if (spring > 0) addFlat(out, {-hw, spring}, {-hw, 0}, m.walls);
       break;
     }
+    case TunnelShape::Circular:
+      addArc(out, {0, hw}, hw, -M_PI / 2, 1.5 * M_PI, 2 * t.arch_segments, m);
+      break;
   }
   return out;
 }
@@ -86,12 +89,14 @@ Eigen::Vector3f at(double x, const Eigen::Vector2d& yz) {
 }  // namespace
 
 Scene::Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
-             std::vector<std::string> material_names, double axis_height_m, double length_m)
+             std::vector<std::string> material_names, double axis_height_m, double length_m,
+             LampOptions lamps)
     : vertices_(std::move(vertices)),
       materials_(std::move(materials)),
       material_names_(std::move(material_names)),
       axis_height_m_(axis_height_m),
-      length_m_(length_m) {}
+      length_m_(length_m),
+      lamps_(lamps) {}
 
 std::optional<RayHit> Scene::raycast(const Eigen::Vector3d& origin,
                                      const Eigen::Vector3d& direction) const {
@@ -141,8 +146,9 @@ Scene makeProceduralTunnel(const SceneOptions& options) {
     }
   }
   const double axis = t.shape == TunnelShape::Rectangular ? 0.5 * t.height_m
-                                                          : t.height_m - 0.5 * t.width_m;
-  return Scene(std::move(vertices), std::move(materials), std::move(names), axis, t.length_m);
+                      : t.shape == TunnelShape::Horseshoe  ? t.height_m - 0.5 * t.width_m
+                                                           : 0.5 * t.width_m;
+  return Scene(std::move(vertices), std::move(materials), std::move(names), axis, t.length_m, options.lamps);
 }
 
 Scene loadMeshScene(const SceneOptions& options) {
@@ -182,7 +188,8 @@ Scene loadMeshScene(const SceneOptions& options) {
     }
   }
   if (vertices.empty()) throw SceneError(fmt::format("{}: mesh has no triangles", mesh.file));
-  return Scene(std::move(vertices), std::move(materials), std::move(names), mesh.axis_height_m, max_x);
+  return Scene(std::move(vertices), std::move(materials), std::move(names), mesh.axis_height_m, max_x,
+               options.lamps);
 }
 
 Scene buildScene(const SceneOptions& options) {

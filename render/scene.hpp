@@ -19,15 +19,35 @@ class SceneError : public std::runtime_error {
 /// A procedural surface material, evaluated per fragment in world coordinates so that
 /// millimetre detail exists at any distance without a repeating texture.
 struct Material {
-  double albedo = 0.3;      ///< mean diffuse reflectance (0..1)
-  double contrast = 0.3;    ///< relative std of the albedo texture at full resolution
-  double grain_m = 0.002;   ///< finest texture wavelength (m)
-  int octaves = 6;          ///< texture octaves; each doubles the wavelength
+  double albedo = 0.3;          ///< mean diffuse reflectance (0..1)
+  double contrast = 0.3;        ///< relative std of the albedo texture at full resolution
+  double grain_m = 0.002;       ///< finest texture wavelength (m)
+  int octaves = 6;              ///< texture octaves; each doubles the wavelength
+  double relief_m = 0.0;        ///< RMS height of the surface relief (m); shades under grazing light
+  double relief_scale_m = 0.004;  ///< wavelength of the relief (m)
+  double specular = 0.0;        ///< glaze: specular reflectance at normal incidence (0..1)
+  double roughness = 0.3;       ///< glaze roughness (GGX α): small is mirror-like
+  double tile_size_m = 0.0;     ///< square tiles of this side (0: no tiles)
+  double grout_width_m = 0.003; ///< grout line width between tiles
+  double grout_albedo = 0.3;    ///< reflectance of the (matte) grout
+  double wet_fraction = 0.0;    ///< share of the surface under a water film (0..1)
+  double wet_scale_m = 0.3;     ///< size of the wet patches
+  double wet_darkening = 0.5;   ///< fraction of the albedo lost under water
+};
+
+/// A row of tunnel lamps along the axis: isotropic point lights every `spacing_m`.
+struct LampOptions {
+  double spacing_m = 0.0;        ///< 0: no lamps
+  double first_x_m = 1.0;        ///< position of the first lamp along the tunnel
+  double y_m = 0.0;              ///< across the tunnel
+  double z_m = 2.7;              ///< height
+  double intensity_w_sr = 0.5;   ///< radiant intensity (visible), the same in every direction
 };
 
 enum class TunnelShape {
   Rectangular,  ///< flat floor, vertical walls, flat ceiling
   Horseshoe,    ///< flat floor, vertical walls, semicircular arch of radius width/2
+  Circular,     ///< a pipe of diameter width (height is ignored): invert, walls, crown
 };
 
 /// A straight tunnel along +x; its cross-section is centred on y = 0 with the floor at z = 0.
@@ -61,6 +81,7 @@ struct SceneOptions {
   MeshOptions mesh;                           ///< mesh geometry (overrides the procedural one)
   std::map<std::string, Material> materials;  ///< named materials
   double ambient_irradiance_w_m2 = 0.0;       ///< uniform irradiance from distant lamps (W/m²)
+  LampOptions lamps;                          ///< tunnel lighting
 };
 
 struct Vertex {
@@ -79,13 +100,15 @@ struct RayHit {
 class Scene {
  public:
   Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
-        std::vector<std::string> material_names, double axis_height_m, double length_m);
+        std::vector<std::string> material_names, double axis_height_m, double length_m,
+        LampOptions lamps = {});
 
   const std::vector<Vertex>& vertices() const { return vertices_; }
   const std::vector<Material>& materials() const { return materials_; }
   const std::vector<std::string>& materialNames() const { return material_names_; }
   double axisHeight() const { return axis_height_m_; }
   double length() const { return length_m_; }
+  const LampOptions& lamps() const { return lamps_; }
 
   /// Nearest surface along a ray (direction need not be unit length), if any.
   std::optional<RayHit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
@@ -96,6 +119,7 @@ class Scene {
   std::vector<std::string> material_names_;
   double axis_height_m_;
   double length_m_;
+  LampOptions lamps_;
 };
 
 /// Builds the scene the options describe (procedural or mesh); throws SceneError.

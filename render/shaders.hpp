@@ -35,15 +35,27 @@ void main() {
 inline constexpr const char* kFragment = R"(#version 330 core
 const int MAX_MATERIALS = 16;
 const int MAX_SPOTS = 4;
+const int LAMPS_EACH_SIDE = 4;
 const float PI = 3.14159265358979;
 const float NOISE_STD = 0.37;  // std of one octave of the value noise below
-uniform vec4 u_material[MAX_MATERIALS];  // albedo, contrast, grain_m, octaves
+// Per material, four vec4: (albedo, contrast, grain, octaves), (relief, relief scale,
+// specular, roughness), (tile size, grout width, grout albedo, wet threshold),
+// (wet scale, wet darkening, -, -).
+uniform vec4 u_material[MAX_MATERIALS * 4];
 uniform int u_spot_count;
 uniform vec3 u_spot_pos[MAX_SPOTS];
 uniform vec3 u_spot_axis[MAX_SPOTS];
 uniform vec2 u_spot_beam[MAX_SPOTS];  // intensity W/sr, cos exponent
+uniform vec4 u_lamps;                 // spacing, first x, y, z
+uniform float u_lamp_intensity;       // W/sr, isotropic; 0: no lamps
+uniform float u_scene_length;
 uniform float u_ambient;
 uniform vec3 u_camera_world;
+uniform bool u_sl_on;
+uniform mat3 u_sl_R;                  // world -> projector
+uniform vec3 u_sl_pos;
+uniform int u_sl_pattern;             // 0 dot grid, 1 speckle, 2 lines
+uniform vec4 u_sl_shape;              // pitch, sigma, tan(half fov), peak intensity
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_camera;
@@ -55,7 +67,8 @@ uint hash(uvec3 q) {
   h ^= h >> 16; h *= 0x7feb352du; h ^= h >> 15; h *= 0x846ca68bu; h ^= h >> 16;
   return h;
 }
-float lattice(ivec3 c) { return float(hash(uvec3(c))) * (2.0 / 4294967295.0) - 1.0; }
+float unit(uint h) { return float(h) * (1.0 / 4294967295.0); }
+float lattice(ivec3 c) { return unit(hash(uvec3(c))) * 2.0 - 1.0; }
 
 // Value noise with quintic fade: smooth, no grid artefacts at the scales the sensor resolves.
 float valueNoise(vec3 p) {
@@ -70,37 +83,153 @@ float valueNoise(vec3 p) {
   return mix(mix(x00, x10, u.y), mix(x01, x11, u.y), u.z);
 }
 
-// Multi-octave texture with unit std at full resolution. Octaves finer than about two pixel
+// Multi-octave noise with unit std at full resolution. Octaves finer than about two pixel
 // footprints fade out, as the pixel's own area would average them away (no aliasing).
-float albedoTexture(vec3 p, vec4 m, float footprint) {
+float fbm(vec3 p, float finest, int octaves, float footprint, vec3 seed) {
   float sum = 0.0;
-  float lambda = m.z;
-  int octaves = int(m.w);
+  float lambda = finest;
   for (int k = 0; k < octaves; ++k) {
     float keep = smoothstep(1.0, 2.0, lambda / footprint);
-    sum += keep * valueNoise(p / lambda + float(k) * vec3(17.31, 31.77, 47.13));
+    sum += keep * valueNoise(p / lambda + float(k) * vec3(17.31, 31.77, 47.13) + seed);
     lambda *= 2.0;
   }
   return sum / (sqrt(float(max(octaves, 1))) * NOISE_STD);
 }
 
-void main() {
-  vec4 m = u_material[v_material];
-  float footprint = max(length(dFdx(v_world)), length(dFdy(v_world)));
-  float rho = clamp(m.x * (1.0 + m.y * albedoTexture(v_world, m, footprint)), 0.0, 1.0);
+// GGX microfacet specular BRDF with Schlick's Fresnel and Smith–Schlick shadowing.
+float ggx(vec3 n, vec3 v, vec3 l, float f0, float alpha) {
+  vec3 h = normalize(v + l);
+  float nl = max(dot(n, l), 1e-4), nv = max(dot(n, v), 1e-4), nh = max(dot(n, h), 0.0);
+  float a2 = alpha * alpha;
+  float d = a2 / (PI * pow(nh * nh * (a2 - 1.0) + 1.0, 2.0));
+  float k = alpha * 0.5;
+  float g = nl / (nl * (1.0 - k) + k) * nv / (nv * (1.0 - k) + k);
+  float f = f0 + (1.0 - f0) * pow(1.0 - max(dot(v, h), 0.0), 5.0);
+  return d * g * f / (4.0 * nl * nv);
+}
 
+struct Surface {
+  float rho;       // diffuse albedo
+  float f0;        // specular reflectance at normal incidence
+  float alpha;     // specular roughness
+  vec3 n;          // shading normal
+};
+
+// Coordinates in the plane of the surface, for tiles: the two world axes the normal lies
+// least along.
+vec2 planeCoords(vec3 p, vec3 n) {
+  vec3 a = abs(n);
+  if (a.z >= a.x && a.z >= a.y) return p.xy;
+  if (a.y >= a.x) return p.xz;
+  return p.yz;
+}
+
+Surface surfaceAt(vec3 p, vec3 n, vec3 view, float footprint) {
+  vec4 m0 = u_material[4 * v_material], m1 = u_material[4 * v_material + 1];
+  vec4 m2 = u_material[4 * v_material + 2], m3 = u_material[4 * v_material + 3];
+  Surface s;
+  s.rho = m0.x * (1.0 + m0.y * fbm(p, m0.z, int(m0.w), footprint, vec3(0.0)));
+  s.f0 = m1.z;
+  s.alpha = max(m1.w, 0.01);
+  s.n = n;
+  float relief = m1.x;
+
+  if (m2.x > 0.0) {  // tiles: matte grout lines between glazed faces
+    vec2 uv = planeCoords(p, n) / m2.x;
+    vec2 edge = min(fract(uv), 1.0 - fract(uv)) * m2.x;  // distance to the nearest grout centre line
+    float half_w = 0.5 * m2.y;
+    float grout = 1.0 - smoothstep(half_w - footprint, half_w + footprint, min(edge.x, edge.y));
+    s.rho = mix(s.rho, m2.z, grout);
+    s.f0 = mix(s.f0, 0.0, grout);
+  }
+  if (m2.w < 1e8) {  // water film in patches: darker, a near-perfect mirror, relief drowned
+    float patch = fbm(p, m3.x, 2, footprint, vec3(91.7, 5.3, 63.1));
+    float wet = smoothstep(m2.w - 0.1, m2.w + 0.1, patch);
+    s.rho *= 1.0 - m3.y * wet;
+    s.f0 = mix(s.f0, 0.02, wet);
+    s.alpha = mix(s.alpha, 0.02, wet);
+    relief *= 1.0 - wet;
+  }
+  if (relief > 0.0) {  // height field -> tilted normal (finite differences along the surface)
+    vec3 t1 = normalize(abs(n.x) < 0.9 ? cross(n, vec3(1, 0, 0)) : cross(n, vec3(0, 1, 0)));
+    vec3 t2 = cross(n, t1);
+    float e = 0.25 * m1.y;
+    float fp = max(footprint, 1e-6);
+    float h0 = fbm(p, m1.y, 3, fp, vec3(7.1, 3.3, 9.9));
+    float h1 = fbm(p + e * t1, m1.y, 3, fp, vec3(7.1, 3.3, 9.9));
+    float h2 = fbm(p + e * t2, m1.y, 3, fp, vec3(7.1, 3.3, 9.9));
+    s.n = normalize(n - relief * ((h1 - h0) * t1 + (h2 - h0) * t2) / e);
+  }
+  s.rho = clamp(s.rho, 0.0, 1.0);
+  return s;
+}
+
+// Radiance towards the viewer from irradiance `e` (W/m², already times cos incidence) arriving
+// from direction l.
+float shade(Surface s, vec3 v, vec3 l, float e_normal) {
+  float cos_i = dot(s.n, l);
+  if (cos_i <= 0.0) return 0.0;
+  float brdf = s.rho / PI;
+  if (s.f0 > 0.0) brdf += ggx(s.n, v, l, s.f0, s.alpha);
+  return brdf * e_normal * cos_i;
+}
+
+float projectorPattern(vec2 t) {
+  float pitch = u_sl_shape.x, sigma = u_sl_shape.y;
+  if (u_sl_pattern == 2) {  // lines along the projector's y
+    float du = t.x - pitch * floor(t.x / pitch + 0.5);
+    return exp(-du * du / (2.0 * sigma * sigma));
+  }
+  vec2 cell = floor(t / pitch + 0.5);
+  vec2 centre = cell * pitch;
+  float brightness = 1.0;
+  if (u_sl_pattern == 1) {  // speckle: one dot per cell, at a random place, of random brightness
+    uint h = hash(uvec3(ivec3(ivec2(cell), 77)));
+    centre += (vec2(unit(h), unit(hash(uvec3(h, 1u, 2u)))) - 0.5) * 0.5 * pitch;
+    brightness = 0.5 + unit(hash(uvec3(h, 3u, 4u)));
+  }
+  vec2 d = t - centre;
+  return brightness * exp(-dot(d, d) / (2.0 * sigma * sigma));
+}
+
+void main() {
+  float footprint = max(length(dFdx(v_world)), length(dFdy(v_world)));
   vec3 n = normalize(v_normal);
-  if (dot(n, u_camera_world - v_world) < 0.0) n = -n;  // meshes may face either way
-  float irradiance = u_ambient;
-  for (int s = 0; s < u_spot_count; ++s) {
-    vec3 to_light = u_spot_pos[s] - v_world;
+  vec3 view = normalize(u_camera_world - v_world);
+  if (dot(n, view) < 0.0) n = -n;  // meshes may face either way
+  Surface s = surfaceAt(v_world, n, view, footprint);
+
+  float radiance = s.rho / PI * u_ambient;
+  for (int i = 0; i < u_spot_count; ++i) {
+    vec3 to_light = u_spot_pos[i] - v_world;
     float d2 = dot(to_light, to_light);
     vec3 l = to_light * inversesqrt(d2);
-    float cos_beam = max(dot(-l, u_spot_axis[s]), 0.0);
-    float cos_incidence = max(dot(n, l), 0.0);
-    irradiance += u_spot_beam[s].x * pow(cos_beam, u_spot_beam[s].y) * cos_incidence / d2;
+    float beam = pow(max(dot(-l, u_spot_axis[i]), 0.0), u_spot_beam[i].y);
+    radiance += shade(s, view, l, u_spot_beam[i].x * beam / d2);
   }
-  o_out = vec4(rho / PI * irradiance, v_camera.z, length(v_camera), float(v_material));
+  if (u_lamp_intensity > 0.0) {
+    float spacing = u_lamps.x;
+    float k0 = floor((v_world.x - u_lamps.y) / spacing + 0.5);
+    for (int k = -LAMPS_EACH_SIDE; k <= LAMPS_EACH_SIDE; ++k) {
+      float x = u_lamps.y + (k0 + float(k)) * spacing;
+      if (x < 0.0 || x > u_scene_length) continue;
+      vec3 to_light = vec3(x, u_lamps.z, u_lamps.w) - v_world;
+      float d2 = dot(to_light, to_light);
+      radiance += shade(s, view, to_light * inversesqrt(d2), u_lamp_intensity / d2);
+    }
+  }
+  if (u_sl_on) {
+    vec3 q = u_sl_R * (v_world - u_sl_pos);
+    if (q.z > 0.0) {
+      vec2 t = q.xy / q.z;
+      if (abs(t.x) <= u_sl_shape.z && abs(t.y) <= u_sl_shape.z) {
+        vec3 to_light = u_sl_pos - v_world;
+        float d2 = dot(to_light, to_light);
+        radiance += shade(s, view, to_light * inversesqrt(d2), u_sl_shape.w * projectorPattern(t) / d2);
+      }
+    }
+  }
+  o_out = vec4(radiance, v_camera.z, length(v_camera), float(v_material));
 }
 )";
 

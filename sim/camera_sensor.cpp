@@ -1,5 +1,6 @@
 #include "sim/camera_sensor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -9,14 +10,35 @@ constexpr double kPlanck = 6.62607015e-34;
 constexpr double kLightSpeed = 299792458.0;
 }  // namespace
 
-CameraSensor::CameraSensor(CameraOptions options) : o_(options) {
+CameraSensor::CameraSensor(CameraOptions options)
+    : o_(options), exposure_s_(options.exposure_s), gain_(options.analog_gain) {
   // Image-plane irradiance of a Lambertian scene: E = π·L·τ / (4·N²) (on axis; at the 5.5° field
   // of view the cos⁴ fall-off is under 1 % and left out).
   const double irradiance_per_radiance = M_PI * o_.lens_transmission / (4 * o_.f_number * o_.f_number);
   const double pixel_area = std::pow(o_.pixel_pitch_um * 1e-6, 2);
   const double photon_energy = kPlanck * kLightSpeed / (o_.wavelength_nm * 1e-9);
-  electrons_per_radiance_ =
-      irradiance_per_radiance * pixel_area * o_.exposure_s / photon_energy * o_.quantum_efficiency;
+  electrons_per_radiance_at_1s_ =
+      irradiance_per_radiance * pixel_area / photon_energy * o_.quantum_efficiency;
+  if (o_.auto_exposure.aec) exposure_s_ = std::min(exposure_s_, maxExposure_s());
+}
+
+double CameraSensor::maxExposure_s() const {
+  return std::min(o_.auto_exposure.exposure_max_rows * o_.auto_exposure.row_time_us * 1e-6,
+                  1.0 / o_.frame_rate_hz);
+}
+
+void CameraSensor::autoExpose(const cv::Mat& frame) {
+  const AutoExposureOptions& a = o_.auto_exposure;
+  if (!a.aec && !a.agc) return;
+  const double target = a.brightness * 256.0 / 64.0;
+  const double mean = std::max(cv::mean(frame)[0], 0.5);
+  // A first-order loop in log brightness: each frame closes 1/lag of the error.
+  const double step = std::pow(target / mean, 1.0 / std::max(a.lag_frames, 1.0));
+  const double total = exposure_s_ * gain_ * step;
+  // Exposure first (with AGC on it is chosen as if the gain were 1: the chip prefers low
+  // gain), then the gain makes up what the exposure limit leaves.
+  if (a.aec) exposure_s_ = std::clamp(total / (a.agc ? 1.0 : gain_), a.exposure_min_s, maxExposure_s());
+  if (a.agc) gain_ = std::clamp(total / exposure_s_, 1.0, std::max(maxGain(), 1.0));
 }
 
 render::Intrinsics CameraSensor::nativeIntrinsics() const {
@@ -31,13 +53,13 @@ int64_t CameraSensor::framePeriod_us() const {
   return static_cast<int64_t>(std::llround(1e6 / o_.frame_rate_hz));
 }
 
-double CameraSensor::electronsPerRadiance() const { return electrons_per_radiance_; }
+double CameraSensor::electronsPerRadiance() const { return electrons_per_radiance_at_1s_ * exposure_s_; }
 
 double CameraSensor::expectedDn8(double radiance) const {
-  const double e = std::min(radiance * electrons_per_radiance_ + o_.dark_current_e_per_s * o_.exposure_s,
+  const double e = std::min(radiance * electronsPerRadiance() + o_.dark_current_e_per_s * exposure_s_,
                             o_.full_well_e);
   const double full_scale = std::pow(2.0, o_.adc_bits) - 1;
-  const double dn = std::min(std::round(e * o_.conversion_gain_dn_per_e * o_.analog_gain), full_scale);
+  const double dn = std::min(std::round(e * o_.conversion_gain_dn_per_e * gain_), full_scale);
   return std::floor(dn / std::pow(2.0, o_.adc_bits - 8));
 }
 
@@ -51,7 +73,7 @@ cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
   // above seen here.) Native-size work goes into kept buffers: fresh 256 KiB temporaries would
   // cost more in page faults than the arithmetic.
   Scratch& k = scratch_;
-  radiance.convertTo(k.unclipped, CV_32F, electrons_per_radiance_, o_.dark_current_e_per_s * o_.exposure_s);
+  radiance.convertTo(k.unclipped, CV_32F, electronsPerRadiance(), o_.dark_current_e_per_s * exposure_s_);
   cv::min(k.unclipped, o_.full_well_e, k.mean);
   cv::add(k.mean, o_.read_noise_e * o_.read_noise_e, k.variance);
   cv::compare(k.unclipped, o_.full_well_e, k.saturated, cv::CMP_GE);
@@ -67,7 +89,7 @@ cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
 
   // 10-bit ADC, then the top 8 bits go to the firmware's frame buffer.
   const double full_scale = std::pow(2.0, o_.adc_bits) - 1;
-  cv::Mat dn = cv::min(binned * (o_.conversion_gain_dn_per_e * o_.analog_gain), full_scale);
+  cv::Mat dn = cv::min(binned * (o_.conversion_gain_dn_per_e * gain_), full_scale);
   cv::Mat dn_int;
   dn.convertTo(dn_int, CV_32S);  // rounds to nearest
   cv::Mat frame(dn_int.size(), CV_8U);
@@ -77,6 +99,7 @@ cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
       frame.at<uint8_t>(r, c) = static_cast<uint8_t>(dn_int.at<int32_t>(r, c) >> drop_bits);
     }
   }
+  autoExpose(frame);
   return frame;
 }
 

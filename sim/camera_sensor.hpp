@@ -8,14 +8,26 @@
 
 namespace tunnelsim::sim {
 
+/// The MT9V034's on-chip auto exposure (AEC) and gain (AGC), as the PX4Flow configures it.
+struct AutoExposureOptions {
+  bool aec = true;                   ///< AEC: adjust the exposure time (firmware default on)
+  bool agc = true;                   ///< AGC: adjust the analog gain once exposure is at a limit
+  int brightness = 20;               ///< BRIGHT: target mean, in 64ths of full scale (20 → 80/255)
+  int exposure_max_rows = 500;       ///< EXPOSURE_MAX, in row times
+  double row_time_us = 19.0;         ///< one row: 2.5 ms frame / ~130 binned rows with blanking
+  double exposure_min_s = 20e-6;     ///< shortest exposure
+  int gain_max = 16;                 ///< GAIN_MAX, in 16ths (the chip's register unit): 16 = 1×
+  double lag_frames = 4.0;           ///< the loop closes 1/lag of the (log) error per frame
+};
+
 struct CameraOptions {
   double focal_length_mm = 16.0;       ///< M12 lens of the PX4Flow
   double pixel_pitch_um = 6.0;         ///< MT9V034 native pixel
   int window_px = 256;                 ///< centred read-out window, native pixels
   int binning = 4;                     ///< row and column binning
   double frame_rate_hz = 400.0;        ///< camera frames per second
-  double exposure_s = 0.001;           ///< integration time (fixed; no auto exposure yet)
-  double analog_gain = 1.0;            ///< multiplies the conversion gain
+  double exposure_s = 0.001;           ///< integration time (fixed, or AEC's starting value)
+  double analog_gain = 1.0;            ///< multiplies the conversion gain (fixed, or AGC's start)
   double f_number = 1.4;               ///< lens aperture
   double lens_transmission = 0.9;      ///< fraction of light through the lens and IR filter
   double quantum_efficiency = 0.4;     ///< electrons per photon at the wavelength below
@@ -25,6 +37,8 @@ struct CameraOptions {
   double dark_current_e_per_s = 50.0;  ///< per native pixel
   double conversion_gain_dn_per_e = 0.0512;  ///< 10-bit DN per e⁻ at gain 1: full well fills the ADC
   int adc_bits = 10;                   ///< ADC resolution; the firmware keeps the top 8 bits
+  int motion_blur_samples = 1;         ///< renders averaged over the exposure (1: none)
+  AutoExposureOptions auto_exposure;   ///< on-chip exposure and gain control
 };
 
 class CameraSensor {
@@ -39,11 +53,19 @@ class CameraSensor {
   int binnedSide() const { return o_.window_px / o_.binning; }
   int64_t framePeriod_us() const;
 
-  /// Mean signal electrons per native pixel per unit of scene radiance (W·m⁻²·sr⁻¹).
+  /// Mean signal electrons per native pixel per unit of scene radiance (W·m⁻²·sr⁻¹), at the
+  /// current exposure.
   double electronsPerRadiance() const;
+  /// Exposure and gain now in force (they change under AEC/AGC after each frame).
+  double exposure_s() const { return exposure_s_; }
+  double gain() const { return gain_; }
+  /// Longest exposure: EXPOSURE_MAX rows, and never longer than a frame.
+  double maxExposure_s() const;
+  double maxGain() const { return o_.auto_exposure.gain_max / 16.0; }
   /// Mean 8-bit value for a uniform radiance, without noise (for tests and exposure tools).
   double expectedDn8(double radiance) const;
-  /// Exposes, bins and digitises a native-resolution radiance image into the 8-bit frame.
+  /// Exposes, bins and digitises a native-resolution radiance image into the 8-bit frame, then
+  /// lets AEC/AGC react to it for the next frame.
   cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng);
 
  private:
@@ -51,8 +73,10 @@ class CameraSensor {
   struct Scratch {
     cv::Mat unclipped, mean, variance, saturated;
   };
+  void autoExpose(const cv::Mat& frame);
   CameraOptions o_;
-  double electrons_per_radiance_;
+  double electrons_per_radiance_at_1s_;  // per second of exposure
+  double exposure_s_, gain_;
   Scratch scratch_;
 };
 

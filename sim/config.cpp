@@ -49,10 +49,30 @@ void bind(sim::Binder& b, Material& m) {
   b.field("contrast", m.contrast, sim::Bounds::between(0, 5));
   b.field("grain_m", m.grain_m, sim::Bounds::positive());
   b.field("octaves", m.octaves, sim::Bounds::between(1, 16));
+  b.field("relief_m", m.relief_m, sim::Bounds::atLeast(0));
+  b.field("relief_scale_m", m.relief_scale_m, sim::Bounds::positive());
+  b.field("specular", m.specular, sim::Bounds::between(0, 1));
+  b.field("roughness", m.roughness, sim::Bounds::between(0.01, 1));
+  b.field("tile_size_m", m.tile_size_m, sim::Bounds::atLeast(0));
+  b.field("grout_width_m", m.grout_width_m, sim::Bounds::atLeast(0));
+  b.field("grout_albedo", m.grout_albedo, sim::Bounds::between(0, 1));
+  b.field("wet_fraction", m.wet_fraction, sim::Bounds::between(0, 1));
+  b.field("wet_scale_m", m.wet_scale_m, sim::Bounds::positive());
+  b.field("wet_darkening", m.wet_darkening, sim::Bounds::between(0, 1));
+}
+
+void bind(sim::Binder& b, LampOptions& l) {
+  b.field("spacing_m", l.spacing_m, sim::Bounds::atLeast(0));
+  b.field("first_x_m", l.first_x_m);
+  b.field("y_m", l.y_m);
+  b.field("z_m", l.z_m);
+  b.field("intensity_w_sr", l.intensity_w_sr, sim::Bounds::atLeast(0));
 }
 
 void bind(sim::Binder& b, TunnelOptions& t) {
-  b.choice("shape", t.shape, {{"rectangular", TunnelShape::Rectangular}, {"horseshoe", TunnelShape::Horseshoe}});
+  b.choice("shape", t.shape,
+           {{"rectangular", TunnelShape::Rectangular}, {"horseshoe", TunnelShape::Horseshoe},
+            {"circular", TunnelShape::Circular}});
   b.field("width_m", t.width_m, sim::Bounds::positive());
   b.field("height_m", t.height_m, sim::Bounds::positive());
   b.field("length_m", t.length_m, sim::Bounds::positive());
@@ -82,6 +102,7 @@ void bind(Binder& b, render::SceneOptions& s) {
   b.section("mesh", s.mesh);
   b.map("materials", s.materials);
   b.field("ambient_irradiance_w_m2", s.ambient_irradiance_w_m2, Bounds::atLeast(0));
+  b.section("lamps", s.lamps);
 }
 
 // ---- module options ----------------------------------------------------------------------
@@ -108,6 +129,8 @@ void bind(Binder& b, TrajectoryOptions& t) {
   b.field("surge_frequency_hz", t.surge_frequency_hz, Bounds::atLeast(0));
 }
 
+void bind(Binder& b, AutoExposureOptions& a);
+
 void bind(Binder& b, CameraOptions& c) {
   b.field("focal_length_mm", c.focal_length_mm, Bounds::positive());
   b.field("pixel_pitch_um", c.pixel_pitch_um, Bounds::positive());
@@ -125,6 +148,19 @@ void bind(Binder& b, CameraOptions& c) {
   b.field("dark_current_e_per_s", c.dark_current_e_per_s, Bounds::atLeast(0));
   b.field("conversion_gain_dn_per_e", c.conversion_gain_dn_per_e, Bounds::positive());
   b.field("adc_bits", c.adc_bits, Bounds::between(8, 12));
+  b.field("motion_blur_samples", c.motion_blur_samples, Bounds::between(1, 64));
+  b.section("auto_exposure", c.auto_exposure);
+}
+
+void bind(Binder& b, AutoExposureOptions& a) {
+  b.field("aec", a.aec);
+  b.field("agc", a.agc);
+  b.field("brightness", a.brightness, Bounds::between(1, 64));
+  b.field("exposure_max_rows", a.exposure_max_rows, Bounds::between(1, 32765));
+  b.field("row_time_us", a.row_time_us, Bounds::positive());
+  b.field("exposure_min_s", a.exposure_min_s, Bounds::positive());
+  b.field("gain_max", a.gain_max, Bounds::between(16, 64));
+  b.field("lag_frames", a.lag_frames, Bounds::between(1, 1000));
 }
 
 void bind(Binder& b, Px4FlowOptions& p) {
@@ -153,9 +189,26 @@ void bind(Binder& b, FlowOptions& f) {
 
 void bind(Binder& b, LedOptions& l) {
   b.field("enabled", l.enabled);
-  b.field("intensity_w_sr", l.intensity_w_sr, Bounds::atLeast(0));
+  b.field("flux_lm", l.flux_lm, Bounds::atLeast(0));
+  b.field("efficacy_lm_per_w", l.efficacy_lm_per_w, Bounds::positive());
   b.field("cos_exponent", l.cos_exponent, Bounds::between(0, 1000));
-  b.field("offset_m", l.offset_m);
+  b.field("offsets_m", l.offsets_m);
+  if (b.reading() && l.offsets_m.size() > size_t(render::Renderer::kMaxSpots)) {
+    b.issue(b.raw("offsets_m"), "offsets_m", fmt::format("at most {} LEDs", render::Renderer::kMaxSpots));
+  }
+}
+
+void bind(Binder& b, StructuredLightOptions& s) {
+  b.field("enabled", s.enabled);
+  b.choice("pattern", s.pattern,
+           {{"dot_grid", render::PatternKind::DotGrid}, {"speckle", render::PatternKind::Speckle},
+            {"lines", render::PatternKind::Lines}});
+  b.field("power_mw", s.power_mw, Bounds::atLeast(0));
+  b.field("pitch_deg", s.pitch_deg, Bounds::positive());
+  b.field("spot_deg", s.spot_deg, Bounds::positive());
+  b.field("fov_deg", s.fov_deg, Bounds::between(0.1, 150));
+  b.field("offset_m", s.offset_m);
+  b.field("tilt_deg", s.tilt_deg, Bounds::between(-80, 80));
 }
 
 void bind(Binder& b, LidarOptions& l) {
@@ -176,7 +229,12 @@ void bind(Binder& b, GyroOptions& g) {
 void bind(Binder& b, ModuleOptions& m) {
   b.section("camera", m.camera);
   b.section("flow", m.flow);
-  b.section("led", m.led);
+  b.choice("lighting", m.lighting,
+           {{"custom", LightingPreset::Custom}, {"no_leds", LightingPreset::NoLeds},
+            {"leds", LightingPreset::Leds}, {"structured_light", LightingPreset::StructuredLight},
+            {"leds_and_structured_light", LightingPreset::LedsAndStructuredLight}});
+  b.section("leds", m.leds);
+  b.section("structured_light", m.structured_light);
   b.section("lidar", m.lidar);
   b.field("lidar_offset_m", m.lidar_offset_m);
   b.section("gyro", m.gyro);

@@ -138,6 +138,34 @@ void Binder::field(const std::string& key, Eigen::Vector3d& v) {
   }
 }
 
+void Binder::field(const std::string& key, std::vector<Eigen::Vector3d>& v) {
+  if (!reading()) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (const Eigen::Vector3d& p : v) {
+      YAML::Node item(YAML::NodeType::Sequence);
+      item.SetStyle(YAML::EmitterStyle::Flow);
+      for (int i = 0; i < 3; ++i) item.push_back(number(p[i]));
+      seq.push_back(item);
+    }
+    return write(key, seq);
+  }
+  known_.insert(key);
+  const YAML::Node n = node_[key];
+  if (!n) return;
+  const char* expected = "expected a list of [x, y, z] points";
+  if (!n.IsSequence()) return issue(n, key, expected);
+  std::vector<Eigen::Vector3d> read;
+  for (const YAML::Node& item : n) {
+    if (!item.IsSequence() || item.size() != 3) return issue(item, key, expected);
+    try {
+      read.emplace_back(item[0].as<double>(), item[1].as<double>(), item[2].as<double>());
+    } catch (const YAML::Exception&) {
+      return issue(item, key, expected);
+    }
+  }
+  v = read;
+}
+
 void Binder::stringMap(const std::string& key, std::map<std::string, std::string>& m) {
   if (!reading()) {
     YAML::Node child(YAML::NodeType::Map);

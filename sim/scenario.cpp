@@ -65,19 +65,76 @@ double Scenario::duration_s() const {
   return (std::ceil(trajectory_->duration_s() / readout_s) + 1) * readout_s;
 }
 
+double LedOptions::intensity_w_sr() const {
+  return flux_lm / efficacy_lm_per_w * (cos_exponent + 1) / (2 * M_PI);
+}
+
+bool Scenario::ledsOn() const {
+  switch (config_.module.lighting) {
+    case LightingPreset::Custom: return config_.module.leds.enabled;
+    case LightingPreset::Leds:
+    case LightingPreset::LedsAndStructuredLight: return true;
+    default: return false;
+  }
+}
+
+bool Scenario::structuredLightOn() const {
+  switch (config_.module.lighting) {
+    case LightingPreset::Custom: return config_.module.structured_light.enabled;
+    case LightingPreset::StructuredLight:
+    case LightingPreset::LedsAndStructuredLight: return true;
+    default: return false;
+  }
+}
+
 render::Lighting Scenario::lighting(const Eigen::Isometry3d& T_world_camera) const {
   render::Lighting light;
   light.ambient_irradiance_w_m2 = config_.scene.ambient_irradiance_w_m2;
-  const LedOptions& led = config_.module.led;
-  if (led.enabled) {
-    render::SpotLight spot;
-    spot.p_world = T_world_camera * led.offset_m;
-    spot.axis_world = T_world_camera.linear().col(2);
-    spot.intensity_w_sr = led.intensity_w_sr;
-    spot.cos_exponent = led.cos_exponent;
-    light.spots.push_back(spot);
+  const LedOptions& leds = config_.module.leds;
+  if (ledsOn()) {
+    for (const Eigen::Vector3d& offset : leds.offsets_m) {
+      render::SpotLight spot;
+      spot.p_world = T_world_camera * offset;
+      spot.axis_world = T_world_camera.linear().col(2);
+      spot.intensity_w_sr = leds.intensity_w_sr();
+      spot.cos_exponent = leds.cos_exponent;
+      light.spots.push_back(spot);
+    }
+  }
+  if (structuredLightOn()) {
+    const StructuredLightOptions& sl = config_.module.structured_light;
+    const double deg = M_PI / 180;
+    render::Projector p;
+    Eigen::Isometry3d T_camera_projector = Eigen::Isometry3d::Identity();
+    T_camera_projector.translation() = sl.offset_m;
+    T_camera_projector.linear() = Eigen::AngleAxisd(-sl.tilt_deg * deg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    p.T_world_projector = T_world_camera * T_camera_projector;
+    p.pattern = sl.pattern;
+    p.pitch_rad = sl.pitch_deg * deg;
+    p.sigma_rad = sl.spot_deg * deg;
+    p.half_fov_rad = 0.5 * sl.fov_deg * deg;
+    p.power_w = sl.power_mw * 1e-3;
+    light.projector = p;
   }
   return light;
+}
+
+render::RenderedView Scenario::exposeAt(double t_s) {
+  const int samples = std::max(config_.module.camera.motion_blur_samples, 1);
+  const double exposure = camera_.exposure_s();
+  render::RenderedView sum;
+  for (int i = 0; i < samples; ++i) {
+    const double t = samples == 1 ? t_s : t_s - exposure + (i + 0.5) * exposure / samples;
+    const Eigen::Isometry3d T = trajectory_->T_world_camera(t);
+    render::RenderedView v = renderer_->render(T, lighting(T));
+    if (i == 0) {
+      sum = std::move(v);
+    } else {
+      sum.radiance += v.radiance;
+    }
+  }
+  if (samples > 1) sum.radiance /= samples;
+  return sum;
 }
 
 double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
@@ -85,12 +142,13 @@ double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& o
   return hit ? hit->distance_m : std::numeric_limits<double>::infinity();
 }
 
-Scenario::SensorView Scenario::view(double t_s) {
-  const Eigen::Isometry3d T = trajectory_->T_world_camera(t_s);
-  SensorView v;
-  v.native = renderer_->render(T, lighting(T));
+Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
   cv::RNG rng(streamSeed(config_.seed, "camera_noise"));
-  v.frame = camera_.capture(v.native.radiance, rng);
+  SensorView v;
+  for (int i = 0; i <= settle_frames; ++i) {
+    v.native = exposeAt(t_s);
+    v.frame = camera_.capture(v.native.radiance, rng);
+  }
   return v;
 }
 
@@ -116,8 +174,7 @@ RunResult Scenario::run() {
   for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
     const double t = t_us * 1e-6;
     const auto t0 = Clock::now();
-    const Eigen::Isometry3d T = trajectory_->T_world_camera(t);
-    const render::RenderedView view = renderer_->render(T, lighting(T));
+    const render::RenderedView view = exposeAt(t);
     const auto t1 = Clock::now();
     const cv::Mat frame = camera_.capture(view.radiance, camera_rng);
     const auto t2 = Clock::now();

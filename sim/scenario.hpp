@@ -19,13 +19,32 @@
 
 namespace tunnelsim::sim {
 
-/// The module's LED (Cree XHP-50): a spot on the module, aimed along the optical axis.
+/// The module's LEDs (Cree XHP-50), aimed along the optical axis.
 struct LedOptions {
-  bool enabled = true;                          ///< switched on
-  double intensity_w_sr = 2.0;                  ///< radiant intensity on the beam axis (visible)
-  double cos_exponent = 1.0;                    ///< 1 = bare Lambertian die; more = narrowed beam
-  Eigen::Vector3d offset_m{0.04, 0.0, 0.0};     ///< from the lens, camera frame
+  bool enabled = true;                 ///< switched on (unless module.lighting says otherwise)
+  double flux_lm = 1000.0;             ///< luminous flux of each LED (XHP-50: ~2250 lm at 19 W)
+  double efficacy_lm_per_w = 300.0;    ///< lumens per radiant watt of a white LED's spectrum
+  double cos_exponent = 1.0;           ///< beam I(θ) ∝ cos^n θ: 1 = bare die (120°), more = optic
+  std::vector<Eigen::Vector3d> offsets_m{{0.0, 0.04, 0.0}, {0.0, -0.04, 0.0}};  ///< from the lens, camera frame
+  /// On-axis radiant intensity of one LED: Φ = 2π·I₀/(n+1) for a cos^n beam.
+  double intensity_w_sr() const;
 };
+
+
+/// A visible laser with a diffractive element, on the module: it moves with the camera.
+struct StructuredLightOptions {
+  bool enabled = false;                        ///< switched on (unless module.lighting says otherwise)
+  render::PatternKind pattern = render::PatternKind::DotGrid;  ///< dot_grid, speckle or lines
+  double power_mw = 5.0;                       ///< optical power (a class 3R visible laser)
+  double pitch_deg = 0.5;                      ///< angular spacing of dots or lines
+  double spot_deg = 0.05;                      ///< 1σ angular size of a dot or line (divergence)
+  double fov_deg = 40.0;                       ///< full angle the pattern covers
+  Eigen::Vector3d offset_m{0.06, 0.0, 0.0};    ///< from the lens, camera frame
+  double tilt_deg = 0.0;                       ///< turned about camera y, towards -x for > 0
+};
+
+/// Which of the module's lights are on. `custom` leaves it to each light's `enabled`.
+enum class LightingPreset { Custom, NoLeds, Leds, StructuredLight, LedsAndStructuredLight };
 
 enum class FlowMethodKind { Px4Flow, Klt };
 
@@ -44,7 +63,9 @@ struct GyroOptions {
 struct ModuleOptions {
   CameraOptions camera;            ///< MT9V034 and lens
   FlowOptions flow;                ///< flow computation
-  LedOptions led;                  ///< light on the module
+  LightingPreset lighting = LightingPreset::Custom;  ///< which module lights are on
+  LedOptions leds;                 ///< LEDs on the module
+  StructuredLightOptions structured_light;  ///< laser pattern projector on the module
   LidarOptions lidar;              ///< rangefinder
   Eigen::Vector3d lidar_offset_m{-0.04, 0.0, 0.0};  ///< from the lens, camera frame, parallel axis
   GyroOptions gyro;                ///< PX4Flow's L3GD20
@@ -111,6 +132,8 @@ class Scenario {
   const Trajectory& trajectory() const { return *trajectory_; }
   const CameraSensor& camera() const { return camera_; }
   CameraSensor& camera() { return camera_; }
+  bool ledsOn() const;
+  bool structuredLightOn() const;
   /// Duration simulated: the trajectory plus one readout period to flush the last frames.
   double duration_s() const;
 
@@ -120,12 +143,15 @@ class Scenario {
     render::RenderedView native;
     cv::Mat frame;
   };
-  SensorView view(double t_s);
+  /// AEC/AGC first settle for `settle_frames` frames at that pose.
+  SensorView view(double t_s, int settle_frames = 0);
   /// Runs the estimators on a log and scores them against the truth.
   void score(RunResult& result) const;
 
  private:
   render::Lighting lighting(const Eigen::Isometry3d& T_world_camera) const;
+  /// Radiance over the exposure that ends at t (motion blur from sub-frame renders).
+  render::RenderedView exposeAt(double t_s);
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
 
   ScenarioConfig config_;

@@ -34,7 +34,7 @@ TEST(Config, ShippedScenarioLoads) {
   EXPECT_DOUBLE_EQ(c.trajectory.standoff_m, 1.0);
   EXPECT_DOUBLE_EQ(c.trajectory.distance_m, 50.0);
   EXPECT_DOUBLE_EQ(c.trajectory.speed_mps, 0.5);
-  EXPECT_TRUE(c.module.led.enabled);
+  EXPECT_EQ(c.module.lighting, LightingPreset::Leds);
   EXPECT_EQ(c.scene.materials.count("concrete_floor"), 1u);
 }
 
@@ -65,9 +65,9 @@ TEST(Config, EveryProblemIsReportedAtOnce) {
 }
 
 TEST(Config, WrongShapeOfValue) {
-  const auto issues = issuesOf(kScene + "module:\n  led:\n    offset_m: [1, 2]\n  camera: 3\n");
+  const auto issues = issuesOf(kScene + "module:\n  structured_light:\n    offset_m: [1, 2]\n  camera: 3\n");
   ASSERT_EQ(issues.size(), 2u);
-  EXPECT_EQ(issues[0], "s.yaml:4: module.led.offset_m: expected a list of 3 numbers");
+  EXPECT_EQ(issues[0], "s.yaml:4: module.structured_light.offset_m: expected a list of 3 numbers");
   EXPECT_EQ(issues[1], "s.yaml:5: module.camera: expected a map of keys");
 }
 

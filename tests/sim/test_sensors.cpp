@@ -61,6 +61,7 @@ TEST(CameraSensor, MeanLevelFollowsTheModelAndSaturates) {
   CameraOptions o;
   o.read_noise_e = 0;
   o.dark_current_e_per_s = 0;
+  o.auto_exposure.aec = o.auto_exposure.agc = false;
   CameraSensor cam(o);
   cv::RNG rng(3);
   const double radiance = 100.0 * 4 / (o.conversion_gain_dn_per_e * cam.electronsPerRadiance());
@@ -74,7 +75,9 @@ TEST(CameraSensor, MeanLevelFollowsTheModelAndSaturates) {
 }
 
 TEST(CameraSensor, SameGeneratorStateGivesTheSameFrame) {
-  CameraSensor cam({});
+  CameraOptions o;
+  o.auto_exposure.aec = o.auto_exposure.agc = false;
+  CameraSensor cam(o);
   const cv::Mat radiance(256, 256, CV_32F, cv::Scalar(0.1));
   cv::RNG a(9), b(9);
   const cv::Mat fa = cam.capture(radiance, a), fb = cam.capture(radiance, b);
