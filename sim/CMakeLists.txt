@@ -10,6 +10,7 @@ add_library(tunnelsim_sim
   config.cpp
   scenario.cpp
   run_output.cpp
+  contact_sheet.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
 target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -23,8 +23,7 @@ CameraSensor::CameraSensor(CameraOptions options)
 }
 
 double CameraSensor::maxExposure_s() const {
-  return std::min(o_.auto_exposure.exposure_max_rows * o_.auto_exposure.row_time_us * 1e-6,
-                  1.0 / o_.frame_rate_hz);
+  return o_.auto_exposure.exposure_max_rows * o_.auto_exposure.row_time_us * 1e-6;
 }
 
 void CameraSensor::autoExpose(const cv::Mat& frame) {
@@ -50,7 +49,7 @@ double CameraSensor::binnedFocalPx() const {
 }
 
 int64_t CameraSensor::framePeriod_us() const {
-  return static_cast<int64_t>(std::llround(1e6 / o_.frame_rate_hz));
+  return static_cast<int64_t>(std::llround(std::max(1e6 / o_.frame_rate_hz, exposure_s_ * 1e6)));
 }
 
 double CameraSensor::electronsPerRadiance() const { return electrons_per_radiance_at_1s_ * exposure_s_; }
@@ -64,6 +63,19 @@ double CameraSensor::expectedDn8(double radiance) const {
 }
 
 cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
+  const cv::Mat dn = digitise(radiance, rng);
+  cv::Mat frame(dn.size(), CV_8U);
+  const int drop_bits = o_.adc_bits - 8;
+  for (int r = 0; r < frame.rows; ++r) {
+    for (int c = 0; c < frame.cols; ++c) {
+      frame.at<uint8_t>(r, c) = static_cast<uint8_t>(dn.at<int32_t>(r, c) >> drop_bits);
+    }
+  }
+  autoExpose(frame);
+  return frame;
+}
+
+cv::Mat CameraSensor::digitise(const cv::Mat& radiance, cv::RNG& rng) {
   CV_Assert(radiance.type() == CV_32F && radiance.rows == o_.window_px && radiance.cols == o_.window_px);
   // Mean electrons per native pixel, clipped at the full well, then averaged 4×4 as the chip
   // bins. Shot, dark and read noise are drawn after binning: the mean of 16 independent
@@ -87,20 +99,12 @@ cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
   rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
   const cv::Mat binned = cv::min(cv::max(binned_mean + noise.mul(sigma), 0.0), o_.full_well_e);
 
-  // 10-bit ADC, then the top 8 bits go to the firmware's frame buffer.
+  // The ADC (10 bits); capture() keeps the top 8 for the firmware's frame buffer.
   const double full_scale = std::pow(2.0, o_.adc_bits) - 1;
   cv::Mat dn = cv::min(binned * (o_.conversion_gain_dn_per_e * gain_), full_scale);
   cv::Mat dn_int;
   dn.convertTo(dn_int, CV_32S);  // rounds to nearest
-  cv::Mat frame(dn_int.size(), CV_8U);
-  const int drop_bits = o_.adc_bits - 8;
-  for (int r = 0; r < frame.rows; ++r) {
-    for (int c = 0; c < frame.cols; ++c) {
-      frame.at<uint8_t>(r, c) = static_cast<uint8_t>(dn_int.at<int32_t>(r, c) >> drop_bits);
-    }
-  }
-  autoExpose(frame);
-  return frame;
+  return dn_int;
 }
 
 }  // namespace tunnelsim::sim

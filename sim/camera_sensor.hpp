@@ -16,6 +16,8 @@ struct AutoExposureOptions {
   int exposure_max_rows = 500;       ///< EXPOSURE_MAX, in row times
   double row_time_us = 19.0;         ///< one row: 2.5 ms frame / ~130 binned rows with blanking
   double exposure_min_s = 20e-6;     ///< shortest exposure
+  // Exposure may outlast the nominal frame: the chip then stretches the frame (the PX4Flow's
+  // frame rate drops in the dark), see CameraSensor::framePeriod_us().
   int gain_max = 16;                 ///< GAIN_MAX, in 16ths (the chip's register unit): 16 = 1×
   double lag_frames = 4.0;           ///< the loop closes 1/lag of the (log) error per frame
 };
@@ -37,7 +39,8 @@ struct CameraOptions {
   double dark_current_e_per_s = 50.0;  ///< per native pixel
   double conversion_gain_dn_per_e = 0.0512;  ///< 10-bit DN per e⁻ at gain 1: full well fills the ADC
   int adc_bits = 10;                   ///< ADC resolution; the firmware keeps the top 8 bits
-  int motion_blur_samples = 1;         ///< renders averaged over the exposure (1: none)
+  double motion_blur_px_per_sample = 2.0;  ///< sub-frame renders: one per this much image motion (native px)
+  int motion_blur_max_samples = 16;     ///< at most this many renders per frame (1: no motion blur)
   AutoExposureOptions auto_exposure;   ///< on-chip exposure and gain control
 };
 
@@ -51,6 +54,8 @@ class CameraSensor {
   /// Focal length in binned pixels (16 mm / 24 µm = 666.67 px), as the firmware computes it.
   double binnedFocalPx() const;
   int binnedSide() const { return o_.window_px / o_.binning; }
+  /// Time from this frame to the next: the nominal period, stretched when the exposure in
+  /// force is longer.
   int64_t framePeriod_us() const;
 
   /// Mean signal electrons per native pixel per unit of scene radiance (W·m⁻²·sr⁻¹), at the
@@ -59,7 +64,7 @@ class CameraSensor {
   /// Exposure and gain now in force (they change under AEC/AGC after each frame).
   double exposure_s() const { return exposure_s_; }
   double gain() const { return gain_; }
-  /// Longest exposure: EXPOSURE_MAX rows, and never longer than a frame.
+  /// Longest exposure: EXPOSURE_MAX rows.
   double maxExposure_s() const;
   double maxGain() const { return o_.auto_exposure.gain_max / 16.0; }
   /// Mean 8-bit value for a uniform radiance, without noise (for tests and exposure tools).
@@ -67,6 +72,9 @@ class CameraSensor {
   /// Exposes, bins and digitises a native-resolution radiance image into the 8-bit frame, then
   /// lets AEC/AGC react to it for the next frame.
   cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng);
+  /// The binned image at the ADC's resolution (CV_32S), before the firmware drops low bits;
+  /// exposure control does not react to it.
+  cv::Mat digitise(const cv::Mat& radiance, cv::RNG& rng);
 
  private:
   /// Native-resolution working images, kept between frames.

@@ -148,7 +148,8 @@ void bind(Binder& b, CameraOptions& c) {
   b.field("dark_current_e_per_s", c.dark_current_e_per_s, Bounds::atLeast(0));
   b.field("conversion_gain_dn_per_e", c.conversion_gain_dn_per_e, Bounds::positive());
   b.field("adc_bits", c.adc_bits, Bounds::between(8, 12));
-  b.field("motion_blur_samples", c.motion_blur_samples, Bounds::between(1, 64));
+  b.field("motion_blur_px_per_sample", c.motion_blur_px_per_sample, Bounds::positive());
+  b.field("motion_blur_max_samples", c.motion_blur_max_samples, Bounds::between(1, 64));
   b.section("auto_exposure", c.auto_exposure);
 }
 

@@ -119,8 +119,23 @@ render::Lighting Scenario::lighting(const Eigen::Isometry3d& T_world_camera) con
   return light;
 }
 
+int Scenario::blurSamples(double t_s) const {
+  const CameraOptions& c = config_.module.camera;
+  if (c.motion_blur_max_samples <= 1) return 1;
+  // Image motion over the exposure, in native pixels: translation across the line of sight
+  // over the range, plus rotation.
+  const Eigen::Isometry3d T0 = trajectory_->T_world_camera(t_s - camera_.exposure_s());
+  const Eigen::Isometry3d T1 = trajectory_->T_world_camera(t_s);
+  const Eigen::Vector3d move_camera = T1.linear().transpose() * (T1.translation() - T0.translation());
+  const double range = std::max(rangeAlong(T1, Eigen::Vector3d::Zero()), 0.05);
+  const double turn = Eigen::AngleAxisd(T0.linear().transpose() * T1.linear()).angle();
+  const double blur_px = camera_.nativeIntrinsics().fx * (move_camera.head<2>().norm() / range + turn);
+  return std::clamp(static_cast<int>(std::ceil(blur_px / c.motion_blur_px_per_sample)), 1,
+                    c.motion_blur_max_samples);
+}
+
 render::RenderedView Scenario::exposeAt(double t_s) {
-  const int samples = std::max(config_.module.camera.motion_blur_samples, 1);
+  const int samples = blurSamples(t_s);
   const double exposure = camera_.exposure_s();
   render::RenderedView sum;
   for (int i = 0; i < samples; ++i) {
@@ -154,7 +169,6 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
 
 RunResult Scenario::run() {
   const ModuleOptions& m = config_.module;
-  const int64_t frame_us = camera_.framePeriod_us();
   const int64_t readout_us = periodUs(m.readout_rate_hz);
   const int64_t lidar_us = periodUs(m.lidar.rate_hz);
   const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
@@ -171,6 +185,7 @@ RunResult Scenario::run() {
   int64_t next_readout_us = readout_us, next_lidar_us = 0;
   int range_raw_cm = 0;
   int64_t valid_frames = 0;
+  int64_t frame_us = camera_.framePeriod_us();
   for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
     const double t = t_us * 1e-6;
     const auto t0 = Clock::now();
@@ -178,10 +193,12 @@ RunResult Scenario::run() {
     const auto t1 = Clock::now();
     const cv::Mat frame = camera_.capture(view.radiance, camera_rng);
     const auto t2 = Clock::now();
+    const int64_t dt_us = frame_us;  // since the previous frame
+    frame_us = camera_.framePeriod_us();  // AEC has set the next exposure
     const Eigen::Vector3d omega = trajectory_->omega_camera(t) + m.gyro.bias_rad_s;
     const GyroRates gyro{float(omega.x() + gyro_noise(gyro_rng)), float(omega.y() + gyro_noise(gyro_rng)),
                          float(omega.z() + gyro_noise(gyro_rng))};
-    const FlowOutput out = flow->process(frame, gyro, static_cast<uint32_t>(frame_us));
+    const FlowOutput out = flow->process(frame, gyro, static_cast<uint32_t>(dt_us));
     integral.onFrame(static_cast<uint32_t>(t_us), out, gyro);
     valid_frames += out.quality > 0;
     const auto t3 = Clock::now();

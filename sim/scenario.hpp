@@ -152,6 +152,8 @@ class Scenario {
   render::Lighting lighting(const Eigen::Isometry3d& T_world_camera) const;
   /// Radiance over the exposure that ends at t (motion blur from sub-frame renders).
   render::RenderedView exposeAt(double t_s);
+  /// Sub-frame renders needed for the image motion during the exposure ending at t.
+  int blurSamples(double t_s) const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
 
   ScenarioConfig config_;

@@ -13,6 +13,7 @@
 #include "estimator/score.hpp"
 #include "render/gl_context.hpp"
 #include "sim/config.hpp"
+#include "sim/contact_sheet.hpp"
 #include "sim/run_output.hpp"
 #include "tools/bench.hpp"
 
@@ -85,6 +86,20 @@ int cmdRender(const std::string& scenario_path, double time_s, const std::string
   return 0;
 }
 
+int cmdSheet(const std::string& scenario_path, double time_s, const std::string& dir, std::optional<uint64_t> seed) {
+  const sim::ScenarioConfig config = load(scenario_path, seed);
+  const std::vector<sim::SheetCell> cells = sim::sheetCells(config, time_s);
+  fs::create_directories(dir);
+  const std::string path = (fs::path(dir) / "contact_sheet.png").string();
+  if (!cv::imwrite(path, sim::composeSheet(cells))) throw std::runtime_error(fmt::format("{}: cannot write PNG", path));
+  for (const sim::SheetCell& c : cells) {
+    fmt::print("{:<10} {:<24} quality {:3d}  exposure {:.3f} ms  gain {:.2f}\n", c.surface, c.lighting, c.quality,
+               c.exposure_s * 1e3, c.gain);
+  }
+  fmt::print("wrote {}\n", path);
+  return 0;
+}
+
 int cmdReplay(const std::string& log_path, const std::string& truth_path, const std::string& scenario_path) {
   const estimator::SensorLog log = estimator::readLogFile(log_path);
   sim::EstimatorsOptions options;
@@ -151,9 +166,12 @@ int main(int argc, char** argv) {
 
   CLI::App* render = app.add_subcommand("render", "Write the 64x64 frame the PX4Flow sees at a time");
   render->add_option("scenario", scenario, "scenario YAML")->required();
-  render->add_option("--time", time_s, "time in seconds")->required();
+  render->add_option("--time", time_s, "time in seconds (default 1)");
+  time_s = 1.0;
   render->add_option("--out", out, "8-bit 64x64 PNG");
   render->add_option("--raw", raw, "16-bit 256x256 radiance PNG");
+  std::string sheet_dir;
+  render->add_option("--sheet", sheet_dir, "folder for contact_sheet.png: every surface x lighting preset");
   render->add_option("--seed", seed, "override the scenario seed");
 
   CLI::App* config = app.add_subcommand("config", "Print the resolved scenario with every default");
@@ -179,7 +197,8 @@ int main(int argc, char** argv) {
   try {
     if (*run) return cmdRun(scenario, out, seed);
     if (*render) {
-      if (out.empty() && raw.empty()) throw UsageError("render: give --out and/or --raw");
+      if (!sheet_dir.empty()) return cmdSheet(scenario, time_s, sheet_dir, seed);
+      if (out.empty() && raw.empty()) throw UsageError("render: give --out, --raw or --sheet");
       return cmdRender(scenario, time_s, out, raw, seed);
     }
     if (*config) {

@@ -1,0 +1,169 @@
+// Light, materials and camera that fail for the same reasons a real tunnel does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/px4flow.hpp"
+#include "sim/scenario.hpp"
+#include "support.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+/// A scenario in a plain 4 × 3 m tunnel whose every surface is `m`, module 1 m from `facing`,
+/// no module light unless the test turns it on.
+ScenarioConfig plainTunnel(const render::Material& m, Facing facing = Facing::Floor) {
+  ScenarioConfig c;
+  c.scene.materials["m"] = m;
+  c.scene.surfaces = {"m", "m", "m"};
+  c.scene.tunnel.length_m = 20;
+  c.trajectory.facing = facing;
+  c.trajectory.distance_m = 5;
+  c.module.lighting = LightingPreset::NoLeds;
+  return c;
+}
+
+double meanFeatureDiff(const cv::Mat& frame) {
+  double sum = 0;
+  for (int y = 9; y <= 41; y += 8)
+    for (int x = 9; x <= 41; x += 8) sum += px4flowComputeDiff(frame.ptr<uint8_t>(), x, y, 64);
+  return sum / 25;
+}
+
+TEST(Realism, ReliefShowsUnderAGrazingLampAndVanishesUnderTheCoaxialLed) {
+  render::Material relief;
+  relief.contrast = 0.0;  // no albedo texture: only the relief can make features
+  relief.relief_m = 0.0005;
+  relief.relief_scale_m = 0.004;
+  // Grazing: a lamp 0.3 m above the floor, 3 m along the tunnel from the point seen.
+  ScenarioConfig grazing = plainTunnel(relief);
+  grazing.scene.lamps = {20.0, 5.0, 0.0, 0.3, 40.0};
+  // Co-axial: the module's LEDs, right beside the lens.
+  ScenarioConfig coaxial = plainTunnel(relief);
+  coaxial.module.lighting = LightingPreset::Leds;
+  coaxial.module.leds.offsets_m = {{0.0, 0.005, 0.0}};
+  Scenario a(grazing), b(coaxial);
+  // Camera at x = 2 m at t = 0, both exposures settled on the same target brightness.
+  const cv::Mat lit_grazing = a.view(0.0, 300).frame, lit_coaxial = b.view(0.0, 300).frame;
+  EXPECT_NEAR(cv::mean(lit_grazing)[0], cv::mean(lit_coaxial)[0], 12.0);
+  const double d_grazing = meanFeatureDiff(lit_grazing), d_coaxial = meanFeatureDiff(lit_coaxial);
+  EXPECT_GT(d_grazing, 40.0);             // enough for the firmware's feature test
+  EXPECT_GT(d_grazing, 4.0 * d_coaxial);  // and several times what co-axial light leaves
+}
+
+TEST(Realism, GlazeHighlightLandsAtTheMirrorPointAndSaturatesUpClose) {
+  render::Material glaze;
+  glaze.albedo = 0.1;
+  glaze.contrast = 0.0;
+  glaze.specular = 0.05;
+  glaze.roughness = 0.02;
+  ScenarioConfig c = plainTunnel(glaze, Facing::LeftWall);
+  c.module.lighting = LightingPreset::Leds;
+  c.module.leds.offsets_m = {{0.0, 0.04, 0.0}};  // 4 cm along camera y
+  c.module.camera.auto_exposure.aec = false;
+  Scenario far(c);
+  // Mirror point of an LED 4 cm beside the lens on a wall 1 m away: half way, 2 cm along y,
+  // which is f·0.02/1 = 53.3 native pixels below the centre.
+  const cv::Mat radiance = far.view(0.0).native.radiance;
+  cv::Point peak;
+  cv::minMaxLoc(radiance, nullptr, nullptr, nullptr, &peak);
+  EXPECT_NEAR(peak.x, 128.0, 2.0);
+  EXPECT_NEAR(peak.y, 128.0 + 2666.67 * 0.02, 2.0);
+
+  // At 0.3 m with the mirror point in view and the exposure settled on the whole frame, the
+  // highlight clips while the mean sits near the target.
+  c.module.camera.auto_exposure.aec = true;
+  c.module.leds.offsets_m = {{0.0, 0.02, 0.0}};
+  c.trajectory.standoff_m = 0.3;
+  Scenario close(c);
+  const cv::Mat frame = close.view(0.0, 300).frame;
+  double hi;
+  cv::minMaxLoc(frame, nullptr, &hi);
+  EXPECT_EQ(hi, 255.0);
+  EXPECT_GT(cv::countNonZero(frame == 255), 3);
+  EXPECT_LT(cv::mean(frame)[0], 120.0);
+}
+
+TEST(Realism, StructuredLightOnAFlatWallStandsStillInTheImage) {
+  render::Material plain;
+  plain.contrast = 0.0;
+  ScenarioConfig c = plainTunnel(plain, Facing::LeftWall);
+  c.module.lighting = LightingPreset::StructuredLight;
+  c.module.camera.auto_exposure.aec = false;
+  Scenario scenario(c);
+  const cv::Mat a = scenario.view(0.5).native.radiance, b = scenario.view(3.7).native.radiance;
+  double lo, hi;
+  cv::minMaxLoc(a, &lo, &hi);
+  ASSERT_GT(hi, 5 * lo);  // the pattern is there
+  EXPECT_LT(cv::norm(a, b, cv::NORM_INF), 1e-3 * hi) << "the module moved 1.6 m along the wall";
+
+  // The same light on a textured wall: the texture moves, the pattern does not.
+  render::Material textured;
+  textured.contrast = 0.3;
+  ScenarioConfig t = plainTunnel(textured, Facing::LeftWall);
+  t.module.lighting = LightingPreset::StructuredLight;
+  t.module.camera.auto_exposure.aec = false;
+  Scenario moving(t);
+  EXPECT_GT(cv::norm(moving.view(0.5).native.radiance, moving.view(3.7).native.radiance, cv::NORM_INF), 0.1 * hi);
+}
+
+TEST(Realism, AutoExposureConvergesToTheTargetAndHitsItsLimitsInTheDark) {
+  CameraOptions o;
+  o.auto_exposure.gain_max = 64;  // let AGC work (the firmware's default 16 pins the gain at 1×)
+  CameraSensor lit(o);
+  cv::RNG rng(1);
+  const cv::Mat uniform(256, 256, CV_32F, cv::Scalar(0.3));
+  cv::Mat frame;
+  for (int i = 0; i < 200; ++i) frame = lit.capture(uniform, rng);
+  EXPECT_NEAR(cv::mean(frame)[0], 20 * 4.0, 1.5);  // BRIGHT 20 of 64
+  EXPECT_EQ(lit.gain(), 1.0);                     // exposure alone sufficed
+
+  CameraSensor dark(o);
+  const cv::Mat dim(256, 256, CV_32F, cv::Scalar(1e-4));
+  for (int i = 0; i < 300; ++i) frame = dark.capture(dim, rng);
+  EXPECT_DOUBLE_EQ(dark.exposure_s(), dark.maxExposure_s());
+  EXPECT_DOUBLE_EQ(dark.gain(), 4.0);
+  EXPECT_LT(cv::mean(frame)[0], 80.0);
+  // The frame stretches to fit the exposure: 500 rows of 19 µs is 9.5 ms, not 2.5 ms.
+  EXPECT_EQ(dark.framePeriod_us(), 9500);
+}
+
+TEST(Realism, NoiseOfAFlatPatchMatchesTheModel) {
+  CameraOptions o;
+  o.auto_exposure.aec = o.auto_exposure.agc = false;
+  o.analog_gain = 4.0;
+  CameraSensor camera(o);
+  const double mean_e = 4000.0;
+  const cv::Mat radiance(256, 256, CV_32F, cv::Scalar(mean_e / camera.electronsPerRadiance()));
+  cv::RNG rng(5);
+  cv::Mat dn;
+  camera.digitise(radiance, rng).convertTo(dn, CV_64F);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(dn, mean, sd);
+  const double k = o.conversion_gain_dn_per_e * o.analog_gain;
+  const double signal_e = mean_e - o.dark_current_e_per_s * o.exposure_s;  // radiance covers it all
+  const double e_variance_binned = (mean_e + o.read_noise_e * o.read_noise_e) / 16.0;
+  const double predicted = e_variance_binned * k * k + 1.0 / 12.0;  // + rounding in the ADC
+  EXPECT_NEAR(mean[0], (signal_e + o.dark_current_e_per_s * o.exposure_s) * k, 1.0);
+  EXPECT_NEAR(sd[0] * sd[0], predicted, 0.1 * predicted);
+}
+
+TEST(Realism, EveryFieldTestConditionRunsEndToEnd) {
+  const ScenarioConfig base = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
+  for (Facing f : {Facing::Floor, Facing::LeftWall, Facing::Ceiling}) {
+    for (LightingPreset l : {LightingPreset::NoLeds, LightingPreset::Leds, LightingPreset::StructuredLight,
+                             LightingPreset::LedsAndStructuredLight}) {
+      ScenarioConfig c = base;
+      c.trajectory.facing = f;
+      c.module.lighting = l;
+      c.trajectory.distance_m = 0.3;
+      const RunResult r = Scenario(c).run();
+      EXPECT_GE(r.log.size(), 6u) << int(f) << "/" << int(l);
+      EXPECT_GE(r.flow.mean_quality, 0.0);
+      EXPECT_TRUE(std::isfinite(r.scores.at("standard").distance_m));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim
