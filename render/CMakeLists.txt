@@ -2,6 +2,7 @@ add_library(tunnelsim_render
   gl_context.cpp
   scene.cpp
   renderer.cpp
+  scene_export.cpp
 )
 add_library(tunnelsim::render ALIAS tunnelsim_render)
 target_include_directories(tunnelsim_render PUBLIC ${PROJECT_SOURCE_DIR})

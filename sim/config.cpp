@@ -349,6 +349,15 @@ ScenarioConfig loadScenarioText(const std::string& text, const std::string& sour
   return c;
 }
 
+render::SceneOptions loadSceneOptions(const std::string& path) {
+  std::vector<ConfigIssue> issues;
+  render::SceneOptions scene;
+  if (!fs::is_regular_file(path)) throw ConfigError({{path, 0, "", "cannot read scene file"}});
+  loadSceneFile(path, scene, &issues);
+  if (!issues.empty()) throw ConfigError(issues);
+  return scene;
+}
+
 ScenarioConfig loadScenario(const std::string& path) {
   const std::string text = readText(path, "");
   return loadScenarioText(text, path, fs::path(path).parent_path().string());

@@ -15,6 +15,9 @@ ScenarioConfig loadScenario(const std::string& path);
 ScenarioConfig loadScenarioText(const std::string& text, const std::string& source,
                                 const std::string& base_dir);
 
+/// Loads a scene file alone (as a scenario's `scene:` names it); throws ConfigError.
+render::SceneOptions loadSceneOptions(const std::string& path);
+
 /// The resolved configuration, every default included, as YAML that loads back to the same.
 std::string dumpScenario(const ScenarioConfig& config);
 

@@ -12,6 +12,7 @@
 
 #include "estimator/score.hpp"
 #include "render/gl_context.hpp"
+#include "render/scene_export.hpp"
 #include "sim/config.hpp"
 #include "sim/contact_sheet.hpp"
 #include "sim/run_output.hpp"
@@ -183,6 +184,13 @@ int main(int argc, char** argv) {
   replay->add_option("--truth", truth_path, "truth.csv to score against");
   replay->add_option("--config", scenario, "scenario YAML whose estimator options to use");
 
+  CLI::App* scene_cmd = app.add_subcommand("scene", "Scene tools");
+  CLI::App* scene_export = scene_cmd->add_subcommand("export", "Write a scene's geometry to OBJ/glTF/PLY/STL");
+  std::string scene_path;
+  scene_export->add_option("scene", scene_path, "scene YAML (scenes/*.yaml)")->required();
+  scene_export->add_option("--out", out, "file to write; the extension picks the format")->required();
+  scene_cmd->require_subcommand(1);
+
   CLI::App* bench = app.add_subcommand("bench", "Google Benchmark of each pipeline stage");
   bench->add_option("--config", config_path, "scenario YAML to benchmark on");
   bench->allow_extras();
@@ -206,6 +214,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*replay) return cmdReplay(log_path, truth_path, scenario);
+    if (*scene_export) {
+      render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);
+      fmt::print("wrote {}\n", out);
+      return 0;
+    }
     if (*bench) return tools::runBenchmarks(config_path, bench->remaining());
   } catch (const std::exception& e) {
     return reportError(e);

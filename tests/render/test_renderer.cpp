@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "render/renderer.hpp"
+#include "render/scene_export.hpp"
 #include "sim/trajectory.hpp"
 
 namespace tunnelsim::render {
@@ -138,6 +139,29 @@ TEST(Scene, LoadsAMeshThroughAssimp) {
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("has no entry under mesh.materials"), std::string::npos);
   }
+}
+
+TEST(Scene, ExportedTunnelLoadsBackWithTheSameGeometry) {
+  SceneOptions o = uniformTunnel();
+  o.tunnel.shape = TunnelShape::Circular;
+  o.tunnel.width_m = 6;
+  const Scene original = buildScene(o);
+  for (const char* ext : {".obj", ".glb"}) {
+    const std::string path = (std::filesystem::temp_directory_path() / (std::string("tunnelsim_export") + ext)).string();
+    exportScene(original, path);
+    SceneOptions back = o;
+    back.mesh.file = path;
+    back.mesh.default_material = "plain";
+    back.mesh.axis_height_m = 3.0;
+    const Scene loaded = buildScene(back);
+    EXPECT_EQ(loaded.vertices().size(), original.vertices().size()) << ext;
+    for (const Eigen::Vector3d dir : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 0.6, 0.8), Eigen::Vector3d(0, -1, 0)}) {
+      const auto a = original.raycast({7, 0.2, 3.0}, dir), b = loaded.raycast({7, 0.2, 3.0}, dir);
+      ASSERT_TRUE(a && b);
+      EXPECT_NEAR(a->distance_m, b->distance_m, 1e-5) << ext;
+    }
+  }
+  EXPECT_THROW(exportScene(original, "/tmp/x.xyz"), SceneError);
 }
 
 TEST(Scene, HorseshoeArchHasTheRightCrownAndWalls) {
