@@ -69,29 +69,24 @@ double LedOptions::intensity_w_sr() const {
   return flux_lm / efficacy_lm_per_w * (cos_exponent + 1) / (2 * M_PI);
 }
 
-bool Scenario::ledsOn() const {
-  switch (config_.module.lighting) {
-    case LightingPreset::Custom: return config_.module.leds.enabled;
-    case LightingPreset::Leds:
-    case LightingPreset::LedsAndStructuredLight: return true;
-    default: return false;
+Scenario::ModuleLights Scenario::lightsOn() const {
+  const ModuleOptions& m = config_.module;
+  switch (m.lighting) {
+    case LightingPreset::Custom: return {m.leds.enabled, m.structured_light.enabled};
+    case LightingPreset::NoLeds: return {false, false};
+    case LightingPreset::Leds: return {true, false};
+    case LightingPreset::StructuredLight: return {false, true};
+    case LightingPreset::LedsAndStructuredLight: return {true, true};
   }
-}
-
-bool Scenario::structuredLightOn() const {
-  switch (config_.module.lighting) {
-    case LightingPreset::Custom: return config_.module.structured_light.enabled;
-    case LightingPreset::StructuredLight:
-    case LightingPreset::LedsAndStructuredLight: return true;
-    default: return false;
-  }
+  return {false, false};
 }
 
 render::Lighting Scenario::lighting(const Eigen::Isometry3d& T_world_camera) const {
   render::Lighting light;
   light.ambient_irradiance_w_m2 = config_.scene.ambient_irradiance_w_m2;
   const LedOptions& leds = config_.module.leds;
-  if (ledsOn()) {
+  const ModuleLights on = lightsOn();
+  if (on.leds) {
     for (const Eigen::Vector3d& offset : leds.offsets_m) {
       render::SpotLight spot;
       spot.p_world = T_world_camera * offset;
@@ -101,7 +96,7 @@ render::Lighting Scenario::lighting(const Eigen::Isometry3d& T_world_camera) con
       light.spots.push_back(spot);
     }
   }
-  if (structuredLightOn()) {
+  if (on.structured_light) {
     const StructuredLightOptions& sl = config_.module.structured_light;
     const double deg = M_PI / 180;
     render::Projector p;

@@ -132,8 +132,11 @@ class Scenario {
   const Trajectory& trajectory() const { return *trajectory_; }
   const CameraSensor& camera() const { return camera_; }
   CameraSensor& camera() { return camera_; }
-  bool ledsOn() const;
-  bool structuredLightOn() const;
+  /// Which module lights are on, after the lighting preset.
+  struct ModuleLights {
+    bool leds, structured_light;
+  };
+  ModuleLights lightsOn() const;
   /// Duration simulated: the trajectory plus one readout period to flush the last frames.
   double duration_s() const;
 

@@ -84,27 +84,28 @@ TEST(Realism, GlazeHighlightLandsAtTheMirrorPointAndSaturatesUpClose) {
   EXPECT_LT(cv::mean(frame)[0], 120.0);
 }
 
-TEST(Realism, StructuredLightOnAFlatWallStandsStillInTheImage) {
-  render::Material plain;
-  plain.contrast = 0.0;
-  ScenarioConfig c = plainTunnel(plain, Facing::LeftWall);
+/// The module beside a wall of albedo contrast `contrast`, lit by its structured light only,
+/// at a fixed exposure.
+Scenario structuredLightOnWall(double contrast) {
+  render::Material wall;
+  wall.contrast = contrast;
+  ScenarioConfig c = plainTunnel(wall, Facing::LeftWall);
   c.module.lighting = LightingPreset::StructuredLight;
   c.module.camera.auto_exposure.aec = false;
-  Scenario scenario(c);
-  const cv::Mat a = scenario.view(0.5).native.radiance, b = scenario.view(3.7).native.radiance;
+  return Scenario(c);
+}
+
+TEST(Realism, StructuredLightOnAFlatWallStandsStillInTheImage) {
+  Scenario plain = structuredLightOnWall(0.0);
+  const cv::Mat a = plain.view(0.5).native.radiance, b = plain.view(3.7).native.radiance;
   double lo, hi;
   cv::minMaxLoc(a, &lo, &hi);
   ASSERT_GT(hi, 5 * lo);  // the pattern is there
   EXPECT_LT(cv::norm(a, b, cv::NORM_INF), 1e-3 * hi) << "the module moved 1.6 m along the wall";
-
   // The same light on a textured wall: the texture moves, the pattern does not.
-  render::Material textured;
-  textured.contrast = 0.3;
-  ScenarioConfig t = plainTunnel(textured, Facing::LeftWall);
-  t.module.lighting = LightingPreset::StructuredLight;
-  t.module.camera.auto_exposure.aec = false;
-  Scenario moving(t);
-  EXPECT_GT(cv::norm(moving.view(0.5).native.radiance, moving.view(3.7).native.radiance, cv::NORM_INF), 0.1 * hi);
+  Scenario textured = structuredLightOnWall(0.3);
+  EXPECT_GT(cv::norm(textured.view(0.5).native.radiance, textured.view(3.7).native.radiance, cv::NORM_INF),
+            0.1 * hi);
 }
 
 TEST(Realism, AutoExposureConvergesToTheTargetAndHitsItsLimitsInTheDark) {
