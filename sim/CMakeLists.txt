@@ -11,6 +11,8 @@ add_library(tunnelsim_sim
   scenario.cpp
   run_output.cpp
   contact_sheet.cpp
+  batch.cpp
+  check.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
 target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})

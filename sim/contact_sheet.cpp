@@ -80,4 +80,26 @@ cv::Mat composeSheet(const std::vector<SheetCell>& cells) {
   return sheet;
 }
 
+cv::Mat composeFrameGrid(const std::vector<LabelledFrame>& frames, int columns) {
+  const int side = 192, label = 34, cell_w = side + 8;
+  columns = std::max(1, std::min<int>(columns, int(frames.size())));
+  const int rows = (int(frames.size()) + columns - 1) / columns;
+  cv::Mat sheet(std::max(rows, 1) * (side + label), columns * cell_w, CV_8U, cv::Scalar(255));
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const int x = int(i % columns) * cell_w, y = int(i / columns) * (side + label);
+    if (!frames[i].frame.empty()) {
+      cv::Mat big;
+      cv::resize(frames[i].frame, big, cv::Size(side, side), 0, 0, cv::INTER_NEAREST);
+      big.copyTo(sheet(cv::Rect(x, y + label, side, side)));
+    }
+    // Labels may be long: two lines of at most ~30 characters.
+    const std::string& text = frames[i].label;
+    cv::putText(sheet, text.substr(0, 30), {x + 2, y + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0), 1, cv::LINE_AA);
+    if (text.size() > 30) {
+      cv::putText(sheet, text.substr(30, 30), {x + 2, y + 29}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0), 1, cv::LINE_AA);
+    }
+  }
+  return sheet;
+}
+
 }  // namespace tunnelsim::sim

@@ -24,4 +24,11 @@ std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int se
 /// Lays the cells out: a row per surface, a column per preset.
 cv::Mat composeSheet(const std::vector<SheetCell>& cells);
 
+/// One labelled frame per batch run (from runs/<id>/frame.png), in a grid of `columns`.
+struct LabelledFrame {
+  std::string label;
+  cv::Mat frame;
+};
+cv::Mat composeFrameGrid(const std::vector<LabelledFrame>& frames, int columns);
+
 }  // namespace tunnelsim::sim

@@ -162,7 +162,7 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
   return v;
 }
 
-RunResult Scenario::run() {
+RunResult Scenario::run(const std::atomic<bool>* cancel) {
   const ModuleOptions& m = config_.module;
   const int64_t readout_us = periodUs(m.readout_rate_hz);
   const int64_t lidar_us = periodUs(m.lidar.rate_hz);
@@ -182,6 +182,7 @@ RunResult Scenario::run() {
   int64_t valid_frames = 0;
   int64_t frame_us = camera_.framePeriod_us();
   for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
+    if (cancel && cancel->load()) throw ScenarioCancelled();
     const double t = t_us * 1e-6;
     const auto t0 = Clock::now();
     const render::RenderedView view = exposeAt(t);

@@ -3,6 +3,7 @@
 // the estimators scored against the truth.
 
 #include <Eigen/Core>
+#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -122,6 +123,11 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Thrown by Scenario::run when its cancel flag is set.
+struct ScenarioCancelled : std::exception {
+  const char* what() const noexcept override { return "scenario cancelled"; }
+};
+
 class Scenario {
  public:
   /// Builds the scene, places the module and makes a renderer; throws ScenarioError.
@@ -140,7 +146,8 @@ class Scenario {
   /// Duration simulated: the trajectory plus one readout period to flush the last frames.
   double duration_s() const;
 
-  RunResult run();
+  /// Simulates the whole run; checks `cancel` every frame and throws ScenarioCancelled.
+  RunResult run(const std::atomic<bool>* cancel = nullptr);
   /// What the camera sees at time t: radiance of the native window and the 8-bit frame.
   struct SensorView {
     render::RenderedView native;

@@ -2,5 +2,6 @@ add_executable(tunnelsim
   main.cpp
   bench.cpp
 )
+target_compile_definitions(tunnelsim PRIVATE TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tunnelsim PRIVATE tunnelsim::sim opencv_imgcodecs CLI11::CLI11 fmt::fmt
                                         benchmark::benchmark)

@@ -9,10 +9,15 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
+#include <csignal>
+#include <cstdlib>
+#include <thread>
 
 #include "estimator/score.hpp"
 #include "render/gl_context.hpp"
 #include "render/scene_export.hpp"
+#include "sim/batch.hpp"
+#include "sim/check.hpp"
 #include "sim/config.hpp"
 #include "sim/contact_sheet.hpp"
 #include "sim/run_output.hpp"
@@ -101,6 +106,134 @@ int cmdSheet(const std::string& scenario_path, double time_s, const std::string&
   return 0;
 }
 
+std::atomic<bool> g_cancel{false};
+extern "C" void onSignal(int) { g_cancel = true; }
+
+/// Parses "K/N".
+std::pair<int, int> parseShard(const std::string& text) {
+  int k = 0, n = 0;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> k >> slash >> n) || slash != '/' || n < 1 || k < 0 || k >= n || !in.eof()) {
+    throw UsageError(fmt::format("--shard {}: expected K/N with 0 <= K < N", text));
+  }
+  return {k, n};
+}
+
+/// Runs tools/plot_batch with Debian's interpreter (its matplotlib); a warning if it cannot.
+void plotBatch(const std::string& dir) {
+  const fs::path script = fs::path(TUNNELSIM_SOURCE_DIR) / "tools" / "plot_batch";
+  const std::string cmd = fmt::format("'{}' '{}'", script.string(), dir);
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "warning: plots skipped (tools/plot_batch needs /usr/bin/python3 with python3-matplotlib)\n";
+  }
+}
+
+/// Tables, contact sheet and plots of a batch folder.
+void summarise(const sim::BatchSpec& spec, const std::string& dir) {
+  const auto runs = sim::readRuns(dir);
+  const sim::BatchTables tables = sim::makeTables(spec, runs);
+  if (!tables.markdown.empty()) {
+    sim::writeFileAtomic((fs::path(dir) / "table.md").string(), tables.markdown);
+    sim::writeFileAtomic((fs::path(dir) / "table.csv").string(), tables.csv);
+    std::cout << tables.markdown;
+  }
+  std::vector<sim::LabelledFrame> frames;
+  std::vector<const nlohmann::json*> ordered;
+  for (const auto& [id, j] : runs) ordered.push_back(&j);
+  std::sort(ordered.begin(), ordered.end(), [](auto* a, auto* b) { return (*a)["index"] < (*b)["index"]; });
+  for (const nlohmann::json* j : ordered) {
+    std::string label;
+    for (const auto& [axis, value] : (*j)["labels"].items()) label += (label.empty() ? "" : " ") + value.get<std::string>();
+    if (j->contains("result")) label += fmt::format(" q{:.0f}", (*j)["result"]["flow"]["mean_quality"].get<double>());
+    else label += " FAILED";
+    const fs::path png = fs::path(dir) / "runs" / (*j)["id"].get<std::string>() / "frame.png";
+    frames.push_back({label, fs::exists(png) ? cv::imread(png.string(), cv::IMREAD_GRAYSCALE) : cv::Mat()});
+  }
+  if (!frames.empty()) {
+    const int columns = spec.axes.empty() ? 4 : 0;
+    int cols = columns;
+    for (const sim::BatchAxis& a : spec.axes) if (a.name == spec.table_columns) cols = int(a.values.size());
+    cv::imwrite((fs::path(dir) / "contact_sheet.png").string(), sim::composeFrameGrid(frames, cols > 0 ? cols : 4));
+  }
+  plotBatch(dir);
+}
+
+int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bool resume, const std::string& shard) {
+  const sim::BatchSpec spec = sim::loadBatch(batch_path);
+  sim::BatchOptions o;
+  o.out_dir = out;
+  o.jobs = jobs > 0 ? jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  o.resume = resume;
+  if (!shard.empty()) std::tie(o.shard, o.shards) = parseShard(shard);
+  // One GL context per worker: llvmpipe's own threads would only oversubscribe the cores.
+  if (o.jobs > 1) setenv("LP_NUM_THREADS", "0", 0);
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  o.cancel = &g_cancel;
+  const auto start = std::chrono::steady_clock::now();
+  o.progress = [&](size_t done, size_t total, size_t failed) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = done > 0 ? elapsed / done * (total - done) : 0;
+    const int width = 30, filled = total ? int(width * done / total) : width;
+    std::cerr << fmt::format("\r[{}{}] {}/{} runs, {} failed, ETA {:.0f} s   ", std::string(filled, '#'),
+                             std::string(width - filled, '.'), done, total, failed, eta)
+              << std::flush;
+  };
+  fs::create_directories(out);
+  sim::writeFileAtomic((fs::path(out) / "batch.json").string(),
+                       nlohmann::json{{"batch_file", fs::absolute(batch_path).lexically_normal().string()}}.dump(2) + "\n");
+  const sim::BatchSummary s = sim::runBatch(spec, o);
+  std::cerr << "\n";
+  if (s.cancelled) {
+    std::cerr << fmt::format("interrupted: {} runs recorded in {}/runs.jsonl; --resume goes on\n", s.done + s.skipped, out);
+    return 130;
+  }
+  summarise(spec, out);
+  fmt::print("{} runs ({} skipped as done), {} failed; wrote {}/{{runs.jsonl,table.md,table.csv,contact_sheet.png,plots/}}\n",
+             s.total, s.skipped, s.failed, out);
+  return s.failed > 0 ? 1 : 0;
+}
+
+int cmdMerge(const std::vector<std::string>& dirs, const std::string& out) {
+  std::map<std::string, nlohmann::json> all;
+  std::string batch_file;
+  for (const std::string& dir : dirs) {
+    if (!fs::exists(fs::path(dir) / "runs.jsonl")) throw UsageError(fmt::format("{}: no runs.jsonl", dir));
+    for (auto& [id, j] : sim::readRuns(dir)) all[id] = j;
+    std::ifstream meta(fs::path(dir) / "batch.json");
+    if (meta && batch_file.empty()) batch_file = nlohmann::json::parse(meta).value("batch_file", "");
+    for (const auto& [id, j] : sim::readRuns(dir)) {
+      const fs::path from = fs::path(dir) / "runs" / id, to = fs::path(out) / "runs" / id;
+      if (fs::exists(from) && fs::absolute(from) != fs::absolute(to)) {
+        fs::create_directories(to.parent_path());
+        fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+      }
+    }
+  }
+  sim::writeRuns(out, all);
+  fmt::print("merged {} runs from {} folders into {}/runs.jsonl\n", all.size(), dirs.size(), out);
+  if (!batch_file.empty()) {
+    sim::writeFileAtomic((fs::path(out) / "batch.json").string(), nlohmann::json{{"batch_file", batch_file}}.dump(2) + "\n");
+    summarise(sim::loadBatch(batch_file), out);
+  }
+  return 0;
+}
+
+int cmdCheck(const std::string& suite_path, const std::string& out, const std::string& junit, int jobs) {
+  const sim::CheckSuite suite = sim::loadCheckSuite(suite_path);
+  const int code = cmdBatch(suite.batch.file, out, jobs, false, "");
+  const auto outcomes = sim::evaluateChecks(suite, sim::readRuns(out));
+  int failures = 0;
+  for (const sim::CheckOutcome& o : outcomes) {
+    fmt::print("{} {}: {}\n", o.passed ? "PASS" : "FAIL", o.name, o.message);
+    failures += !o.passed;
+  }
+  if (!junit.empty()) sim::writeFileAtomic(junit, sim::junitXml(suite, outcomes));
+  fmt::print("{} passed, {} failed\n", outcomes.size() - failures, failures);
+  return failures > 0 || code != 0 ? 1 : 0;
+}
+
 int cmdReplay(const std::string& log_path, const std::string& truth_path, const std::string& scenario_path) {
   const estimator::SensorLog log = estimator::readLogFile(log_path);
   sim::EstimatorsOptions options;
@@ -184,6 +317,28 @@ int main(int argc, char** argv) {
   replay->add_option("--truth", truth_path, "truth.csv to score against");
   replay->add_option("--config", scenario, "scenario YAML whose estimator options to use");
 
+  CLI::App* batch = app.add_subcommand("batch", "Run a batch of scenarios (a matrix of overrides) on all cores");
+  std::string batch_path, shard;
+  int jobs = 0;
+  bool resume = false;
+  batch->add_option("batch", batch_path, "batch YAML")->required();
+  batch->add_option("--out", out, "output folder (default out/<batch name>)");
+  batch->add_option("--jobs", jobs, "worker threads (default: all cores)");
+  batch->add_flag("--resume", resume, "skip the runs already in OUT/runs.jsonl");
+  batch->add_option("--shard", shard, "run only shard K of N (K/N), for clusters");
+
+  CLI::App* merge = app.add_subcommand("merge", "Merge the runs of shard folders and make the tables");
+  std::vector<std::string> merge_dirs;
+  merge->add_option("dirs", merge_dirs, "shard folders")->required();
+  merge->add_option("--out", out, "merged folder")->required();
+
+  CLI::App* check = app.add_subcommand("check", "Run a check suite: a batch and bounds on its results");
+  std::string suite_path, junit;
+  check->add_option("suite", suite_path, "check suite YAML")->required();
+  check->add_option("--out", out, "output folder (default out/<suite name>)");
+  check->add_option("--junit", junit, "write a JUnit XML report here");
+  check->add_option("--jobs", jobs, "worker threads (default: all cores)");
+
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene tools");
   CLI::App* scene_export = scene_cmd->add_subcommand("export", "Write a scene's geometry to OBJ/glTF/PLY/STL");
   std::string scene_path;
@@ -214,6 +369,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*replay) return cmdReplay(log_path, truth_path, scenario);
+    auto defaultOut = [&](const std::string& file) {
+      return out.empty() ? (fs::path("out") / fs::path(file).stem()).string() : out;
+    };
+    if (*batch) return cmdBatch(batch_path, defaultOut(batch_path), jobs, resume, shard);
+    if (*merge) return cmdMerge(merge_dirs, out);
+    if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs);
     if (*scene_export) {
       render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);
       fmt::print("wrote {}\n", out);

@@ -1,0 +1,13 @@
+# A small batch for CI and first contact (well under a minute on two cores): the concrete
+# floor 1 m below, 3 m at 0.5 m/s, with and without the LEDs, two seeds.
+base: floor_leds.yaml
+overrides:
+  trajectory.distance_m: 3.0
+matrix:
+  - name: lighting
+    key: module.lighting
+    values: [leds, no_leds]
+  - name: seed
+    key: seed
+    values: [1, 2]
+table: {rows: lighting, columns: seed}

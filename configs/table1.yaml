@@ -1,0 +1,15 @@
+# The field test: the passenger tunnel, 3 surfaces × 4 lighting presets, 50 m each, both
+# estimators, beside the field result of the standard algorithm.
+base: passenger_tunnel.yaml
+matrix:
+  - name: surface
+    key: trajectory.facing
+    values: {floor: floor, side_wall: left_wall, ceiling: ceiling}
+  - name: lighting
+    key: module.lighting
+    values: [no_leds, leds, structured_light, leds_and_structured_light]
+  - name: seed
+    key: seed
+    values: [1]
+table: {rows: surface, columns: lighting}
+reference: {file: table1_reference.yaml, estimator: standard}

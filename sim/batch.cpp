@@ -1,0 +1,446 @@
+#include "sim/batch.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sim/config.hpp"
+#include "sim/random.hpp"
+#include "sim/run_output.hpp"
+
+namespace tunnelsim::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string scalarText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+/// Collects problems of a batch file with their lines.
+struct Problems {
+  std::string file;
+  std::vector<ConfigIssue> issues;
+  void add(const YAML::Node& at, const std::string& key, const std::string& message) {
+    issues.push_back({file, at && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, key, message});
+  }
+};
+
+std::vector<std::pair<std::string, YAML::Node>> overrideList(const YAML::Node& map, const std::string& key,
+                                                             Problems& p) {
+  std::vector<std::pair<std::string, YAML::Node>> out;
+  if (!map) return out;
+  if (!map.IsMap()) {
+    p.add(map, key, "expected a map of key paths to values");
+    return out;
+  }
+  for (const auto& kv : map) out.emplace_back(kv.first.as<std::string>(), kv.second);
+  return out;
+}
+
+BatchAxis parseAxis(const YAML::Node& n, size_t i, Problems& p) {
+  BatchAxis axis;
+  const std::string where = fmt::format("matrix[{}]", i);
+  if (!n.IsMap() || !n["key"] || !n["values"]) {
+    p.add(n, where, "expected {key: a.key.path, values: [...] or {label: value}, name: optional}");
+    return axis;
+  }
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "key" && k != "values" && k != "name") p.add(kv.first, where + "." + k, "unknown key (expected key, values, name)");
+  }
+  axis.key = n["key"].as<std::string>();
+  axis.name = n["name"] ? n["name"].as<std::string>() : axis.key;
+  const YAML::Node values = n["values"];
+  if (values.IsSequence()) {
+    for (const YAML::Node& v : values) {
+      axis.labels.push_back(v.IsScalar() ? v.Scalar() : fmt::format("v{}", axis.values.size()));
+      axis.values.push_back(v);
+    }
+  } else if (values.IsMap()) {
+    for (const auto& kv : values) {
+      axis.labels.push_back(kv.first.as<std::string>());
+      axis.values.push_back(kv.second);
+    }
+  }
+  if (axis.values.empty()) p.add(values, where + ".values", "expected a non-empty list or map of values");
+  return axis;
+}
+
+/// Sets a dotted key path in a YAML tree, making maps on the way. A scenario's `scene: file`
+/// becomes `scene: {file: ...}` so that scene keys can be overridden.
+void setPath(YAML::Node root, const std::string& path, const YAML::Node& value) {
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  if (parts.size() > 1 && parts[0] == "scene" && root["scene"] && root["scene"].IsScalar()) {
+    YAML::Node scene(YAML::NodeType::Map);
+    scene["file"] = root["scene"].Scalar();
+    root["scene"] = scene;
+  }
+  YAML::Node node = root;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (!node[parts[i]] || !node[parts[i]].IsMap()) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    node.reset(node[parts[i]]);
+  }
+  node[parts.back()] = YAML::Clone(value);
+}
+
+uint64_t fnv1a(const std::string& text) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+std::string slug(const std::string& label) {
+  std::string out;
+  for (char c : label) out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+  return out;
+}
+
+}  // namespace
+
+BatchSpec loadBatch(const std::string& path) {
+  Problems p{path, {}};
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError({{path, 0, "", "cannot read batch file"}});
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({{path, e.mark.line + 1, "", "YAML syntax error: " + e.msg}});
+  }
+  BatchSpec spec;
+  spec.file = path;
+  if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of batch keys"}});
+  const std::set<std::string> known = {"base", "matrix", "variants", "overrides", "table", "reference"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (!known.count(k)) {
+      std::string hint;
+      for (const std::string& c : known)
+        if (editDistance(k, c) <= 2) hint = fmt::format(" (did you mean '{}'?)", c);
+      p.add(kv.first, k, "unknown key" + hint);
+    }
+  }
+  const fs::path dir = fs::path(path).parent_path();
+  if (!root["base"] || !root["base"].IsScalar()) {
+    p.add(root, "base", "missing: name the base scenario (base: scenario.yaml)");
+  } else {
+    spec.base_file = (dir / root["base"].as<std::string>()).lexically_normal().string();
+    try {
+      spec.base = YAML::LoadFile(spec.base_file);
+    } catch (const YAML::Exception&) {
+      p.add(root["base"], "base", fmt::format("cannot read base scenario '{}'", spec.base_file));
+    }
+  }
+  const YAML::Node matrix = root["matrix"];
+  if (matrix && !matrix.IsSequence()) p.add(matrix, "matrix", "expected a list of axes");
+  if (matrix && matrix.IsSequence()) {
+    for (size_t i = 0; i < matrix.size(); ++i) spec.axes.push_back(parseAxis(matrix[i], i, p));
+  }
+  const std::vector<std::pair<std::string, YAML::Node>> common = overrideList(root["overrides"], "overrides", p);
+  if (const YAML::Node variants = root["variants"]) {
+    if (!variants.IsMap()) p.add(variants, "variants", "expected a map of named override sets");
+    else
+      for (const auto& kv : variants) {
+        BatchVariant v{kv.first.as<std::string>(), overrideList(kv.second, "variants." + kv.first.as<std::string>(), p)};
+        spec.variants.push_back(v);
+      }
+  }
+  if (spec.variants.empty()) spec.variants.push_back({"", {}});
+  for (BatchVariant& v : spec.variants) v.overrides.insert(v.overrides.begin(), common.begin(), common.end());
+  std::set<std::string> names;
+  for (const BatchAxis& a : spec.axes) names.insert(a.name);
+  if (const YAML::Node table = root["table"]) {
+    spec.table_rows = table["rows"] ? table["rows"].as<std::string>() : "";
+    spec.table_columns = table["columns"] ? table["columns"].as<std::string>() : "";
+    for (const std::string& axis : {spec.table_rows, spec.table_columns}) {
+      if (!names.count(axis)) p.add(table, "table", fmt::format("'{}' is not the name of a matrix axis", axis));
+    }
+  }
+  if (const YAML::Node ref = root["reference"]) {
+    BatchReference r;
+    r.file = ref["file"] ? (dir / ref["file"].as<std::string>()).lexically_normal().string() : "";
+    if (ref["estimator"]) r.estimator = ref["estimator"].as<std::string>();
+    try {
+      const YAML::Node cells = YAML::LoadFile(r.file)["cells"];
+      for (const auto& row : cells)
+        for (const auto& col : row.second) r.cells[row.first.as<std::string>()][col.first.as<std::string>()] = col.second.as<double>();
+      spec.reference = r;
+    } catch (const YAML::Exception& e) {
+      p.add(ref, "reference", fmt::format("cannot read reference cells from '{}': {}", r.file, e.what()));
+    }
+  }
+  if (!p.issues.empty()) throw ConfigError(p.issues);
+  return spec;
+}
+
+std::vector<BatchRun> expandBatch(const BatchSpec& spec) {
+  std::vector<BatchRun> runs;
+  size_t combos = 1;
+  for (const BatchAxis& a : spec.axes) combos *= a.values.size();
+  for (const BatchVariant& variant : spec.variants) {
+    for (size_t c = 0; c < combos; ++c) {
+      BatchRun run;
+      run.index = runs.size();
+      run.overrides = variant.overrides;
+      std::vector<std::string> parts;
+      if (!variant.name.empty()) {
+        run.labels["variant"] = variant.name;
+        parts.push_back(variant.name);
+      }
+      size_t rest = c;
+      std::vector<size_t> pick(spec.axes.size());
+      for (size_t a = spec.axes.size(); a-- > 0;) {  // the last axis varies fastest
+        pick[a] = rest % spec.axes[a].values.size();
+        rest /= spec.axes[a].values.size();
+      }
+      for (size_t a = 0; a < spec.axes.size(); ++a) {
+        const BatchAxis& axis = spec.axes[a];
+        run.labels[axis.name] = axis.labels[pick[a]];
+        run.overrides.emplace_back(axis.key, axis.values[pick[a]]);
+        parts.push_back(slug(axis.labels[pick[a]]));
+      }
+      // The id hashes only this run's own overrides, so editing other runs leaves it alone.
+      std::vector<std::string> canonical;
+      for (const auto& [key, value] : run.overrides) canonical.push_back(key + "=" + scalarText(value));
+      std::sort(canonical.begin(), canonical.end());
+      std::string joined;
+      for (const std::string& s : canonical) joined += s + ";";
+      std::string readable;
+      for (const std::string& s : parts) readable += (readable.empty() ? "" : "-") + s;
+      run.id = fmt::format("{}{}{:08x}", readable, readable.empty() ? "" : "-", fnv1a(joined) & 0xffffffffu);
+      runs.push_back(run);
+    }
+  }
+  return runs;
+}
+
+std::string runScenarioText(const BatchSpec& spec, const BatchRun& run) {
+  YAML::Node root = YAML::Clone(spec.base);
+  for (const auto& [key, value] : run.overrides) setPath(root, key, value);
+  YAML::Emitter e;
+  e << root;
+  return e.c_str();
+}
+
+std::map<std::string, nlohmann::json> readRuns(const std::string& dir) {
+  std::map<std::string, nlohmann::json> runs;
+  std::ifstream in(fs::path(dir) / "runs.jsonl");
+  std::string line;
+  while (std::getline(in, line)) {
+    try {
+      const nlohmann::json j = nlohmann::json::parse(line);
+      runs[j.at("id").get<std::string>()] = j;
+    } catch (const nlohmann::json::exception&) {
+      // a line torn by a kill mid-write: that run did not finish
+    }
+  }
+  return runs;
+}
+
+void writeRuns(const std::string& dir, const std::map<std::string, nlohmann::json>& runs) {
+  std::vector<const nlohmann::json*> ordered;
+  for (const auto& [id, j] : runs) ordered.push_back(&j);
+  std::sort(ordered.begin(), ordered.end(), [](const nlohmann::json* a, const nlohmann::json* b) {
+    return std::make_pair(a->value("index", size_t(0)), a->value("id", std::string())) <
+           std::make_pair(b->value("index", size_t(0)), b->value("id", std::string()));
+  });
+  std::string text;
+  for (const nlohmann::json* j : ordered) text += j->dump() + "\n";
+  fs::create_directories(dir);
+  writeFileAtomic((fs::path(dir) / "runs.jsonl").string(), text);
+}
+
+namespace {
+
+/// Runs one scenario of the batch; returns its runs.jsonl record.
+nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOptions& o) {
+  nlohmann::json record;
+  record["index"] = run.index;
+  record["id"] = run.id;
+  record["labels"] = run.labels;
+  for (const auto& [key, value] : run.overrides) record["overrides"][key] = scalarText(value);
+  try {
+    const ScenarioConfig config = loadScenarioText(runScenarioText(spec, run),
+                                                   fmt::format("{} (run {})", spec.file, run.id),
+                                                   fs::path(spec.base_file).parent_path().string());
+    record["seed"] = config.seed;
+    Scenario scenario(config);
+    const RunResult result = scenario.run(o.cancel);
+    record["result"] = resultJson(config, result);
+    if (o.write_runs) {
+      const std::string dir = (fs::path(o.out_dir) / "runs" / run.id).string();
+      writeRunOutputs(dir, config, result);
+      const cv::Mat frame = scenario.view(0.5 * scenario.duration_s()).frame;
+      cv::imwrite((fs::path(dir) / "frame.png").string(), frame);
+    }
+    record["status"] = "ok";
+  } catch (const ScenarioCancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    record["status"] = "failed";
+    record["error"] = e.what();
+  }
+  return record;
+}
+
+/// Appends whole lines to runs.jsonl with single O_APPEND writes.
+class RunsLog {
+ public:
+  explicit RunsLog(const std::string& dir) {
+    fs::create_directories(dir);
+    fd_ = ::open((fs::path(dir) / "runs.jsonl").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd_ < 0) throw std::runtime_error(fmt::format("{}/runs.jsonl: cannot open", dir));
+  }
+  ~RunsLog() { ::close(fd_); }
+  void append(const nlohmann::json& record) {
+    const std::string line = record.dump() + "\n";
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (::write(fd_, line.data(), line.size()) != ssize_t(line.size())) {
+      throw std::runtime_error("runs.jsonl: short write");
+    }
+  }
+
+ private:
+  int fd_;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
+  std::vector<BatchRun> all = expandBatch(spec);
+  BatchSummary summary;
+  std::map<std::string, nlohmann::json> existing;
+  if (o.resume) {
+    existing = readRuns(o.out_dir);
+    writeRuns(o.out_dir, existing);  // drops a torn last line before we append
+  } else {
+    fs::remove(fs::path(o.out_dir) / "runs.jsonl");
+  }
+  std::vector<const BatchRun*> todo;
+  for (const BatchRun& run : all) {
+    if (int(run.index % o.shards) != o.shard) continue;
+    ++summary.total;
+    if (existing.count(run.id)) {
+      ++summary.skipped;
+      continue;
+    }
+    todo.push_back(&run);
+  }
+  RunsLog log(o.out_dir);
+  std::atomic<size_t> next{0};
+  std::mutex progress_mutex;
+  auto worker = [&] {
+    for (size_t i; (i = next++) < todo.size();) {
+      if (o.cancel && o.cancel->load()) return;
+      nlohmann::json record;
+      try {
+        record = runOne(spec, *todo[i], o);
+      } catch (const ScenarioCancelled&) {
+        return;
+      }
+      log.append(record);
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++summary.done;
+      if (record["status"] != "ok") ++summary.failed;
+      if (o.progress) o.progress(summary.done + summary.skipped, summary.total, summary.failed);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::max(o.jobs, 1); ++t) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  summary.cancelled = o.cancel && o.cancel->load();
+  if (!summary.cancelled) writeRuns(o.out_dir, readRuns(o.out_dir));
+  for (const auto& [id, j] : existing)
+    if (j.value("status", "") != "ok") ++summary.failed;
+  return summary;
+}
+
+BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs) {
+  const BatchAxis* rows = nullptr;
+  const BatchAxis* cols = nullptr;
+  for (const BatchAxis& a : spec.axes) {
+    if (a.name == spec.table_rows) rows = &a;
+    if (a.name == spec.table_columns) cols = &a;
+  }
+  BatchTables t;
+  if (!rows || !cols) return t;
+  // Estimators seen in the results, in name order.
+  std::set<std::string> estimators;
+  for (const auto& [id, j] : runs)
+    if (j.contains("result")) for (const auto& [name, v] : j["result"]["estimators"].items()) estimators.insert(name);
+  std::vector<std::string> variants;
+  for (const BatchVariant& v : spec.variants) variants.push_back(v.name);
+
+  t.markdown = fmt::format("| {} | estimator |", rows->name);
+  for (const std::string& c : cols->labels) t.markdown += fmt::format(" {} |", c);
+  t.markdown += "\n|---|---|";
+  for (size_t i = 0; i < cols->labels.size(); ++i) t.markdown += "---|";
+  t.markdown += "\n";
+  t.csv = "variant,row,estimator,column,mean_m,spread_m,runs,failed,reference_m,error_m\n";
+  for (const std::string& variant : variants) {
+    for (const std::string& row : rows->labels) {
+      for (const std::string& est : estimators) {
+        const std::string row_name = variant.empty() ? row : variant + " / " + row;
+        t.markdown += fmt::format("| {} | {} |", row_name, est);
+        for (const std::string& col : cols->labels) {
+          std::vector<double> values;
+          int failed = 0;
+          for (const auto& [id, j] : runs) {
+            const auto labels = j.value("labels", nlohmann::json::object());
+            if (labels.value(rows->name, "") != row || labels.value(cols->name, "") != col ||
+                labels.value("variant", "") != variant)
+              continue;
+            if (j.value("status", "") != "ok") {
+              ++failed;
+              continue;
+            }
+            values.push_back(j["result"]["estimators"][est]["distance_m"].get<double>());
+          }
+          double mean = 0, spread = 0;
+          for (double v : values) mean += v;
+          if (!values.empty()) mean /= values.size();
+          for (double v : values) spread += (v - mean) * (v - mean);
+          spread = values.size() > 1 ? std::sqrt(spread / (values.size() - 1)) : 0.0;
+          std::optional<double> ref;
+          if (spec.reference && spec.reference->estimator == est && spec.reference->cells.count(row) &&
+              spec.reference->cells.at(row).count(col)) {
+            ref = spec.reference->cells.at(row).at(col);
+          }
+          std::string cell = values.empty() ? "—" : fmt::format("{:.2f}", mean);
+          if (values.size() > 1) cell += fmt::format(" ± {:.2f}", spread);
+          if (ref && !values.empty()) cell += fmt::format(" (field {:.2f}, {:+.2f})", *ref, mean - *ref);
+          if (failed) cell += fmt::format(" [{} failed]", failed);
+          t.markdown += " " + cell + " |";
+          t.csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", variant, row, est, col,
+                               values.empty() ? "" : fmt::format("{:.4f}", mean),
+                               values.empty() ? "" : fmt::format("{:.4f}", spread), values.size(), failed,
+                               ref ? fmt::format("{:.4f}", *ref) : "",
+                               ref && !values.empty() ? fmt::format("{:.4f}", mean - *ref) : "");
+        }
+        t.markdown += "\n";
+      }
+    }
+  }
+  t.markdown += "\nDistance in metres: the mean over a cell's runs, ± their sample standard deviation where "
+                "there are several (seeds), and the field value with the difference where the batch has a reference.\n";
+  return t;
+}
+
+}  // namespace tunnelsim::sim

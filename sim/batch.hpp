@@ -1,0 +1,94 @@
+#pragma once
+// Scenario batches: a base scenario crossed with a matrix of overrides, run on all cores,
+// recorded run by run in runs.jsonl, resumable, shardable, and summarised in tables.
+
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tunnelsim::sim {
+
+/// One axis of the matrix: a config key path and its values, each with a label.
+struct BatchAxis {
+  std::string name;                  ///< label of the axis (defaults to the key path)
+  std::string key;                   ///< dotted key path into the scenario, e.g. trajectory.facing
+  std::vector<std::string> labels;   ///< one per value, for ids and tables
+  std::vector<YAML::Node> values;
+};
+
+/// A named set of overrides crossed with the matrix.
+struct BatchVariant {
+  std::string name;
+  std::vector<std::pair<std::string, YAML::Node>> overrides;
+};
+
+/// Where a reference table (field measurements) sits and which estimator it is compared with.
+struct BatchReference {
+  std::string file;                  ///< YAML: cells: {row label: {column label: value}}
+  std::string estimator = "standard";
+  std::map<std::string, std::map<std::string, double>> cells;
+};
+
+struct BatchSpec {
+  std::string file;                  ///< the batch file
+  std::string base_file;             ///< the base scenario
+  YAML::Node base;                   ///< its YAML
+  std::vector<BatchAxis> axes;
+  std::vector<BatchVariant> variants;  ///< empty: one unnamed variant
+  std::string table_rows, table_columns;  ///< axis names laid out in the table
+  std::optional<BatchReference> reference;
+};
+
+/// One run of the batch: its overrides in matrix order and a stable id.
+struct BatchRun {
+  size_t index = 0;                  ///< position in matrix order
+  std::string id;                    ///< readable and stable: labels joined, plus a hash
+  std::map<std::string, std::string> labels;  ///< axis name (and "variant") -> label
+  std::vector<std::pair<std::string, YAML::Node>> overrides;
+};
+
+/// Reads a batch file; throws ConfigError with every problem found.
+BatchSpec loadBatch(const std::string& path);
+/// Expands the matrix (axes in order, the last varying fastest; variants outermost).
+std::vector<BatchRun> expandBatch(const BatchSpec& spec);
+/// The scenario YAML of one run: the base with the run's overrides applied.
+std::string runScenarioText(const BatchSpec& spec, const BatchRun& run);
+
+struct BatchOptions {
+  std::string out_dir;
+  int jobs = 1;                      ///< worker threads
+  bool resume = false;               ///< skip runs already in runs.jsonl
+  int shard = 0, shards = 1;         ///< run only indices ≡ shard (mod shards)
+  bool write_runs = true;            ///< per-run folders (log.csv, ..., frame.png)
+  const std::atomic<bool>* cancel = nullptr;  ///< set to stop early (runs under way are dropped)
+  /// Called after each run with (done, total, failed); from worker threads, serialised.
+  std::function<void(size_t, size_t, size_t)> progress;
+};
+
+struct BatchSummary {
+  size_t total = 0, done = 0, failed = 0, skipped = 0;
+  bool cancelled = false;
+};
+
+/// Runs the batch, appending to out_dir/runs.jsonl, then rewrites it in matrix order.
+BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& options);
+
+/// The runs.jsonl records of a folder, by id (a torn last line is ignored).
+std::map<std::string, nlohmann::json> readRuns(const std::string& dir);
+/// Writes records in matrix order (by "index"), atomically.
+void writeRuns(const std::string& dir, const std::map<std::string, nlohmann::json>& runs);
+
+/// table.md and table.csv: rows = table_rows × estimator, columns = table_columns; each cell the
+/// mean distance over the other axes (seeds), its spread, and the reference with the error.
+struct BatchTables {
+  std::string markdown, csv;
+};
+BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs);
+
+}  // namespace tunnelsim::sim
