@@ -21,7 +21,8 @@ tunnelsim_test(sim_tests
   sim/test_trajectory.cpp
   sim/test_sensors.cpp
   sim/test_end_to_end.cpp
-  sim/test_realism.cpp)
+  sim/test_realism.cpp
+  sim/test_batch.cpp)
 tunnelsim_test(cli_tests
   tools/test_cli.cpp)
 add_dependencies(cli_tests tunnelsim)

@@ -1,0 +1,201 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/batch.hpp"
+#include "sim/check.hpp"
+#include "sim/config_binder.hpp"
+#include "support.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Batch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("tunnelsim_batch_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A very short base scenario: 0.15 m of floor, so each run takes about a second.
+    std::ofstream(dir_ / "base.yaml") << "scene: " << test::sourcePath("scenes/concrete_tunnel.yaml") << "\n"
+                                      << "trajectory: {facing: floor, standoff_m: 1.0, distance_m: 0.15}\n"
+                                      << "module: {lighting: leds}\n";
+  }
+  fs::path batchFile(const std::string& body) {
+    std::ofstream(dir_ / "batch.yaml") << "base: base.yaml\n" << body;
+    return dir_ / "batch.yaml";
+  }
+  const std::string kMatrix =
+      "matrix:\n"
+      "  - {name: lighting, key: module.lighting, values: [leds, no_leds]}\n"
+      "  - {name: seed, key: seed, values: [1, 2]}\n"
+      "table: {rows: lighting, columns: seed}\n";
+  BatchOptions options(const std::string& out, int jobs = 1) {
+    BatchOptions o;
+    o.out_dir = (dir_ / out).string();
+    o.jobs = jobs;
+    o.write_runs = false;
+    return o;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Batch, MatrixExpandsInOrderWithReadableStableIds) {
+  const BatchSpec spec = loadBatch(batchFile(kMatrix).string());
+  const std::vector<BatchRun> runs = expandBatch(spec);
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[0].labels.at("lighting"), "leds");
+  EXPECT_EQ(runs[0].labels.at("seed"), "1");
+  EXPECT_EQ(runs[1].labels.at("seed"), "2");  // the last axis varies fastest
+  EXPECT_EQ(runs[2].labels.at("lighting"), "no_leds");
+  EXPECT_EQ(runs[0].id.rfind("leds-1-", 0), 0u) << runs[0].id;
+
+  // Adding a seed and a lighting value leaves the ids of the existing runs as they were.
+  const BatchSpec grown = loadBatch(batchFile(
+      "matrix:\n"
+      "  - {name: lighting, key: module.lighting, values: [leds, no_leds, structured_light]}\n"
+      "  - {name: seed, key: seed, values: [1, 2, 3]}\n").string());
+  std::set<std::string> ids;
+  for (const BatchRun& r : expandBatch(grown)) ids.insert(r.id);
+  for (const BatchRun& r : runs) EXPECT_TRUE(ids.count(r.id)) << r.id;
+}
+
+TEST_F(Batch, VariantsCrossTheMatrixAndOverridesReachTheScenario) {
+  const BatchSpec spec = loadBatch(batchFile(kMatrix +
+                                             "overrides: {trajectory.speed_mps: 0.4}\n"
+                                             "variants:\n"
+                                             "  firmware: {}\n"
+                                             "  gazebo: {module.flow.method: klt, scene.materials.concrete_floor.contrast: 0.5}\n")
+                                       .string());
+  const std::vector<BatchRun> runs = expandBatch(spec);
+  ASSERT_EQ(runs.size(), 8u);
+  EXPECT_EQ(runs[0].labels.at("variant"), "firmware");
+  EXPECT_EQ(runs[4].labels.at("variant"), "gazebo");
+  const ScenarioConfig c = loadScenarioText(runScenarioText(spec, runs[5]), "run", dir_.string());
+  EXPECT_EQ(c.module.flow.method, FlowMethodKind::Klt);
+  EXPECT_DOUBLE_EQ(c.trajectory.speed_mps, 0.4);
+  EXPECT_DOUBLE_EQ(c.scene.materials.at("concrete_floor").contrast, 0.5);
+  EXPECT_EQ(c.seed, 2u);
+}
+
+TEST_F(Batch, BadBatchFilesAreReportedWithLines) {
+  try {
+    loadBatch(batchFile("matrixx: []\ntable: {rows: nope, columns: seed}\n").string());
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 3u);
+    EXPECT_EQ(e.issues()[0].text(), (dir_ / "batch.yaml").string() + ":2: matrixx: unknown key (did you mean 'matrix'?)");
+    EXPECT_NE(e.issues()[1].text().find("'nope' is not the name of a matrix axis"), std::string::npos);
+  }
+}
+
+TEST_F(Batch, JobsAndShardsGiveTheSameRecords) {
+  const BatchSpec spec = loadBatch(batchFile(kMatrix).string());
+  const BatchSummary one = runBatch(spec, options("jobs1", 1));
+  EXPECT_EQ(one.done, 4u);
+  EXPECT_EQ(one.failed, 0u);
+  runBatch(spec, options("jobs2", 2));
+  const std::string reference = slurp(dir_ / "jobs1" / "runs.jsonl");
+  EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 4);
+  EXPECT_EQ(slurp(dir_ / "jobs2" / "runs.jsonl"), reference);
+
+  for (int k = 0; k < 2; ++k) {
+    BatchOptions o = options("shard" + std::to_string(k), 2);
+    o.shard = k;
+    o.shards = 2;
+    EXPECT_EQ(runBatch(spec, o).done, 2u);
+  }
+  std::map<std::string, nlohmann::json> merged = readRuns((dir_ / "shard0").string());
+  for (auto& [id, j] : readRuns((dir_ / "shard1").string())) merged[id] = j;
+  writeRuns((dir_ / "merged").string(), merged);
+  EXPECT_EQ(slurp(dir_ / "merged" / "runs.jsonl"), reference);
+  // And the tables made from either are the same bytes.
+  EXPECT_EQ(makeTables(spec, merged).markdown, makeTables(spec, readRuns((dir_ / "jobs1").string())).markdown);
+}
+
+TEST_F(Batch, ResumeAfterAnInterruptionGivesTheSameRecords) {
+  const BatchSpec spec = loadBatch(batchFile(kMatrix).string());
+  runBatch(spec, options("full"));
+  const std::string full = slurp(dir_ / "full" / "runs.jsonl");
+  // An interrupted batch: two runs recorded and a third torn mid-write by the kill.
+  fs::create_directories(dir_ / "cut");
+  std::istringstream lines(full);
+  std::string a, b, c;
+  std::getline(lines, a), std::getline(lines, b), std::getline(lines, c);
+  std::ofstream(dir_ / "cut" / "runs.jsonl") << a << "\n" << b << "\n" << c.substr(0, c.size() / 2);
+  BatchOptions o = options("cut");
+  o.resume = true;
+  const BatchSummary s = runBatch(spec, o);
+  EXPECT_EQ(s.skipped, 2u);
+  EXPECT_EQ(s.done, 2u);
+  EXPECT_EQ(slurp(dir_ / "cut" / "runs.jsonl"), full);
+}
+
+TEST_F(Batch, ARunWithABadOverrideFailsAloneWithItsError) {
+  const BatchSpec spec = loadBatch(batchFile(
+      "matrix:\n  - {name: seed, key: seed, values: [1]}\n"
+      "variants:\n  good: {}\n  bad: {trajectory.standof_m: 2}\n  worse: {trajectory.standoff_m: -1}\n").string());
+  const BatchSummary s = runBatch(spec, options("mixed", 2));
+  EXPECT_EQ(s.done, 3u);
+  EXPECT_EQ(s.failed, 2u);
+  const auto runs = readRuns((dir_ / "mixed").string());
+  int ok = 0;
+  for (const auto& [id, j] : runs) {
+    if (j["labels"]["variant"] == "good") {
+      EXPECT_EQ(j["status"], "ok");
+      EXPECT_TRUE(j["result"].contains("estimators"));
+      ++ok;
+    } else {
+      EXPECT_EQ(j["status"], "failed");
+      const std::string error = j["error"];
+      EXPECT_TRUE(error.find("unknown key (did you mean 'standoff_m'?)") != std::string::npos ||
+                  error.find("expected a number > 0, got -1") != std::string::npos)
+          << error;
+    }
+  }
+  EXPECT_EQ(ok, 1);
+}
+
+TEST_F(Batch, TablesPutTheReferenceBesideEachCell) {
+  std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15, '2': 0.15}\n";
+  const BatchSpec spec = loadBatch(batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n").string());
+  runBatch(spec, options("t"));
+  const BatchTables t = makeTables(spec, readRuns((dir_ / "t").string()));
+  EXPECT_NE(t.markdown.find("| leds | standard |"), std::string::npos) << t.markdown;
+  EXPECT_NE(t.markdown.find("(field 0.15,"), std::string::npos) << t.markdown;
+  EXPECT_NE(t.csv.find(",leds,standard,1,"), std::string::npos) << t.csv;
+}
+
+TEST_F(Batch, CheckSuiteFailsOnABreach) {
+  std::ofstream(dir_ / "suite.yaml") << "batch: batch.yaml\nchecks:\n"
+                                        "  - {name: lit, where: {lighting: leds}, metric: valid_readout_fraction, min: 0.9}\n"
+                                        "  - {name: too_strict, where: {lighting: leds}, metric: abs_error_pct, max: -1}\n"
+                                        "  - {name: none, where: {lighting: purple}, metric: distance_m, max: 1}\n";
+  batchFile(kMatrix);
+  const CheckSuite suite = loadCheckSuite((dir_ / "suite.yaml").string());
+  runBatch(suite.batch, options("c"));
+  const auto outcomes = evaluateChecks(suite, readRuns((dir_ / "c").string()));
+  ASSERT_EQ(outcomes.size(), 3u);
+  EXPECT_TRUE(outcomes[0].passed) << outcomes[0].message;
+  EXPECT_FALSE(outcomes[1].passed);
+  EXPECT_FALSE(outcomes[2].passed);
+  EXPECT_EQ(outcomes[2].message, "no run matches");
+  const std::string xml = junitXml(suite, outcomes);
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"2\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"tunnelsim.check\" name=\"too_strict\">"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim
