@@ -1,8 +1,8 @@
 # A small batch for CI and first contact (well under a minute on two cores): the concrete
-# floor 1 m below, 3 m at 0.5 m/s, with and without the LEDs, two seeds.
+# floor 1 m below, 1.5 m at 0.5 m/s, with and without the LEDs, two seeds.
 base: floor_leds.yaml
 overrides:
-  trajectory.distance_m: 3.0
+  trajectory.distance_m: 1.5
 matrix:
   - name: lighting
     key: module.lighting
