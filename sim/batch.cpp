@@ -115,14 +115,7 @@ std::string slug(const std::string& label) {
 
 BatchSpec loadBatch(const std::string& path) {
   Problems p{path, {}};
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError({{path, 0, "", "cannot read batch file"}});
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({{path, e.mark.line + 1, "", "YAML syntax error: " + e.msg}});
-  }
+  const YAML::Node root = loadYamlFile(path, "batch file");
   BatchSpec spec;
   spec.file = path;
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of batch keys"}});

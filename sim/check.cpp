@@ -20,14 +20,7 @@ const std::vector<std::string>& checkMetrics() {
 }
 
 CheckSuite loadCheckSuite(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError({{path, 0, "", "cannot read check suite"}});
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({{path, e.mark.line + 1, "", "YAML syntax error: " + e.msg}});
-  }
+  const YAML::Node root = loadYamlFile(path, "check suite");
   std::vector<ConfigIssue> issues;
   auto issue = [&](const YAML::Node& at, const std::string& key, const std::string& message) {
     issues.push_back({path, at && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, key, message});

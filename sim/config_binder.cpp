@@ -203,6 +203,16 @@ void Binder::finish() {
   }
 }
 
+YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError({{path, 0, "", "cannot read " + what}});
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({{path, e.mark.line + 1, "", "YAML syntax error: " + e.msg}});
+  }
+}
+
 int editDistance(const std::string& a, const std::string& b) {
   std::vector<int> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = int(j);

@@ -169,6 +169,10 @@ void Binder::choice(const std::string& key, E& v, const std::vector<std::pair<st
   issue(node_[key], key, "expected one of " + list + ", got '" + text + "'");
 }
 
+/// Parses a YAML file; a missing file or a syntax error becomes a ConfigError with its line.
+/// `what` names the file's role in the message ("batch file", "check suite").
+YAML::Node loadYamlFile(const std::string& path, const std::string& what);
+
 /// Levenshtein distance, for "did you mean" hints.
 int editDistance(const std::string& a, const std::string& b);
 

@@ -1,7 +1,12 @@
 #pragma once
 // Helpers shared by the suites: paths into the source tree and small scenario builders.
 
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
+#include <sstream>
 #include <string>
 
 #include "sim/config.hpp"
@@ -17,6 +22,22 @@ inline sim::ScenarioConfig floorLeds(double distance_m) {
   sim::ScenarioConfig base = sim::loadScenario(sourcePath("configs/floor_leds.yaml"));
   base.trajectory.distance_m = distance_m;
   return base;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh, empty folder named after the running test.
+inline std::filesystem::path freshTestDir(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (prefix + "_" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 /// A uniformly random 8-bit texture (deterministic for a seed).

@@ -14,20 +14,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 class Batch : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tunnelsim_batch_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::freshTestDir("tunnelsim_batch");
     // A very short base scenario: 0.15 m of floor, so each run takes about a second.
     std::ofstream(dir_ / "base.yaml") << "scene: " << test::sourcePath("scenes/concrete_tunnel.yaml") << "\n"
                                       << "trajectory: {facing: floor, standoff_m: 1.0, distance_m: 0.15}\n"
