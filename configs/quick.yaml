@@ -1,4 +1,4 @@
-# A small batch for CI and first contact (well under a minute on two cores): the concrete
+# A small batch for CI and first contact (a minute or two on two cores): the concrete
 # floor 1 m below, 1.5 m at 0.5 m/s, with and without the LEDs, two seeds.
 base: floor_leds.yaml
 overrides:
