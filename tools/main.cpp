@@ -151,10 +151,9 @@ void summarise(const sim::BatchSpec& spec, const std::string& dir) {
     frames.push_back({label, fs::exists(png) ? cv::imread(png.string(), cv::IMREAD_GRAYSCALE) : cv::Mat()});
   }
   if (!frames.empty()) {
-    const int columns = spec.axes.empty() ? 4 : 0;
-    int cols = columns;
-    for (const sim::BatchAxis& a : spec.axes) if (a.name == spec.table_columns) cols = int(a.values.size());
-    cv::imwrite((fs::path(dir) / "contact_sheet.png").string(), sim::composeFrameGrid(frames, cols > 0 ? cols : 4));
+    int columns = 4;  // one column per value of the table's column axis, when the batch has one
+    for (const sim::BatchAxis& a : spec.axes) if (a.name == spec.table_columns) columns = int(a.values.size());
+    cv::imwrite((fs::path(dir) / "contact_sheet.png").string(), sim::composeFrameGrid(frames, columns));
   }
   plotBatch(dir);
 }
@@ -200,10 +199,11 @@ int cmdMerge(const std::vector<std::string>& dirs, const std::string& out) {
   std::string batch_file;
   for (const std::string& dir : dirs) {
     if (!fs::exists(fs::path(dir) / "runs.jsonl")) throw UsageError(fmt::format("{}: no runs.jsonl", dir));
-    for (auto& [id, j] : sim::readRuns(dir)) all[id] = j;
+    const auto runs = sim::readRuns(dir);
     std::ifstream meta(fs::path(dir) / "batch.json");
     if (meta && batch_file.empty()) batch_file = nlohmann::json::parse(meta).value("batch_file", "");
-    for (const auto& [id, j] : sim::readRuns(dir)) {
+    for (const auto& [id, j] : runs) {
+      all[id] = j;
       const fs::path from = fs::path(dir) / "runs" / id, to = fs::path(out) / "runs" / id;
       if (fs::exists(from) && fs::absolute(from) != fs::absolute(to)) {
         fs::create_directories(to.parent_path());
