@@ -18,3 +18,8 @@ trajectory:
   nod_frequency_hz: 1.8
 module:
   lighting: leds
+  camera:
+    # Batch speed: one rendered sample per 2×2 native pixels and one motion-blur render per
+    # binned pixel of image motion (9× faster than native; see scenes/README.md).
+    render_samples_per_binned_px: 2
+    motion_blur_px_per_sample: 4

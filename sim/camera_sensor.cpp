@@ -44,6 +44,11 @@ render::Intrinsics CameraSensor::nativeIntrinsics() const {
   return render::Intrinsics::centred(o_.window_px, o_.focal_length_mm * 1e3 / o_.pixel_pitch_um);
 }
 
+render::Intrinsics CameraSensor::renderIntrinsics() const {
+  const int s = o_.render_samples_per_binned_px;
+  return render::Intrinsics::centred(binnedSide() * s, binnedFocalPx() * s);
+}
+
 double CameraSensor::binnedFocalPx() const {
   return o_.focal_length_mm * 1e3 / (o_.binning * o_.pixel_pitch_um);
 }
@@ -76,9 +81,10 @@ cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
 }
 
 cv::Mat CameraSensor::digitise(const cv::Mat& radiance, cv::RNG& rng) {
-  CV_Assert(radiance.type() == CV_32F && radiance.rows == o_.window_px && radiance.cols == o_.window_px);
-  // Mean electrons per native pixel, clipped at the full well, then averaged 4×4 as the chip
-  // bins. Shot, dark and read noise are drawn after binning: the mean of 16 independent
+  const int side = binnedSide() * o_.render_samples_per_binned_px;
+  CV_Assert(radiance.type() == CV_32F && radiance.rows == side && radiance.cols == side);
+  // Mean electrons per native pixel (each rendered sample stands for the native pixels it
+  // covers), clipped at the full well, then averaged 4×4 as the chip bins. Shot, dark and read noise are drawn after binning: the mean of 16 independent
   // Gaussians is one Gaussian of 1/16 their summed variance, so this is the per-pixel
   // distribution at a sixteenth of the random draws. A full well has no noise left, so saturated
   // pixels add none. (Poisson is Gaussian to within a few percent at the tens of electrons and

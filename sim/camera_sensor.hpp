@@ -27,6 +27,10 @@ struct CameraOptions {
   double pixel_pitch_um = 6.0;         ///< MT9V034 native pixel
   int window_px = 256;                 ///< centred read-out window, native pixels
   int binning = 4;                     ///< row and column binning
+  /// Rendered samples per binned pixel along each axis: `binning` (default) draws every native
+  /// pixel; 2 draws one sample per 2×2 native pixels (a quarter of the shading work, for
+  /// batches: the texture is band-limited to the sample's footprint either way).
+  int render_samples_per_binned_px = 4;
   double frame_rate_hz = 400.0;        ///< camera frames per second
   double exposure_s = 0.001;           ///< integration time (fixed, or AEC's starting value)
   double analog_gain = 1.0;            ///< multiplies the conversion gain (fixed, or AGC's start)
@@ -49,8 +53,11 @@ class CameraSensor {
   explicit CameraSensor(CameraOptions options);
 
   const CameraOptions& options() const { return o_; }
-  /// Intrinsics of the native window that the renderer draws.
+  /// Intrinsics of the native window.
   render::Intrinsics nativeIntrinsics() const;
+  /// Intrinsics of the image the renderer draws: the native window at
+  /// render_samples_per_binned_px / binning of its resolution.
+  render::Intrinsics renderIntrinsics() const;
   /// Focal length in binned pixels (16 mm / 24 µm = 666.67 px), as the firmware computes it.
   double binnedFocalPx() const;
   int binnedSide() const { return o_.window_px / o_.binning; }
@@ -69,7 +76,7 @@ class CameraSensor {
   double maxGain() const { return o_.auto_exposure.gain_max / 16.0; }
   /// Mean 8-bit value for a uniform radiance, without noise (for tests and exposure tools).
   double expectedDn8(double radiance) const;
-  /// Exposes, bins and digitises a native-resolution radiance image into the 8-bit frame, then
+  /// Exposes, bins and digitises a radiance image drawn with renderIntrinsics() into the 8-bit frame, then
   /// lets AEC/AGC react to it for the next frame.
   cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng);
   /// The binned image at the ADC's resolution (CV_32S), before the firmware drops low bits;
@@ -77,7 +84,7 @@ class CameraSensor {
   cv::Mat digitise(const cv::Mat& radiance, cv::RNG& rng);
 
  private:
-  /// Native-resolution working images, kept between frames.
+  /// Rendered-resolution working images, kept between frames.
   struct Scratch {
     cv::Mat unclipped, mean, variance, saturated;
   };

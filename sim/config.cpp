@@ -148,9 +148,15 @@ void bind(Binder& b, CameraOptions& c) {
   b.field("dark_current_e_per_s", c.dark_current_e_per_s, Bounds::atLeast(0));
   b.field("conversion_gain_dn_per_e", c.conversion_gain_dn_per_e, Bounds::positive());
   b.field("adc_bits", c.adc_bits, Bounds::between(8, 12));
+  b.field("render_samples_per_binned_px", c.render_samples_per_binned_px, Bounds::between(1, 16));
   b.field("motion_blur_px_per_sample", c.motion_blur_px_per_sample, Bounds::positive());
   b.field("motion_blur_max_samples", c.motion_blur_max_samples, Bounds::between(1, 64));
   b.section("auto_exposure", c.auto_exposure);
+  if (c.binning % c.render_samples_per_binned_px != 0 || c.window_px % c.binning != 0) {
+    b.issue(b.raw("render_samples_per_binned_px"), "render_samples_per_binned_px",
+            fmt::format("expected a divisor of binning ({}), with window_px ({}) a multiple of binning",
+                        c.binning, c.window_px));
+  }
 }
 
 void bind(Binder& b, AutoExposureOptions& a) {

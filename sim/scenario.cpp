@@ -55,7 +55,7 @@ Scenario::Scenario(ScenarioConfig config)
     throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
                                     t.start_x_m, end_x, scene_.length()));
   }
-  renderer_ = std::make_unique<render::Renderer>(scene_, camera_.nativeIntrinsics());
+  renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics());
 }
 
 Scenario::~Scenario() = default;
