@@ -13,6 +13,7 @@ add_library(tunnelsim_sim
   contact_sheet.cpp
   batch.cpp
   check.cpp
+  fit.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
 target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})

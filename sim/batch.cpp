@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -170,7 +171,9 @@ BatchSpec loadBatch(const std::string& path) {
     r.file = ref["file"] ? (dir / ref["file"].as<std::string>()).lexically_normal().string() : "";
     if (ref["estimator"]) r.estimator = ref["estimator"].as<std::string>();
     try {
-      const YAML::Node cells = YAML::LoadFile(r.file)["cells"];
+      const YAML::Node file = YAML::LoadFile(r.file);
+      if (file["ground_truth_m"]) r.ground_truth_m = file["ground_truth_m"].as<double>();
+      const YAML::Node cells = file["cells"];
       for (const auto& row : cells)
         for (const auto& col : row.second) r.cells[row.first.as<std::string>()][col.first.as<std::string>()] = col.second.as<double>();
       spec.reference = r;
@@ -365,6 +368,42 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   return summary;
 }
 
+double CellValues::mean() const {
+  double sum = 0;
+  for (double v : distances_m) sum += v;
+  return distances_m.empty() ? 0.0 : sum / distances_m.size();
+}
+
+double CellValues::spread() const {
+  if (distances_m.size() < 2) return 0.0;
+  const double m = mean();
+  double ss = 0;
+  for (double v : distances_m) ss += (v - m) * (v - m);
+  return std::sqrt(ss / (distances_m.size() - 1));
+}
+
+CellValues cellValues(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs,
+                      const std::map<std::string, std::string>& labels, const std::string& estimator) {
+  CellValues out;
+  const double ground_truth = spec.reference ? spec.reference->ground_truth_m : 0.0;
+  for (const auto& [id, j] : runs) {
+    const auto run_labels = j.value("labels", nlohmann::json::object());
+    const bool matches = std::all_of(labels.begin(), labels.end(), [&](const auto& kv) {
+      return run_labels.value(kv.first, std::string()) == kv.second;
+    });
+    if (!matches) continue;
+    if (j.value("status", "") != "ok") {
+      ++out.failed;
+      continue;
+    }
+    const nlohmann::json& result = j["result"];
+    double d = result["estimators"][estimator]["distance_m"].get<double>();
+    if (ground_truth > 0) d *= ground_truth / result["truth_distance_m"].get<double>();
+    out.distances_m.push_back(d);
+  }
+  return out;
+}
+
 BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs) {
   const BatchAxis* rows = nullptr;
   const BatchAxis* cols = nullptr;
@@ -393,24 +432,11 @@ BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohma
         const std::string row_name = variant.empty() ? row : variant + " / " + row;
         t.markdown += fmt::format("| {} | {} |", row_name, est);
         for (const std::string& col : cols->labels) {
-          std::vector<double> values;
-          int failed = 0;
-          for (const auto& [id, j] : runs) {
-            const auto labels = j.value("labels", nlohmann::json::object());
-            if (labels.value(rows->name, "") != row || labels.value(cols->name, "") != col ||
-                labels.value("variant", "") != variant)
-              continue;
-            if (j.value("status", "") != "ok") {
-              ++failed;
-              continue;
-            }
-            values.push_back(j["result"]["estimators"][est]["distance_m"].get<double>());
-          }
-          double mean = 0, spread = 0;
-          for (double v : values) mean += v;
-          if (!values.empty()) mean /= values.size();
-          for (double v : values) spread += (v - mean) * (v - mean);
-          spread = values.size() > 1 ? std::sqrt(spread / (values.size() - 1)) : 0.0;
+          const CellValues cell_values =
+              cellValues(spec, runs, {{rows->name, row}, {cols->name, col}, {"variant", variant}}, est);
+          const std::vector<double>& values = cell_values.distances_m;
+          const int failed = cell_values.failed;
+          const double mean = cell_values.mean(), spread = cell_values.spread();
           std::optional<double> ref;
           if (spec.reference && spec.reference->estimator == est && spec.reference->cells.count(row) &&
               spec.reference->cells.at(row).count(col)) {
@@ -433,6 +459,10 @@ BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohma
   }
   t.markdown += "\nDistance in metres: the mean over a cell's runs, ± their sample standard deviation where "
                 "there are several (seeds), and the field value with the difference where the batch has a reference.\n";
+  if (spec.reference && spec.reference->ground_truth_m > 0) {
+    t.markdown += fmt::format("Each run's distance is scaled to the reference's {} m (× {} m / the run's own truth).\n",
+                              spec.reference->ground_truth_m, spec.reference->ground_truth_m);
+  }
   return t;
 }
 

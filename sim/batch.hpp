@@ -32,6 +32,9 @@ struct BatchVariant {
 struct BatchReference {
   std::string file;                  ///< YAML: cells: {row label: {column label: value}}
   std::string estimator = "standard";
+  /// The distance the field runs covered; when set, simulated distances are compared as
+  /// distance × ground_truth_m / the run's own truth, so shorter runs can stand in.
+  double ground_truth_m = 0;
   std::map<std::string, std::map<std::string, double>> cells;
 };
 
@@ -83,6 +86,18 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& options);
 std::map<std::string, nlohmann::json> readRuns(const std::string& dir);
 /// Writes records in matrix order (by "index"), atomically.
 void writeRuns(const std::string& dir, const std::map<std::string, nlohmann::json>& runs);
+
+/// The distances an estimator reported in the runs that carry all of `labels` (axis name ->
+/// label; "variant" -> variant name, "" for none), scaled to the reference's ground truth when
+/// the batch has one.
+struct CellValues {
+  std::vector<double> distances_m;
+  int failed = 0;                    ///< matching runs that failed
+  double mean() const;
+  double spread() const;             ///< sample standard deviation (0 for fewer than two)
+};
+CellValues cellValues(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs,
+                      const std::map<std::string, std::string>& labels, const std::string& estimator);
 
 /// table.md and table.csv: rows = table_rows × estimator, columns = table_columns; each cell the
 /// mean distance over the other axes (seeds), its spread, and the reference with the error.

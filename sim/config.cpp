@@ -107,11 +107,19 @@ void bind(Binder& b, render::SceneOptions& s) {
 
 // ---- module options ----------------------------------------------------------------------
 
+void bind(Binder& b, FacingStandoffs& f) {
+  b.field("floor", f.floor, Bounds::atLeast(0));
+  b.field("left_wall", f.left_wall, Bounds::atLeast(0));
+  b.field("right_wall", f.right_wall, Bounds::atLeast(0));
+  b.field("ceiling", f.ceiling, Bounds::atLeast(0));
+}
+
 void bind(Binder& b, TrajectoryOptions& t) {
   b.choice("facing", t.facing,
            {{"floor", Facing::Floor}, {"left_wall", Facing::LeftWall},
             {"right_wall", Facing::RightWall}, {"ceiling", Facing::Ceiling}});
   b.field("standoff_m", t.standoff_m, Bounds::positive());
+  b.section("standoff_by_facing_m", t.standoff_by_facing_m);
   b.field("start_x_m", t.start_x_m, Bounds::atLeast(0));
   b.field("distance_m", t.distance_m, Bounds::positive());
   b.field("speed_mps", t.speed_mps, Bounds::positive());

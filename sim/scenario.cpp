@@ -28,18 +28,19 @@ std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& o) {
 int64_t periodUs(double rate_hz) { return static_cast<int64_t>(std::llround(1e6 / rate_hz)); }
 
 /// Camera centre at t = 0: on the tunnel axis at start_x, moved towards the faced surface
-/// until it is `standoff_m` away from it.
+/// until it is the standoff away from it.
 Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOptions& t) {
   const Eigen::Vector3d axis_point(t.start_x_m, 0.0, scene.axisHeight());
   const Eigen::Vector3d dir = Trajectory::facingDirection(t.facing);
   const auto hit = scene.raycast(axis_point, dir);
   if (!hit) throw ScenarioError("scenario: no surface in the facing direction from the tunnel axis");
-  if (t.standoff_m >= hit->distance_m) {
+  const double standoff = t.standoff();
+  if (standoff >= hit->distance_m) {
     throw ScenarioError(fmt::format(
-        "scenario: trajectory.standoff_m = {} puts the module beyond the tunnel axis "
-        "(the faced surface is {:.3f} m from it)", t.standoff_m, hit->distance_m));
+        "scenario: a standoff of {} m (trajectory.standoff_m or standoff_by_facing_m) puts the module "
+        "beyond the tunnel axis (the faced surface is {:.3f} m from it)", standoff, hit->distance_m));
   }
-  return axis_point + (hit->distance_m - t.standoff_m) * dir;
+  return axis_point + (hit->distance_m - standoff) * dir;
 }
 
 }  // namespace

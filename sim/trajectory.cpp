@@ -4,6 +4,15 @@
 #include <cmath>
 
 namespace tunnelsim::sim {
+
+double TrajectoryOptions::standoff() const {
+  const FacingStandoffs& f = standoff_by_facing_m;
+  const double by_facing = facing == Facing::Floor      ? f.floor
+                           : facing == Facing::LeftWall  ? f.left_wall
+                           : facing == Facing::RightWall ? f.right_wall
+                                                         : f.ceiling;
+  return by_facing > 0 ? by_facing : standoff_m;
+}
 namespace {
 double twoPi(double f) { return 2.0 * M_PI * f; }
 }  // namespace

@@ -13,9 +13,16 @@ enum class SpeedProfile {
   Trapezoid,  ///< accelerate at accel_mps2, cruise at speed_mps, brake to a stop
 };
 
+/// Per-surface distances for a carrier that holds the module differently for each surface
+/// (0: use standoff_m).
+struct FacingStandoffs {
+  double floor = 0, left_wall = 0, right_wall = 0, ceiling = 0;
+};
+
 struct TrajectoryOptions {
   Facing facing = Facing::Floor;             ///< surface looked at
   double standoff_m = 1.0;                   ///< camera to that surface, along the optical axis
+  FacingStandoffs standoff_by_facing_m;      ///< overrides standoff_m for the surfaces it names
   double start_x_m = 2.0;                    ///< start position along the tunnel
   double distance_m = 50.0;                  ///< travelled along the tunnel axis
   double speed_mps = 0.5;                    ///< constant or cruise speed
@@ -31,6 +38,9 @@ struct TrajectoryOptions {
   double nod_frequency_hz = 1.8;
   double surge_fraction = 0.0;               ///< speed modulation: v(t)·(1 + surge·sin 2πft), a carrier's gait
   double surge_frequency_hz = 1.8;
+
+  /// Camera to the faced surface: standoff_by_facing_m's entry for it, else standoff_m.
+  double standoff() const;
 };
 
 /// Camera frame: x along the tunnel (+x world), z towards the faced surface, y = z × x.

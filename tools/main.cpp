@@ -20,6 +20,7 @@
 #include "sim/check.hpp"
 #include "sim/config.hpp"
 #include "sim/contact_sheet.hpp"
+#include "sim/fit.hpp"
 #include "sim/run_output.hpp"
 #include "tools/bench.hpp"
 
@@ -165,8 +166,8 @@ int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bo
   o.jobs = jobs > 0 ? jobs : int(std::max(1u, std::thread::hardware_concurrency()));
   o.resume = resume;
   if (!shard.empty()) std::tie(o.shard, o.shards) = parseShard(shard);
-  // One GL context per worker: llvmpipe's own threads would only oversubscribe the cores.
-  if (o.jobs > 1) setenv("LP_NUM_THREADS", "0", 0);
+  // llvmpipe keeps its own rasteriser threads: measured, two workers whose contexts each render
+  // single-threaded (LP_NUM_THREADS=0) take turns instead of running side by side.
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   o.cancel = &g_cancel;
@@ -232,6 +233,31 @@ int cmdCheck(const std::string& suite_path, const std::string& out, const std::s
   if (!junit.empty()) sim::writeFileAtomic(junit, sim::junitXml(suite, outcomes));
   fmt::print("{} passed, {} failed\n", outcomes.size() - failures, failures);
   return failures > 0 || code != 0 ? 1 : 0;
+}
+
+int cmdFit(const std::string& fit_path, const std::string& out, int jobs) {
+  const sim::FitSpec spec = sim::loadFit(fit_path);
+  sim::FitOptions o;
+  o.out_dir = out;
+  o.jobs = jobs > 0 ? jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  o.cancel = &g_cancel;
+  const auto start = std::chrono::steady_clock::now();
+  o.log = [&](const std::string& line) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << fmt::format("[{:6.0f} s] {}\n", elapsed, line);
+  };
+  const sim::FitReport report = sim::fit(spec, o);
+  if (report.cancelled) {
+    std::cerr << fmt::format("interrupted: evaluated points stay in {}/points; running the fit again resumes\n", out);
+    return 130;
+  }
+  const std::string md = sim::fitMarkdown(spec, report);
+  sim::writeFileAtomic((fs::path(out) / "fit.md").string(), md);
+  sim::writeFileAtomic((fs::path(out) / "best.yaml").string(), sim::fitOverridesYaml(spec, report));
+  fmt::print("{}\nwrote {}/{{fit.md,best.yaml}}\n", md, out);
+  return report.within_tolerance ? 0 : 1;
 }
 
 int cmdReplay(const std::string& log_path, const std::string& truth_path, const std::string& scenario_path) {
@@ -339,6 +365,12 @@ int main(int argc, char** argv) {
   check->add_option("--junit", junit, "write a JUnit XML report here");
   check->add_option("--jobs", jobs, "worker threads (default: all cores)");
 
+  CLI::App* fit = app.add_subcommand("fit", "Fit a batch's parameters to its reference table; print residuals and sensitivities");
+  std::string fit_path;
+  fit->add_option("fit", fit_path, "fit YAML (configs/table1_fit.yaml)")->required();
+  fit->add_option("--out", out, "output folder: fit.md, best.yaml, points/ (resumable)")->required();
+  fit->add_option("--jobs", jobs, "worker threads (default: all cores)");
+
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene tools");
   CLI::App* scene_export = scene_cmd->add_subcommand("export", "Write a scene's geometry to OBJ/glTF/PLY/STL");
   std::string scene_path;
@@ -375,6 +407,7 @@ int main(int argc, char** argv) {
     if (*batch) return cmdBatch(batch_path, defaultOut(batch_path), jobs, resume, shard);
     if (*merge) return cmdMerge(merge_dirs, out);
     if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs);
+    if (*fit) return cmdFit(fit_path, out, jobs);
     if (*scene_export) {
       render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);
       fmt::print("wrote {}\n", out);
