@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "sim/config_binder.hpp"
+#include "sim/fit.hpp"
 
 namespace tunnelsim::sim {
 
@@ -15,7 +16,8 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& checkMetrics() {
   static const std::vector<std::string> metrics = {"abs_error_pct", "error_pct", "error_m", "distance_m",
-                                                   "rmse_m", "mean_quality", "valid_readout_fraction"};
+                                                   "rmse_m", "mean_quality", "valid_readout_fraction",
+                                                   "reference_error_m", "reference_order"};
   return metrics;
 }
 
@@ -41,8 +43,10 @@ CheckSuite loadCheckSuite(const std::string& path) {
       if (c["metric"]) spec.metric = c["metric"].as<std::string>();
       if (c["min"]) spec.min = c["min"].as<double>();
       if (c["max"]) spec.max = c["max"].as<double>();
+      if (c["per_cell"]) spec.per_cell = c["per_cell"].as<bool>();
+      if (c["ordering_margin_m"]) spec.ordering_margin_m = c["ordering_margin_m"].as<double>();
     } catch (const YAML::Exception&) {
-      issue(c, where, "expected {name, where: {axis: label}, estimator, metric, min and/or max}");
+      issue(c, where, "expected {name, where: {axis: label}, estimator, metric, min and/or max, per_cell, ordering_margin_m}");
       continue;
     }
     const auto& metrics = checkMetrics();
@@ -54,6 +58,16 @@ CheckSuite loadCheckSuite(const std::string& path) {
   }
   if (!issues.empty()) throw ConfigError(issues);
   suite.batch = loadBatch((fs::path(path).parent_path() / root["batch"].as<std::string>()).lexically_normal().string());
+  for (size_t i = 0; i < suite.checks.size(); ++i) {
+    const std::string& m = suite.checks[i].metric;
+    const bool needs_table = m == "reference_error_m" || m == "reference_order";
+    if (needs_table && (!suite.batch.reference || suite.batch.table_rows.empty())) {
+      issue(checks[i], fmt::format("checks[{}].metric", i), "needs a batch with a table and a reference");
+    }
+    if (suite.checks[i].per_cell && m != "reference_error_m")
+      issue(checks[i], fmt::format("checks[{}].per_cell", i), "only for metric reference_error_m");
+  }
+  if (!issues.empty()) throw ConfigError(issues);
   return suite;
 }
 
@@ -67,11 +81,75 @@ std::optional<double> metricOf(const nlohmann::json& result, const CheckSpec& c)
   return e[c.metric].get<double>();
 }
 
+/// The reference's cells present in the batch's table, with their simulated means over the runs
+/// that match the check's `where`.
+std::vector<FitCell> referenceCells(const BatchSpec& b, const std::map<std::string, nlohmann::json>& runs,
+                                    const CheckSpec& c) {
+  std::vector<FitCell> cells;
+  for (const auto& [row, columns] : b.reference->cells) {
+    for (const auto& [col, reference] : columns) {
+      std::map<std::string, std::string> labels = c.where;
+      labels[b.table_rows] = row;
+      labels[b.table_columns] = col;
+      const CellValues v = cellValues(b, runs, labels, c.estimator);
+      if (v.distances_m.empty() && v.failed == 0) continue;  // not in this batch
+      cells.push_back({row, col, reference, v.mean(), v.spread(), v.distances_m.size(), v.failed});
+    }
+  }
+  return cells;
+}
+
+CheckOutcome bounded(const CheckSpec& c, const std::string& name, double value, size_t runs, const std::string& what) {
+  CheckOutcome o{name, false, value, runs, ""};
+  const bool low = c.min && value < *c.min, high = c.max && value > *c.max;
+  o.passed = !low && !high;
+  o.message = fmt::format("{} = {:.4g} over {} run(s); bounds [{}, {}]", what, value, runs,
+                          c.min ? fmt::format("{}", *c.min) : "-inf", c.max ? fmt::format("{}", *c.max) : "inf");
+  return o;
+}
+
+/// reference_error_m and reference_order: checks of the table against the field.
+std::vector<CheckOutcome> referenceChecks(const CheckSuite& suite, const std::map<std::string, nlohmann::json>& runs,
+                                          const CheckSpec& c) {
+  const std::vector<FitCell> cells = referenceCells(suite.batch, runs, c);
+  size_t run_count = 0;
+  int failed = 0;
+  for (const FitCell& cell : cells) {
+    run_count += cell.runs;
+    failed += cell.failed;
+  }
+  if (failed > 0 || cells.empty()) {
+    return {{c.name, false, 0, run_count, failed ? fmt::format("{} matching run(s) failed", failed) : "no run matches"}};
+  }
+  if (c.metric == "reference_order") {
+    const std::vector<std::string> wrong = orderingViolations(cells, c.ordering_margin_m);
+    CheckOutcome o = bounded(c, c.name, double(wrong.size()), run_count, "cell pairs out of the field's order");
+    for (const std::string& w : wrong) o.message += "; " + w;
+    return {o};
+  }
+  std::vector<CheckOutcome> out;
+  if (c.per_cell) {
+    for (const FitCell& cell : cells) {
+      out.push_back(bounded(c, fmt::format("{}[{}/{}]", c.name, cell.row, cell.column), cell.residual(), cell.runs,
+                            fmt::format("{} {:.2f} m (± {:.2f}) − field {:.2f} m", c.estimator, cell.simulated_m,
+                                        cell.spread_m, cell.reference_m)));
+    }
+    return out;
+  }
+  double sum = 0;
+  for (const FitCell& cell : cells) sum += cell.residual();
+  return {bounded(c, c.name, sum / cells.size(), run_count, "mean of the cells' simulated − field (m)")};
+}
+
 }  // namespace
 
 std::vector<CheckOutcome> evaluateChecks(const CheckSuite& suite, const std::map<std::string, nlohmann::json>& runs) {
   std::vector<CheckOutcome> out;
   for (const CheckSpec& c : suite.checks) {
+    if (c.metric == "reference_error_m" || c.metric == "reference_order") {
+      for (CheckOutcome& o : referenceChecks(suite, runs, c)) out.push_back(o);
+      continue;
+    }
     CheckOutcome o;
     o.name = c.name;
     double sum = 0;
@@ -95,11 +173,7 @@ std::vector<CheckOutcome> evaluateChecks(const CheckSuite& suite, const std::map
     } else if (o.runs == 0) {
       o.message = "no run matches";
     } else {
-      o.value = sum / o.runs;
-      const bool low = c.min && o.value < *c.min, high = c.max && o.value > *c.max;
-      o.passed = !low && !high;
-      o.message = fmt::format("{} {} = {:.4g} over {} run(s); bounds [{}, {}]", c.estimator, c.metric, o.value, o.runs,
-                              c.min ? fmt::format("{}", *c.min) : "-inf", c.max ? fmt::format("{}", *c.max) : "inf");
+      o = bounded(c, c.name, sum / o.runs, o.runs, fmt::format("{} {}", c.estimator, c.metric));
     }
     out.push_back(o);
   }

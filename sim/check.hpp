@@ -18,6 +18,9 @@ struct CheckSpec {
   std::string estimator = "standard";
   std::string metric = "abs_error_pct";      ///< see checkMetrics()
   std::optional<double> min, max;
+  /// reference_error_m only: one outcome per table cell (mean over the cell's runs, seeds).
+  bool per_cell = false;
+  double ordering_margin_m = 1.0;            ///< reference_order: references further apart keep their order
 };
 
 struct CheckSuite {
@@ -34,8 +37,10 @@ struct CheckOutcome {
   std::string message;
 };
 
-/// Metric names: abs_error_pct, error_pct, error_m, distance_m, rmse_m (of the estimator), and
-/// mean_quality, valid_readout_fraction (of the flow).
+/// Metric names: abs_error_pct, error_pct, error_m, distance_m, rmse_m (of the estimator),
+/// mean_quality, valid_readout_fraction (of the flow), and against the batch's reference table:
+/// reference_error_m (cell mean − field value, distances scaled to the field's ground truth) and
+/// reference_order (the number of cell pairs on a row out of the field's order).
 const std::vector<std::string>& checkMetrics();
 
 CheckSuite loadCheckSuite(const std::string& path);

@@ -7,6 +7,7 @@
 #include "sim/batch.hpp"
 #include "sim/check.hpp"
 #include "sim/config_binder.hpp"
+#include "sim/fit.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {
@@ -187,6 +188,125 @@ TEST_F(Batch, CheckSuiteFailsOnABreach) {
   const std::string xml = junitXml(suite, outcomes);
   EXPECT_NE(xml.find("tests=\"3\" failures=\"2\""), std::string::npos) << xml;
   EXPECT_NE(xml.find("<testcase classname=\"tunnelsim.check\" name=\"too_strict\">"), std::string::npos);
+}
+
+TEST_F(Batch, ReferenceChecksScaleToTheFieldDistanceAndJudgeEveryCell) {
+  // The runs cover 0.15 m; the reference says the field covered 1.5 m, so each run's distance
+  // counts ten times over, and the leds cells (close to truth) sit near 1.5 m.
+  std::ofstream(dir_ / "ref.yaml") << "ground_truth_m: 1.5\ncells:\n  '1': {leds: 1.5, no_leds: 1.0}\n  '2': {leds: 1.5, no_leds: 0.0}\n";
+  batchFile("matrix:\n"
+            "  - {name: lighting, key: module.lighting, values: [leds, no_leds]}\n"
+            "  - {name: seed, key: seed, values: [1, 2]}\n"
+            "table: {rows: seed, columns: lighting}\n"
+            "reference: {file: ref.yaml, estimator: standard}\n");
+  std::ofstream(dir_ / "suite.yaml") << "batch: batch.yaml\nchecks:\n"
+                                        "  - {name: cells, metric: reference_error_m, per_cell: true, min: -0.4, max: 0.4}\n"
+                                        "  - {name: order, metric: reference_order, max: 0, ordering_margin_m: 0.5}\n";
+  const CheckSuite suite = loadCheckSuite((dir_ / "suite.yaml").string());
+  runBatch(suite.batch, options("r"));
+  const auto runs = readRuns((dir_ / "r").string());
+  const CellValues leds = cellValues(suite.batch, runs, {{"lighting", "leds"}, {"seed", "1"}}, "standard");
+  ASSERT_EQ(leds.distances_m.size(), 1u);
+  for (const auto& [id, j] : runs) {
+    if (j["labels"]["lighting"] != "leds" || j["labels"]["seed"] != "1") continue;
+    const nlohmann::json& r = j["result"];
+    EXPECT_NEAR(r["truth_distance_m"].get<double>(), 0.15, 0.01);
+    // A 0.15 m run compared with the 1.5 m field: its distance counts ten times over.
+    EXPECT_DOUBLE_EQ(leds.distances_m[0],
+                     r["estimators"]["standard"]["distance_m"].get<double>() * 1.5 / r["truth_distance_m"].get<double>());
+  }
+
+  const auto outcomes = evaluateChecks(suite, runs);
+  ASSERT_EQ(outcomes.size(), 5u);  // four cells, then the ordering
+  std::map<std::string, bool> passed;
+  for (const CheckOutcome& o : outcomes) passed[o.name] = o.passed;
+  EXPECT_TRUE(passed["cells[1/leds]"]);
+  EXPECT_TRUE(passed["cells[2/no_leds]"]);   // the dark floor reads 0, as the reference says
+  EXPECT_FALSE(passed["cells[1/no_leds]"]);  // 0 against 1.0
+  // Row '1': 1.0 and 1.5 are within the margin, no order asked; row '2': no_leds (0) below leds.
+  EXPECT_TRUE(passed["order"]) << outcomes.back().message;
+}
+
+TEST(Fit, LevenbergMarquardtStepSolvesTheLinearisedProblem) {
+  // Residuals r(x) = J x + c: the undamped step lands where the residual is orthogonal to J's
+  // columns (the normal equations); damping shortens the step.
+  Eigen::MatrixXd J(3, 2);
+  J << 1, 0, 0, 2, 1, 1;
+  const Eigen::Vector3d c(3, -2, 1);
+  const Eigen::VectorXd step = levenbergMarquardtStep(J, c, 0.0);
+  const Eigen::VectorXd after = J * step + c;
+  EXPECT_LT((J.transpose() * after).norm(), 1e-6);
+  EXPECT_LT(after.norm(), c.norm());
+  EXPECT_LT(levenbergMarquardtStep(J, c, 10.0).norm(), 0.5 * step.norm());
+  // A parameter no cell sees stays put.
+  Eigen::MatrixXd blind(3, 2);
+  blind << 1, 0, 2, 0, 3, 0;
+  EXPECT_NEAR(levenbergMarquardtStep(blind, c, 0.1)[1], 0.0, 1e-9);
+}
+
+TEST(Fit, OrderingIsJudgedOnlyBetweenCellsFurtherApartThanTheMargin) {
+  const std::vector<FitCell> cells = {{"ceiling", "leds", 13.0, 50.0},  {"ceiling", "no_leds", 32.8, 28.0},
+                                      {"ceiling", "sl", 30.9, 27.0},    {"floor", "leds", 46.5, 20.0}};
+  const std::vector<std::string> wrong = orderingViolations(cells, 1.0);
+  ASSERT_EQ(wrong.size(), 2u);  // leds above no_leds and above sl; sl (27) below no_leds (28) as in the field
+  EXPECT_NE(wrong[0].find("ceiling: leds"), std::string::npos) << wrong[0];
+  EXPECT_TRUE(orderingViolations(cells, 40.0).empty());  // no pair differs by more than 40 m
+}
+
+TEST_F(Batch, FitFilesAreCheckedWithLines) {
+  std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15}\n";
+  batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
+  std::ofstream(dir_ / "fit.yaml") << "batch: batch.yaml\n"
+                                      "iteratoins: 2\n"
+                                      "parameters:\n"
+                                      "  - {key: trajectory.standoff_m, start: 1.0, min: 0.0, max: 2.0, step: 1.5, log: true}\n"
+                                      "  - {key: scene.lamps.intensity_w_sr, start: 3, min: 0.1, max: 1, step: 0.1,\n"
+                                      "     affects: {lighting: [purple]}}\n";
+  try {
+    loadFit((dir_ / "fit.yaml").string());
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string text = e.what();
+    EXPECT_NE(text.find("fit.yaml:2: iteratoins: unknown key (did you mean 'iterations'?)"), std::string::npos) << text;
+    EXPECT_NE(text.find("parameters[0].min: a log parameter needs min > 0"), std::string::npos) << text;
+    EXPECT_NE(text.find("parameters[1].start: expected min <= start <= max"), std::string::npos) << text;
+    EXPECT_NE(text.find("'purple' is not a label of axis 'lighting'"), std::string::npos) << text;
+  }
+}
+
+TEST_F(Batch, FitMovesTowardsTheReferenceAndReportsSensitivities) {
+  // One parameter, declared as seen by the leds runs only: the dark runs' sensitivity must be
+  // exactly zero (they are not even re-run), and the fit must not end worse than it started.
+  std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15}\n  no_leds: {'1': 0.0}\n";
+  batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
+  std::ofstream(dir_ / "fit.yaml") << "batch: batch.yaml\n"
+                                      "only: {seed: ['1']}\n"
+                                      "tolerance_m: 0.001\n"
+                                      "iterations: 1\n"
+                                      "parameters:\n"
+                                      "  - {key: trajectory.standoff_m, start: 1.0, min: 0.6, max: 1.4, step: 0.1,\n"
+                                      "     affects: {lighting: [leds]}}\n";
+  const FitSpec spec = loadFit((dir_ / "fit.yaml").string());
+  FitOptions o;
+  o.out_dir = (dir_ / "fit").string();
+  std::vector<std::string> lines;
+  o.log = [&](const std::string& line) { lines.push_back(line); };
+  const FitReport r = fit(spec, o);
+  ASSERT_EQ(r.best.cells.size(), 2u);
+  // start (2 runs), the Jacobian column (the leds run only), then up to three trials of 2 runs
+  EXPECT_GE(r.runs, 5u);
+  EXPECT_LE(r.runs, 9u);
+  EXPECT_LE(r.best.cost(), r.start.cost());
+  ASSERT_EQ(r.sensitivity.rows(), 2);
+  EXPECT_EQ(r.best.cells[1].column, "1");
+  EXPECT_EQ(r.best.cells[1].row, "no_leds");
+  EXPECT_EQ(r.sensitivity(1, 0), 0.0);
+  EXPECT_NE(r.sensitivity(0, 0), 0.0);  // 10 cm closer changes the leds run's reading
+  EXPECT_FALSE(lines.empty());
+  const std::string md = fitMarkdown(spec, r);
+  EXPECT_NE(md.find("| leds / 1 | 0.15 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Sensitivity"), std::string::npos) << md;
+  EXPECT_NE(fitOverridesYaml(spec, r).find("trajectory.standoff_m: "), std::string::npos);
 }
 
 }  // namespace
