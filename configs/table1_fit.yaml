@@ -1,45 +1,38 @@
 # Fit of the passenger tunnel's physical parameters to the field's Table 1 (standard rows):
 #   tools/tunnelsim fit configs/table1_fit.yaml --out out/table1_fit
-# Runs are 6 m (one lamp period) instead of 50 m, compared as fractions of their own truth
-# scaled to the field's 50 m; the full 50 m batch (configs/table1.yaml) checks the result.
-# Each parameter's physical reason: scenes/README.md.
-batch: table1.yaml
-overrides: {trajectory.distance_m: 6.0}
-only: {seed: ["1"]}
+#   tools/tunnelsim fit configs/table1_fit.yaml --out out/table1_fit --scan KEY   (a 1-D sweep)
+# On configs/table1_short.yaml: 6 m (one lamp period) per cell instead of 50 m, compared as
+# fractions of their own truth scaled to the field's 50 m; the full 50 m batch
+# (configs/table1.yaml, three seeds) checks the result. The starts come from 1-D scans
+# (scenes/README.md, "Calibration"), where each parameter's physical reason is written down.
+batch: table1_short.yaml
 tolerance_m: 2.5
-ordering_margin_m: 1.0
+ordering_margin_m: 2.5
 iterations: 3
 parameters:
-  - key: scene.lamps.intensity_w_sr           # the venue's ceiling lamps
-    start: 1.0
+  - key: scene.lamps.intensity_w_sr               # the venue's ceiling lamps
+    start: 0.7
     min: 0.1
     max: 10.0
-    step: 1.5
+    step: 1.15
     log: true
-  - key: trajectory.standoff_by_facing_m.floor    # how the carrier held the module
-    start: 1.2
+  - key: trajectory.standoff_by_facing_m.floor    # how high the carrier held the module
+    start: 1.4
     min: 0.5
     max: 1.45
-    step: 0.1
+    step: 0.05
     affects: {surface: [floor]}
   - key: trajectory.standoff_by_facing_m.ceiling
     start: 1.2
     min: 0.5
     max: 1.45
-    step: 0.1
-    affects: {surface: [ceiling]}
-  - key: scene.materials.white_ceiling.contrast   # albedo texture of the paint
-    start: 0.02
-    min: 0.002
-    max: 0.2
-    step: 1.5
-    log: true
+    step: 0.05
     affects: {surface: [ceiling]}
   - key: scene.materials.white_ceiling.relief_m   # roughness of the painted render
-    start: 0.0008
+    start: 0.00033
     min: 0.00005
     max: 0.005
-    step: 1.5
+    step: 1.15
     log: true
     affects: {surface: [ceiling]}
   - key: scene.materials.white_tiles.roughness    # glaze microfacet roughness
@@ -49,16 +42,10 @@ parameters:
     step: 1.5
     log: true
     affects: {surface: [side_wall]}
-  - key: scene.materials.white_tiles.grout_albedo
-    start: 0.65
-    min: 0.3
-    max: 0.8
-    step: 0.05
-    affects: {surface: [side_wall]}
-  - key: module.structured_light.power_mw         # laser pattern projector
-    start: 2.0
-    min: 0.2
+  - key: module.structured_light.power_mw         # laser pattern, as the camera sees it
+    start: 0.15
+    min: 0.01
     max: 50.0
-    step: 1.5
+    step: 2.0
     log: true
     affects: {lighting: [structured_light, leds_and_structured_light]}

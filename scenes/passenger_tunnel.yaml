@@ -32,7 +32,7 @@ materials:
     grout_albedo: 0.45
   white_ceiling:
     albedo: 0.80
-    contrast: 0.05
+    contrast: 0.004
     grain_m: 0.002
     octaves: 6
     relief_m: 0.0005

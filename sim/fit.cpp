@@ -234,7 +234,7 @@ FitSpec loadFit(const std::string& path) {
     else
       for (const auto& kv : o) addOverride(spec.batch, kv.first.as<std::string>(), kv.second);
   }
-  restrictAxes(spec.batch, labelSets(root["only"], "only", spec.batch, p));
+  const auto only = labelSets(root["only"], "only", spec.batch, p);
   try {
     if (root["tolerance_m"]) spec.tolerance_m = root["tolerance_m"].as<double>();
     if (root["ordering_margin_m"]) spec.ordering_margin_m = root["ordering_margin_m"].as<double>();
@@ -248,6 +248,7 @@ FitSpec loadFit(const std::string& path) {
   } else {
     for (size_t i = 0; i < params.size(); ++i) spec.parameters.push_back(parseParameter(params[i], i, spec.batch, p));
   }
+  restrictAxes(spec.batch, only);  // after the parameters: `affects` may name labels `only` leaves out
   if (!p.issues.empty()) throw ConfigError(p.issues);
   return spec;
 }
@@ -353,6 +354,41 @@ FitReport fit(const FitSpec& spec, const FitOptions& o) {
   report.runs = eval.runs();
   report.within_tolerance = acceptable(spec, report.best);
   return report;
+}
+
+std::vector<FitPoint> scan(const FitSpec& spec, size_t parameter, int steps, const FitOptions& o) {
+  Evaluator eval(spec, o);
+  const FitParameter& par = spec.parameters.at(parameter);
+  std::vector<double> values;
+  for (const FitParameter& p : spec.parameters) values.push_back(p.start);
+  std::vector<FitPoint> points;
+  const auto* affects = par.affects.empty() ? nullptr : &par.affects;
+  for (int k = -steps; k <= steps; ++k) {
+    const double v = toValue(par, k);
+    if (v < par.min || v > par.max) continue;
+    values[parameter] = v;
+    points.push_back(eval.at(values, affects));
+    if (o.log) o.log(fmt::format("scan {} = {}: {}", par.key, valueText(v), describe(spec, points.back())));
+  }
+  return points;
+}
+
+std::string scanMarkdown(const FitSpec& spec, size_t parameter, const std::vector<FitPoint>& points) {
+  const FitParameter& par = spec.parameters.at(parameter);
+  std::string md = fmt::format("# Scan of {} ({})\n\n| cell | reference (m) |", par.key, spec.file);
+  for (const FitPoint& p : points) md += fmt::format(" {} |", valueText(p.values[parameter]));
+  md += "\n|---|---|";
+  for (size_t i = 0; i < points.size(); ++i) md += "---|";
+  md += "\n";
+  if (points.empty()) return md;
+  for (size_t c = 0; c < points[0].cells.size(); ++c) {
+    const FitCell& cell = points[0].cells[c];
+    if (cell.runs == 0 && cell.failed == 0) continue;  // not seen by this parameter
+    md += fmt::format("| {} / {} | {:.2f} |", cell.row, cell.column, cell.reference_m);
+    for (const FitPoint& p : points) md += fmt::format(" {:.2f} |", p.cells[c].simulated_m);
+    md += "\n";
+  }
+  return md;
 }
 
 std::string fitMarkdown(const FitSpec& spec, const FitReport& r) {

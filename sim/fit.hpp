@@ -81,6 +81,12 @@ struct FitOptions {
 /// once every cell is within tolerance and in order.
 FitReport fit(const FitSpec& spec, const FitOptions& options);
 
+/// One parameter swept over start·step^k (log) or start + k·step, k = -steps..steps within its
+/// bounds, the others at their start: where a cell responds at all (thresholds make many
+/// cells flat over most of a range, where a Jacobian sees nothing).
+std::vector<FitPoint> scan(const FitSpec& spec, size_t parameter, int steps, const FitOptions& options);
+std::string scanMarkdown(const FitSpec& spec, size_t parameter, const std::vector<FitPoint>& points);
+
 /// fit.md: parameters, cells with residuals, ordering, sensitivities.
 std::string fitMarkdown(const FitSpec& spec, const FitReport& report);
 /// The best values as scenario key paths, for pasting into the scene and configs.

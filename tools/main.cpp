@@ -235,7 +235,7 @@ int cmdCheck(const std::string& suite_path, const std::string& out, const std::s
   return failures > 0 || code != 0 ? 1 : 0;
 }
 
-int cmdFit(const std::string& fit_path, const std::string& out, int jobs) {
+int cmdFit(const std::string& fit_path, const std::string& out, int jobs, const std::string& scan_key, int scan_steps) {
   const sim::FitSpec spec = sim::loadFit(fit_path);
   sim::FitOptions o;
   o.out_dir = out;
@@ -248,6 +248,17 @@ int cmdFit(const std::string& fit_path, const std::string& out, int jobs) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cerr << fmt::format("[{:6.0f} s] {}\n", elapsed, line);
   };
+  if (!scan_key.empty()) {
+    size_t k = 0;
+    while (k < spec.parameters.size() && spec.parameters[k].key != scan_key) ++k;
+    if (k == spec.parameters.size()) throw UsageError(fmt::format("fit --scan: '{}' is not a parameter of {}", scan_key, fit_path));
+    const std::vector<sim::FitPoint> points = sim::scan(spec, k, scan_steps, o);
+    if (g_cancel) return 130;
+    const std::string md = sim::scanMarkdown(spec, k, points);
+    sim::writeFileAtomic((fs::path(out) / ("scan_" + scan_key + ".md")).string(), md);
+    fmt::print("{}", md);
+    return 0;
+  }
   const sim::FitReport report = sim::fit(spec, o);
   if (report.cancelled) {
     std::cerr << fmt::format("interrupted: evaluated points stay in {}/points; running the fit again resumes\n", out);
@@ -370,6 +381,10 @@ int main(int argc, char** argv) {
   fit->add_option("fit", fit_path, "fit YAML (configs/table1_fit.yaml)")->required();
   fit->add_option("--out", out, "output folder: fit.md, best.yaml, points/ (resumable)")->required();
   fit->add_option("--jobs", jobs, "worker threads (default: all cores)");
+  std::string scan_key;
+  int scan_steps = 3;
+  fit->add_option("--scan", scan_key, "instead of fitting, sweep this parameter (others at their start)");
+  fit->add_option("--scan-steps", scan_steps, "steps each side of the start (default 3)");
 
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene tools");
   CLI::App* scene_export = scene_cmd->add_subcommand("export", "Write a scene's geometry to OBJ/glTF/PLY/STL");
@@ -407,7 +422,7 @@ int main(int argc, char** argv) {
     if (*batch) return cmdBatch(batch_path, defaultOut(batch_path), jobs, resume, shard);
     if (*merge) return cmdMerge(merge_dirs, out);
     if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs);
-    if (*fit) return cmdFit(fit_path, out, jobs);
+    if (*fit) return cmdFit(fit_path, out, jobs, scan_key, scan_steps);
     if (*scene_export) {
       render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);
       fmt::print("wrote {}\n", out);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "sim/scenario.hpp"
@@ -37,6 +38,33 @@ TEST(EndToEnd, FloorWithLedsStandardWithinThreePercentOverTenMetres) {
   const estimator::Score s = r.scores.at("standard");
   EXPECT_LT(std::abs(s.error_pct), 3.0) << "standard " << s.distance_m << " m of " << r.truth_distance_m;
   EXPECT_GT(r.flow.valid_readout_fraction, 0.95);
+}
+
+TEST(EndToEnd, FewerRenderedSamplesPerBinnedPixelKeepTheFrame) {
+  // Batches render one sample per 2×2 native pixels; the binned frame the firmware sees must be
+  // the same picture: same level, the same texture in the same place.
+  ScenarioConfig c = test::floorLeds(0.1);
+  const cv::Mat native = Scenario(c).view(0.05, 40).frame;
+  c.module.camera.render_samples_per_binned_px = 2;
+  Scenario coarse(c);
+  EXPECT_EQ(coarse.view(0.05, 0).native.radiance.rows, 128);
+  const cv::Mat frame = coarse.view(0.05, 40).frame;
+  cv::Mat a, b;
+  native.convertTo(a, CV_32F);
+  frame.convertTo(b, CV_32F);
+  EXPECT_NEAR(cv::mean(a)[0], cv::mean(b)[0], 2.0);
+  cv::Mat corr;
+  cv::matchTemplate(a, b, corr, cv::TM_CCOEFF_NORMED);
+  EXPECT_GT(corr.at<float>(0, 0), 0.9);
+}
+
+TEST(EndToEnd, StandoffByFacingOverridesTheCommonStandoff) {
+  ScenarioConfig c = test::floorLeds(0.05);
+  c.trajectory.facing = Facing::Ceiling;
+  c.trajectory.standoff_by_facing_m.ceiling = 1.3;
+  c.trajectory.standoff_by_facing_m.floor = 0.7;  // not the faced surface: ignored
+  const RunResult r = Scenario(c).run();
+  EXPECT_NEAR(r.truth.front().range_m, 1.3, 0.02);  // heave of the carrier moves it by millimetres
 }
 
 std::string logText(const RunResult& r) {
