@@ -80,13 +80,17 @@ void restrictAxes(BatchSpec& b, const std::map<std::string, std::vector<std::str
   for (BatchAxis& a : b.axes) {
     const auto it = only.find(a.name);
     if (it == only.end()) continue;
-    BatchAxis kept{a.name, a.key, {}, {}};
+    // New nodes, moved in: assigning one YAML::Node to another writes through to the node
+    // both refer to, which would rewrite the values of every copy of the batch.
+    std::vector<std::string> labels;
+    std::vector<YAML::Node> values;
     for (size_t i = 0; i < a.labels.size(); ++i) {
       if (std::find(it->second.begin(), it->second.end(), a.labels[i]) == it->second.end()) continue;
-      kept.labels.push_back(a.labels[i]);
-      kept.values.push_back(a.values[i]);
+      labels.push_back(a.labels[i]);
+      values.push_back(YAML::Clone(a.values[i]));
     }
-    a = kept;
+    a.labels = std::move(labels);
+    a.values = std::move(values);
   }
 }
 

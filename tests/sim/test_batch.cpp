@@ -253,6 +253,35 @@ TEST(Fit, OrderingIsJudgedOnlyBetweenCellsFurtherApartThanTheMargin) {
   EXPECT_TRUE(orderingViolations(cells, 40.0).empty());  // no pair differs by more than 40 m
 }
 
+TEST_F(Batch, ScansOfParametersSeenByDifferentRunsKeepEachRunsOverrides) {
+  // Regression: restricting the matrix for one parameter's runs once rewrote the shared YAML
+  // values of the batch, so later runs carried another label's value.
+  std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15}\n  no_leds: {'1': 0.0}\n";
+  batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
+  std::ofstream(dir_ / "fit.yaml") << "batch: batch.yaml\n"
+                                      "only: {seed: ['1']}\n"
+                                      "parameters:\n"
+                                      "  - {key: trajectory.standoff_m, start: 1.0, min: 0.9, max: 1.1, step: 0.1,\n"
+                                      "     affects: {lighting: [no_leds]}}\n"
+                                      "  - {key: module.leds.flux_lm, start: 1000, min: 500, max: 2000, step: 2, log: true,\n"
+                                      "     affects: {lighting: [leds]}}\n";
+  const FitSpec spec = loadFit((dir_ / "fit.yaml").string());
+  FitOptions o;
+  o.out_dir = (dir_ / "fit").string();
+  scan(spec, 0, 1, o);
+  scan(spec, 1, 1, o);
+  const std::vector<FitPoint> again = scan(spec, 0, 0, o);  // after both restrictions
+  ASSERT_EQ(again.size(), 1u);
+  size_t records = 0;
+  for (const auto& point : fs::directory_iterator(dir_ / "fit" / "points")) {
+    for (const auto& [id, j] : readRuns(point.path().string())) {
+      EXPECT_EQ(j["overrides"]["module.lighting"], j["labels"]["lighting"]) << id;
+      ++records;
+    }
+  }
+  EXPECT_EQ(records, 6u);  // three no_leds runs, three leds runs (the start point holds one of each)
+}
+
 TEST_F(Batch, FitFilesAreCheckedWithLines) {
   std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15}\n";
   batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
