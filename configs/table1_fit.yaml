@@ -8,7 +8,7 @@
 batch: table1_short.yaml
 tolerance_m: 2.5
 ordering_margin_m: 2.5
-iterations: 3
+iterations: 2
 parameters:
   - key: scene.lamps.intensity_w_sr               # the venue's ceiling lamps
     start: 0.7
@@ -49,3 +49,8 @@ parameters:
     step: 2.0
     log: true
     affects: {lighting: [structured_light, leds_and_structured_light]}
+  - key: trajectory.speed_mps                     # the carrier's walking pace
+    start: 0.5
+    min: 0.3
+    max: 1.0
+    step: 0.05

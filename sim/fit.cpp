@@ -286,9 +286,12 @@ std::vector<std::string> orderingViolations(const std::vector<FitCell>& cells, d
 Eigen::VectorXd levenbergMarquardtStep(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, double lambda) {
   const Eigen::MatrixXd A = J.transpose() * J;
   Eigen::MatrixXd damped = A;
-  // Marquardt's scaling by the diagonal, plus a floor so that a parameter no cell sees stays put.
+  // Marquardt's scaling by the diagonal, but never below a tenth of the mean diagonal: a
+  // parameter the cells barely see (its column is finite-difference noise) must not take the
+  // largest step. The last floor keeps a parameter no cell sees where it is.
+  const double mean_diag = A.diagonal().mean();
   const double floor = 1e-9 * std::max(A.diagonal().maxCoeff(), 1e-12);
-  for (Eigen::Index k = 0; k < A.rows(); ++k) damped(k, k) += lambda * A(k, k) + floor;
+  for (Eigen::Index k = 0; k < A.rows(); ++k) damped(k, k) += lambda * std::max(A(k, k), 0.1 * mean_diag) + floor;
   return damped.ldlt().solve(-J.transpose() * r);
 }
 
