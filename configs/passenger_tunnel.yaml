@@ -7,9 +7,10 @@ scene: ../scenes/passenger_tunnel.yaml
 trajectory:
   facing: floor
   standoff_m: 1.0
+  standoff_by_facing_m: {floor: 1.45, ceiling: 1.16607}
   start_x_m: 2.0
   distance_m: 50.0
-  speed_mps: 0.5
+  speed_mps: 0.480416
   surge_fraction: 0.15
   surge_frequency_hz: 1.8
   heave_amplitude_m: 0.005
@@ -18,6 +19,8 @@ trajectory:
   nod_frequency_hz: 1.8
 module:
   lighting: leds
+  structured_light:
+    power_mw: 0.0582778
   camera:
     # Batch speed: one rendered sample per 2×2 native pixels and one motion-blur render per
     # binned pixel of image motion (9× faster than native; see scenes/README.md).
