@@ -88,6 +88,11 @@ std::vector<FitCell> referenceCells(const BatchSpec& b, const std::map<std::stri
   std::vector<FitCell> cells;
   for (const auto& [row, columns] : b.reference->cells) {
     for (const auto& [col, reference] : columns) {
+      auto excluded = [&](const std::string& axis, const std::string& label) {
+        const auto it = c.where.find(axis);
+        return it != c.where.end() && it->second != label;
+      };
+      if (excluded(b.table_rows, row) || excluded(b.table_columns, col)) continue;
       std::map<std::string, std::string> labels = c.where;
       labels[b.table_rows] = row;
       labels[b.table_columns] = col;

@@ -201,7 +201,8 @@ TEST_F(Batch, ReferenceChecksScaleToTheFieldDistanceAndJudgeEveryCell) {
             "reference: {file: ref.yaml, estimator: standard}\n");
   std::ofstream(dir_ / "suite.yaml") << "batch: batch.yaml\nchecks:\n"
                                         "  - {name: cells, metric: reference_error_m, per_cell: true, min: -0.4, max: 0.4}\n"
-                                        "  - {name: order, metric: reference_order, max: 0, ordering_margin_m: 0.5}\n";
+                                        "  - {name: order, metric: reference_order, max: 0, ordering_margin_m: 0.5}\n"
+                                        "  - {name: dark, where: {lighting: no_leds}, metric: reference_error_m, per_cell: true, max: 0.4}\n";
   const CheckSuite suite = loadCheckSuite((dir_ / "suite.yaml").string());
   runBatch(suite.batch, options("r"));
   const auto runs = readRuns((dir_ / "r").string());
@@ -217,14 +218,16 @@ TEST_F(Batch, ReferenceChecksScaleToTheFieldDistanceAndJudgeEveryCell) {
   }
 
   const auto outcomes = evaluateChecks(suite, runs);
-  ASSERT_EQ(outcomes.size(), 5u);  // four cells, then the ordering
+  ASSERT_EQ(outcomes.size(), 7u);  // four cells, the ordering, the two no_leds cells
   std::map<std::string, bool> passed;
   for (const CheckOutcome& o : outcomes) passed[o.name] = o.passed;
   EXPECT_TRUE(passed["cells[1/leds]"]);
   EXPECT_TRUE(passed["cells[2/no_leds]"]);   // the dark floor reads 0, as the reference says
   EXPECT_FALSE(passed["cells[1/no_leds]"]);  // 0 against 1.0
   // Row '1': 1.0 and 1.5 are within the margin, no order asked; row '2': no_leds (0) below leds.
-  EXPECT_TRUE(passed["order"]) << outcomes.back().message;
+  EXPECT_TRUE(passed["order"]) << outcomes[4].message;
+  EXPECT_TRUE(passed.count("dark[1/no_leds]") && passed.count("dark[2/no_leds]"));
+  EXPECT_FALSE(passed.count("dark[1/leds]"));  // `where` keeps a per-cell check to its cells
 }
 
 TEST(Fit, LevenbergMarquardtStepSolvesTheLinearisedProblem) {
