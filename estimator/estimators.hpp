@@ -66,7 +66,10 @@ enum class PredictionCombine {
 struct PredictionOptions {
   MeasurementOptions measurement;      ///< how θ and r are read
   int quality_threshold = 100;         ///< readouts with quality above it are measured
-  int history = 10;                    ///< good velocities remembered (j+1 in the paper)
+  /// Good velocities remembered (j+1 in the paper). 10 at the module's 10 Hz readout is 1 s:
+  /// two strides of a walking carrier (1.8 Hz), so a prediction does not extrapolate the
+  /// surge of half a step.
+  int history = 10;
   PredictionCombine combine = PredictionCombine::Mean;  ///< how predictions are combined
   bool clamp_negative = true;          ///< a predicted speed below zero becomes zero
 };

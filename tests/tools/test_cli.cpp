@@ -100,6 +100,23 @@ TEST_F(Cli, BadInputExitsTwoWithFileLineAndWritesNothing) {
   EXPECT_EQ(run("run").code, 2);  // usage error
 }
 
+TEST_F(Cli, BadFitFileOrScanKeyExitsTwoAndWritesNothing) {
+  write("base.yaml", shortScenario());
+  write("ref.yaml", "cells:\n  leds: {'1': 0.3}\n");
+  write("batch.yaml", "base: base.yaml\nmatrix:\n  - {name: lighting, key: module.lighting, values: [leds]}\n"
+                      "  - {name: seed, key: seed, values: [1]}\ntable: {rows: lighting, columns: seed}\n"
+                      "reference: {file: ref.yaml}\n");
+  const fs::path bad = write("fit.yaml", "batch: batch.yaml\nparameters:\n  - {key: seed, start: 1, min: 0, max: 2}\n");
+  const Outcome o = run("fit " + bad.string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("fit.yaml:3: parameters[0]: expected {key, start, min, max, step"), std::string::npos) << o.err;
+  const fs::path good = write("fit.yaml", "batch: batch.yaml\nparameters:\n  - {key: trajectory.standoff_m, start: 1, min: 0.5, max: 1.4, step: 0.1}\n");
+  const Outcome scan = run("fit " + good.string() + " --out " + (dir_ / "out").string() + " --scan trajectory.speed_mps");
+  EXPECT_EQ(scan.code, 2);
+  EXPECT_NE(scan.err.find("'trajectory.speed_mps' is not a parameter"), std::string::npos) << scan.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
   const Outcome o = run("config " + test::sourcePath("configs/floor_leds.yaml"));
   ASSERT_EQ(o.code, 0) << o.err;
