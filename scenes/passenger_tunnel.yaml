@@ -35,7 +35,7 @@ materials:
     contrast: 0.004
     grain_m: 0.002
     octaves: 6
-    relief_m: 0.000296323
+    relief_m: 0.00030225
     relief_scale_m: 0.005
     specular: 0.01
     roughness: 0.5
