@@ -31,17 +31,8 @@ std::string scalarText(const YAML::Node& n) {
   return e.c_str();
 }
 
-/// Collects problems of a batch file with their lines.
-struct Problems {
-  std::string file;
-  std::vector<ConfigIssue> issues;
-  void add(const YAML::Node& at, const std::string& key, const std::string& message) {
-    issues.push_back({file, at && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, key, message});
-  }
-};
-
 std::vector<std::pair<std::string, YAML::Node>> overrideList(const YAML::Node& map, const std::string& key,
-                                                             Problems& p) {
+                                                             IssueList& p) {
   std::vector<std::pair<std::string, YAML::Node>> out;
   if (!map) return out;
   if (!map.IsMap()) {
@@ -52,7 +43,7 @@ std::vector<std::pair<std::string, YAML::Node>> overrideList(const YAML::Node& m
   return out;
 }
 
-BatchAxis parseAxis(const YAML::Node& n, size_t i, Problems& p) {
+BatchAxis parseAxis(const YAML::Node& n, size_t i, IssueList& p) {
   BatchAxis axis;
   const std::string where = fmt::format("matrix[{}]", i);
   if (!n.IsMap() || !n["key"] || !n["values"]) {
@@ -115,21 +106,12 @@ std::string slug(const std::string& label) {
 }  // namespace
 
 BatchSpec loadBatch(const std::string& path) {
-  Problems p{path, {}};
+  IssueList p{path, {}};
   const YAML::Node root = loadYamlFile(path, "batch file");
   BatchSpec spec;
   spec.file = path;
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of batch keys"}});
-  const std::set<std::string> known = {"base", "matrix", "variants", "overrides", "table", "reference"};
-  for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
-    if (!known.count(k)) {
-      std::string hint;
-      for (const std::string& c : known)
-        if (editDistance(k, c) <= 2) hint = fmt::format(" (did you mean '{}'?)", c);
-      p.add(kv.first, k, "unknown key" + hint);
-    }
-  }
+  p.unknownKeys(root, {"base", "matrix", "variants", "overrides", "table", "reference"}, "");
   const fs::path dir = fs::path(path).parent_path();
   if (!root["base"] || !root["base"].IsScalar()) {
     p.add(root, "base", "missing: name the base scenario (base: scenario.yaml)");
@@ -404,13 +386,15 @@ CellValues cellValues(const BatchSpec& spec, const std::map<std::string, nlohman
   return out;
 }
 
+const BatchAxis* findAxis(const BatchSpec& spec, const std::string& name) {
+  for (const BatchAxis& a : spec.axes)
+    if (a.name == name) return &a;
+  return nullptr;
+}
+
 BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs) {
-  const BatchAxis* rows = nullptr;
-  const BatchAxis* cols = nullptr;
-  for (const BatchAxis& a : spec.axes) {
-    if (a.name == spec.table_rows) rows = &a;
-    if (a.name == spec.table_columns) cols = &a;
-  }
+  const BatchAxis* rows = findAxis(spec, spec.table_rows);
+  const BatchAxis* cols = findAxis(spec, spec.table_columns);
   BatchTables t;
   if (!rows || !cols) return t;
   // Estimators seen in the results, in name order.

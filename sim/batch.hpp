@@ -56,6 +56,9 @@ struct BatchRun {
   std::vector<std::pair<std::string, YAML::Node>> overrides;
 };
 
+/// The matrix axis of that name, or null.
+const BatchAxis* findAxis(const BatchSpec& spec, const std::string& name);
+
 /// Reads a batch file; throws ConfigError with every problem found.
 BatchSpec loadBatch(const std::string& path);
 /// Expands the matrix (axes in order, the last varying fastest; variants outermost).

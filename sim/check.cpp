@@ -21,6 +21,13 @@ const std::vector<std::string>& checkMetrics() {
   return metrics;
 }
 
+namespace {
+/// Metrics that compare the batch's table with its reference.
+bool isReferenceMetric(const std::string& metric) {
+  return metric == "reference_error_m" || metric == "reference_order";
+}
+}  // namespace
+
 CheckSuite loadCheckSuite(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "check suite");
   std::vector<ConfigIssue> issues;
@@ -60,8 +67,7 @@ CheckSuite loadCheckSuite(const std::string& path) {
   suite.batch = loadBatch((fs::path(path).parent_path() / root["batch"].as<std::string>()).lexically_normal().string());
   for (size_t i = 0; i < suite.checks.size(); ++i) {
     const std::string& m = suite.checks[i].metric;
-    const bool needs_table = m == "reference_error_m" || m == "reference_order";
-    if (needs_table && (!suite.batch.reference || suite.batch.table_rows.empty())) {
+    if (isReferenceMetric(m) && (!suite.batch.reference || suite.batch.table_rows.empty())) {
       issue(checks[i], fmt::format("checks[{}].metric", i), "needs a batch with a table and a reference");
     }
     if (suite.checks[i].per_cell && m != "reference_error_m")
@@ -151,7 +157,7 @@ std::vector<CheckOutcome> referenceChecks(const CheckSuite& suite, const std::ma
 std::vector<CheckOutcome> evaluateChecks(const CheckSuite& suite, const std::map<std::string, nlohmann::json>& runs) {
   std::vector<CheckOutcome> out;
   for (const CheckSpec& c : suite.checks) {
-    if (c.metric == "reference_error_m" || c.metric == "reference_order") {
+    if (isReferenceMetric(c.metric)) {
       for (CheckOutcome& o : referenceChecks(suite, runs, c)) out.push_back(o);
       continue;
     }

@@ -203,6 +203,21 @@ void Binder::finish() {
   }
 }
 
+void IssueList::add(const YAML::Node& at, const std::string& key, const std::string& message) {
+  issues.push_back({file, at && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, key, message});
+}
+
+void IssueList::unknownKeys(const YAML::Node& map, const std::set<std::string>& known, const std::string& where) {
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (known.count(k)) continue;
+    std::string hint;
+    for (const std::string& c : known)
+      if (editDistance(k, c) <= 2) hint = fmt::format(" (did you mean '{}'?)", c);
+    add(kv.first, where.empty() ? k : where + "." + k, "unknown key" + hint);
+  }
+}
+
 YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
   try {
     return YAML::LoadFile(path);

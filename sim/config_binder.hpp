@@ -169,6 +169,16 @@ void Binder::choice(const std::string& key, E& v, const std::vector<std::pair<st
   issue(node_[key], key, "expected one of " + list + ", got '" + text + "'");
 }
 
+/// Problems of a hand-parsed YAML file (batch, fit), each with its line, thrown together.
+struct IssueList {
+  std::string file;
+  std::vector<ConfigIssue> issues;
+  void add(const YAML::Node& at, const std::string& key, const std::string& message);
+  /// Adds "unknown key" (with a did-you-mean) for each key of `map` not in `known`; `where` is
+  /// the map's key path ("" at the top).
+  void unknownKeys(const YAML::Node& map, const std::set<std::string>& known, const std::string& where);
+};
+
 /// Parses a YAML file; a missing file or a syntax error becomes a ConfigError with its line.
 /// `what` names the file's role in the message ("batch file", "check suite").
 YAML::Node loadYamlFile(const std::string& path, const std::string& what);

@@ -19,34 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Problems {
-  std::string file;
-  std::vector<ConfigIssue> issues;
-  void add(const YAML::Node& at, const std::string& key, const std::string& message) {
-    issues.push_back({file, at && at.Mark().line >= 0 ? at.Mark().line + 1 : 0, key, message});
-  }
-};
-
-void checkKeys(const YAML::Node& map, const std::set<std::string>& known, const std::string& where, Problems& p) {
-  for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
-    if (known.count(k)) continue;
-    std::string hint;
-    for (const std::string& c : known)
-      if (editDistance(k, c) <= 2) hint = fmt::format(" (did you mean '{}'?)", c);
-    p.add(kv.first, where.empty() ? k : where + "." + k, "unknown key" + hint);
-  }
-}
-
-const BatchAxis* findAxis(const BatchSpec& b, const std::string& name) {
-  for (const BatchAxis& a : b.axes)
-    if (a.name == name) return &a;
-  return nullptr;
-}
-
 /// axis -> labels, checked against the batch's axes.
 std::map<std::string, std::vector<std::string>> labelSets(const YAML::Node& n, const std::string& where,
-                                                          const BatchSpec& b, Problems& p) {
+                                                          const BatchSpec& b, IssueList& p) {
   std::map<std::string, std::vector<std::string>> out;
   if (!n) return out;
   if (!n.IsMap()) {
@@ -98,14 +73,14 @@ void addOverride(BatchSpec& b, const std::string& key, const YAML::Node& value) 
   for (BatchVariant& v : b.variants) v.overrides.emplace_back(key, value);
 }
 
-FitParameter parseParameter(const YAML::Node& n, size_t i, const BatchSpec& b, Problems& p) {
+FitParameter parseParameter(const YAML::Node& n, size_t i, const BatchSpec& b, IssueList& p) {
   FitParameter fp;
   const std::string where = fmt::format("parameters[{}]", i);
   if (!n.IsMap() || !n["key"] || !n["start"] || !n["min"] || !n["max"] || !n["step"]) {
     p.add(n, where, "expected {key, start, min, max, step, log: optional, affects: optional}");
     return fp;
   }
-  checkKeys(n, {"key", "start", "min", "max", "step", "log", "affects"}, where, p);
+  p.unknownKeys(n, {"key", "start", "min", "max", "step", "log", "affects"}, where);
   try {
     fp.key = n["key"].as<std::string>();
     fp.start = n["start"].as<double>();
@@ -219,10 +194,10 @@ std::string describe(const FitSpec& spec, const FitPoint& p) {
 }  // namespace
 
 FitSpec loadFit(const std::string& path) {
-  Problems p{path, {}};
+  IssueList p{path, {}};
   const YAML::Node root = loadYamlFile(path, "fit file");
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of fit keys"}});
-  checkKeys(root, {"batch", "overrides", "only", "tolerance_m", "ordering_margin_m", "iterations", "parameters"}, "", p);
+  p.unknownKeys(root, {"batch", "overrides", "only", "tolerance_m", "ordering_margin_m", "iterations", "parameters"}, "");
   FitSpec spec;
   spec.file = path;
   if (!root["batch"] || !root["batch"].IsScalar()) {

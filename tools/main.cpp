@@ -111,6 +111,16 @@ std::atomic<bool> g_cancel{false};
 extern "C" void onSignal(int) { g_cancel = true; }
 
 /// Parses "K/N".
+/// --jobs, or all cores when not given.
+int workerCount(int jobs) { return jobs > 0 ? jobs : int(std::max(1u, std::thread::hardware_concurrency())); }
+
+/// SIGINT/SIGTERM set the flag that stops batches between frames.
+const std::atomic<bool>* stopOnSignals() {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  return &g_cancel;
+}
+
 std::pair<int, int> parseShard(const std::string& text) {
   int k = 0, n = 0;
   char slash = 0;
@@ -152,8 +162,9 @@ void summarise(const sim::BatchSpec& spec, const std::string& dir) {
     frames.push_back({label, fs::exists(png) ? cv::imread(png.string(), cv::IMREAD_GRAYSCALE) : cv::Mat()});
   }
   if (!frames.empty()) {
-    int columns = 4;  // one column per value of the table's column axis, when the batch has one
-    for (const sim::BatchAxis& a : spec.axes) if (a.name == spec.table_columns) columns = int(a.values.size());
+    // One column per value of the table's column axis, when the batch has one.
+    const sim::BatchAxis* table_columns = sim::findAxis(spec, spec.table_columns);
+    const int columns = table_columns ? int(table_columns->values.size()) : 4;
     cv::imwrite((fs::path(dir) / "contact_sheet.png").string(), sim::composeFrameGrid(frames, columns));
   }
   plotBatch(dir);
@@ -163,14 +174,12 @@ int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bo
   const sim::BatchSpec spec = sim::loadBatch(batch_path);
   sim::BatchOptions o;
   o.out_dir = out;
-  o.jobs = jobs > 0 ? jobs : int(std::max(1u, std::thread::hardware_concurrency()));
-  o.resume = resume;
-  if (!shard.empty()) std::tie(o.shard, o.shards) = parseShard(shard);
   // llvmpipe keeps its own rasteriser threads: measured, two workers whose contexts each render
   // single-threaded (LP_NUM_THREADS=0) take turns instead of running side by side.
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  o.cancel = &g_cancel;
+  o.jobs = workerCount(jobs);
+  o.resume = resume;
+  if (!shard.empty()) std::tie(o.shard, o.shards) = parseShard(shard);
+  o.cancel = stopOnSignals();
   const auto start = std::chrono::steady_clock::now();
   o.progress = [&](size_t done, size_t total, size_t failed) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -239,10 +248,8 @@ int cmdFit(const std::string& fit_path, const std::string& out, int jobs, const 
   const sim::FitSpec spec = sim::loadFit(fit_path);
   sim::FitOptions o;
   o.out_dir = out;
-  o.jobs = jobs > 0 ? jobs : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  o.cancel = &g_cancel;
+  o.jobs = workerCount(jobs);
+  o.cancel = stopOnSignals();
   const auto start = std::chrono::steady_clock::now();
   o.log = [&](const std::string& line) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

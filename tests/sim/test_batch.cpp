@@ -35,6 +35,18 @@ class Batch : public ::testing::Test {
       "  - {name: lighting, key: module.lighting, values: [leds, no_leds]}\n"
       "  - {name: seed, key: seed, values: [1, 2]}\n"
       "table: {rows: lighting, columns: seed}\n";
+  /// The fixture's matrix with a reference of `cells`, and a fit file of `body` on it.
+  fs::path fitFile(const std::string& cells, const std::string& body) {
+    std::ofstream(dir_ / "ref.yaml") << "cells:\n" << cells;
+    batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
+    std::ofstream(dir_ / "fit.yaml") << "batch: batch.yaml\n" << body;
+    return dir_ / "fit.yaml";
+  }
+  FitOptions fitOptions() {
+    FitOptions o;
+    o.out_dir = (dir_ / "fit").string();
+    return o;
+  }
   BatchOptions options(const std::string& out, int jobs = 1) {
     BatchOptions o;
     o.out_dir = (dir_ / out).string();
@@ -259,18 +271,15 @@ TEST(Fit, OrderingIsJudgedOnlyBetweenCellsFurtherApartThanTheMargin) {
 TEST_F(Batch, ScansOfParametersSeenByDifferentRunsKeepEachRunsOverrides) {
   // Regression: restricting the matrix for one parameter's runs once rewrote the shared YAML
   // values of the batch, so later runs carried another label's value.
-  std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15}\n  no_leds: {'1': 0.0}\n";
-  batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
-  std::ofstream(dir_ / "fit.yaml") << "batch: batch.yaml\n"
-                                      "only: {seed: ['1']}\n"
-                                      "parameters:\n"
-                                      "  - {key: trajectory.standoff_m, start: 1.0, min: 0.9, max: 1.1, step: 0.1,\n"
-                                      "     affects: {lighting: [no_leds]}}\n"
-                                      "  - {key: module.leds.flux_lm, start: 1000, min: 500, max: 2000, step: 2, log: true,\n"
-                                      "     affects: {lighting: [leds]}}\n";
-  const FitSpec spec = loadFit((dir_ / "fit.yaml").string());
-  FitOptions o;
-  o.out_dir = (dir_ / "fit").string();
+  const FitSpec spec = loadFit(fitFile("  leds: {'1': 0.15}\n  no_leds: {'1': 0.0}\n",
+                                       "only: {seed: ['1']}\n"
+                                       "parameters:\n"
+                                       "  - {key: trajectory.standoff_m, start: 1.0, min: 0.9, max: 1.1, step: 0.1,\n"
+                                       "     affects: {lighting: [no_leds]}}\n"
+                                       "  - {key: module.leds.flux_lm, start: 1000, min: 500, max: 2000, step: 2, log: true,\n"
+                                       "     affects: {lighting: [leds]}}\n")
+                                   .string());
+  const FitOptions o = fitOptions();
   scan(spec, 0, 1, o);
   scan(spec, 1, 1, o);
   const std::vector<FitPoint> again = scan(spec, 0, 0, o);  // after both restrictions
@@ -286,16 +295,14 @@ TEST_F(Batch, ScansOfParametersSeenByDifferentRunsKeepEachRunsOverrides) {
 }
 
 TEST_F(Batch, FitFilesAreCheckedWithLines) {
-  std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15}\n";
-  batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
-  std::ofstream(dir_ / "fit.yaml") << "batch: batch.yaml\n"
-                                      "iteratoins: 2\n"
-                                      "parameters:\n"
-                                      "  - {key: trajectory.standoff_m, start: 1.0, min: 0.0, max: 2.0, step: 1.5, log: true}\n"
-                                      "  - {key: scene.lamps.intensity_w_sr, start: 3, min: 0.1, max: 1, step: 0.1,\n"
-                                      "     affects: {lighting: [purple]}}\n";
+  const fs::path file = fitFile("  leds: {'1': 0.15}\n",
+                                "iteratoins: 2\n"
+                                "parameters:\n"
+                                "  - {key: trajectory.standoff_m, start: 1.0, min: 0.0, max: 2.0, step: 1.5, log: true}\n"
+                                "  - {key: scene.lamps.intensity_w_sr, start: 3, min: 0.1, max: 1, step: 0.1,\n"
+                                "     affects: {lighting: [purple]}}\n");
   try {
-    loadFit((dir_ / "fit.yaml").string());
+    loadFit(file.string());
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
     const std::string text = e.what();
@@ -309,18 +316,15 @@ TEST_F(Batch, FitFilesAreCheckedWithLines) {
 TEST_F(Batch, FitMovesTowardsTheReferenceAndReportsSensitivities) {
   // One parameter, declared as seen by the leds runs only: the dark runs' sensitivity must be
   // exactly zero (they are not even re-run), and the fit must not end worse than it started.
-  std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15}\n  no_leds: {'1': 0.0}\n";
-  batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n");
-  std::ofstream(dir_ / "fit.yaml") << "batch: batch.yaml\n"
-                                      "only: {seed: ['1']}\n"
-                                      "tolerance_m: 0.001\n"
-                                      "iterations: 1\n"
-                                      "parameters:\n"
-                                      "  - {key: trajectory.standoff_m, start: 1.0, min: 0.6, max: 1.4, step: 0.1,\n"
-                                      "     affects: {lighting: [leds]}}\n";
-  const FitSpec spec = loadFit((dir_ / "fit.yaml").string());
-  FitOptions o;
-  o.out_dir = (dir_ / "fit").string();
+  const FitSpec spec = loadFit(fitFile("  leds: {'1': 0.15}\n  no_leds: {'1': 0.0}\n",
+                                       "only: {seed: ['1']}\n"
+                                       "tolerance_m: 0.001\n"
+                                       "iterations: 1\n"
+                                       "parameters:\n"
+                                       "  - {key: trajectory.standoff_m, start: 1.0, min: 0.6, max: 1.4, step: 0.1,\n"
+                                       "     affects: {lighting: [leds]}}\n")
+                                   .string());
+  FitOptions o = fitOptions();
   std::vector<std::string> lines;
   o.log = [&](const std::string& line) { lines.push_back(line); };
   const FitReport r = fit(spec, o);
