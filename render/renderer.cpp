@@ -8,7 +8,9 @@
 
 #include "render/shaders.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace tunnelsim::render {
 
@@ -79,11 +81,83 @@ GLuint link(const char* vertex, const char* fragment) {
 
 }  // namespace
 
-struct Renderer::Gl {
-  GLuint program = 0, vao = 0, vbo = 0, fbo = 0, color = 0, depth = 0;
-  GLsizei vertex_count = 0;
-  GLint u(const char* name) const { return glGetUniformLocation(program, name); }
+/// A compiled program and the uniform locations it is driven by.
+struct Renderer::Program {
+  GLuint id = 0;
+  GLint R_camera_world, camera_world, ambient, spot_pos, spot_axis, spot_beam, lamp_count, lamp_pos,
+      lamp_intensity, sl_R, sl_pos, sl_shape;
 };
+
+/// The scene's triangles of one material, contiguous in the vertex buffer.
+struct DrawRange {
+  int material;
+  GLint first;
+  GLsizei count;
+};
+
+struct Renderer::Gl {
+  GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, depth = 0;
+  std::vector<DrawRange> ranges;
+  std::vector<Material> materials;
+  LampOptions lamps;
+  double scene_length = 0;
+  std::map<std::string, Program> programs;  ///< by their specialisation defines
+};
+
+namespace {
+
+/// The specialisation of the fragment shader for one material under one set of lights.
+std::string shaderDefines(const Material& m, const Lighting& lighting, bool lamps) {
+  const bool wet = m.wet_fraction > 0;
+  const int pattern = lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
+  return fmt::format(
+      "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define SPECULAR {}\n"
+      "#define SPOTS {}\n#define LAMPS {}\n#define PROJECTOR {}\n",
+      m.contrast != 0 ? m.octaves : 0, m.relief_m > 0, m.tile_size_m > 0, wet, m.specular > 0 || wet,
+      lighting.spots.size(), lamps, pattern);
+}
+
+}  // namespace
+
+Renderer::Program& Renderer::program(int material, const Lighting& lighting) {
+  const Material& m = gl_->materials[material];
+  const bool lamps = gl_->lamps.spacing_m > 0 && gl_->lamps.intensity_w_sr > 0;
+  const std::string defines = shaderDefines(m, lighting, lamps);
+  const std::string key = fmt::format("{}\n{}", material, defines);
+  auto it = gl_->programs.find(key);
+  if (it != gl_->programs.end()) return it->second;
+
+  const std::string vertex = std::string("#version 330 core\n") + shaders::kVertex;
+  const std::string fragment = "#version 330 core\n" + defines + shaders::kFragment;
+  Program p;
+  p.id = link(vertex.c_str(), fragment.c_str());
+  auto u = [&](const char* name) { return glGetUniformLocation(p.id, name); };
+  p.R_camera_world = u("u_R_camera_world");
+  p.camera_world = u("u_camera_world");
+  p.ambient = u("u_ambient");
+  p.spot_pos = u("u_spot_pos");
+  p.spot_axis = u("u_spot_axis");
+  p.spot_beam = u("u_spot_beam");
+  p.lamp_count = u("u_lamp_count");
+  p.lamp_pos = u("u_lamp_pos");
+  p.lamp_intensity = u("u_lamp_intensity");
+  p.sl_R = u("u_sl_R");
+  p.sl_pos = u("u_sl_pos");
+  p.sl_shape = u("u_sl_shape");
+
+  glUseProgram(p.id);
+  glUniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
+  glUniform4f(u("u_m1"), float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness));
+  glUniform4f(u("u_m2"), float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo),
+              float(wetThreshold(m.wet_fraction)));
+  glUniform4f(u("u_m3"), float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f);
+  glUniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
+  glUniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
+              float(intrinsics_.cy));
+  glUniform2f(u("u_size"), float(intrinsics_.width), float(intrinsics_.height));
+  glUniform2f(u("u_near_far"), float(near_m_), float(far_m_));
+  return gl_->programs.emplace(key, p).first->second;
+}
 
 Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, double far_m)
     : context_(createHeadlessContext()), gl_(std::make_unique<Gl>()), intrinsics_(intrinsics),
@@ -91,21 +165,37 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   if (scene.materials().size() > kMaxMaterials) {
     throw SceneError(fmt::format("Renderer: at most {} materials per scene", kMaxMaterials));
   }
-  gl_->program = link(shaders::kVertex, shaders::kFragment);
+  gl_->materials = scene.materials();
+  gl_->lamps = scene.lamps();
+  gl_->scene_length = scene.length();
 
-  // Interleaved vertices: position (3 float), normal (3 float), material (1 int).
+  // Interleaved vertices, triangles grouped by material: position, normal, surface
+  // coordinates, tangent.
   struct Packed {
-    float p[3], n[3];
-    GLint material;
+    float p[3], n[3], s[2], t[3];
   };
+  const std::vector<Vertex>& vertices = scene.vertices();
+  std::vector<size_t> triangles(vertices.size() / 3);
+  for (size_t i = 0; i < triangles.size(); ++i) triangles[i] = i;
+  std::stable_sort(triangles.begin(), triangles.end(), [&](size_t a, size_t b) {
+    return vertices[3 * a].material < vertices[3 * b].material;
+  });
   std::vector<Packed> packed;
-  packed.reserve(scene.vertices().size());
-  for (const Vertex& v : scene.vertices()) {
-    packed.push_back({{v.p_world.x(), v.p_world.y(), v.p_world.z()},
-                      {v.normal_world.x(), v.normal_world.y(), v.normal_world.z()},
-                      v.material});
+  packed.reserve(vertices.size());
+  for (size_t tri : triangles) {
+    const int material = vertices[3 * tri].material;
+    if (gl_->ranges.empty() || gl_->ranges.back().material != material) {
+      gl_->ranges.push_back({material, GLint(packed.size()), 0});
+    }
+    for (size_t k = 0; k < 3; ++k) {
+      const Vertex& v = vertices[3 * tri + k];
+      packed.push_back({{v.p_world.x(), v.p_world.y(), v.p_world.z()},
+                        {v.normal_world.x(), v.normal_world.y(), v.normal_world.z()},
+                        {v.surface_m.x(), v.surface_m.y()},
+                        {v.tangent_world.x(), v.tangent_world.y(), v.tangent_world.z()}});
+    }
+    gl_->ranges.back().count += 3;
   }
-  gl_->vertex_count = static_cast<GLsizei>(packed.size());
   glGenVertexArrays(1, &gl_->vao);
   glBindVertexArray(gl_->vao);
   glGenBuffers(1, &gl_->vbo);
@@ -113,113 +203,122 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   glBufferData(GL_ARRAY_BUFFER, packed.size() * sizeof(Packed), packed.data(), GL_STATIC_DRAW);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, p));
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, n));
-  glVertexAttribIPointer(2, 1, GL_INT, sizeof(Packed), (void*)offsetof(Packed, material));
-  for (GLuint a = 0; a < 3; ++a) glEnableVertexAttribArray(a);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, s));
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, t));
+  for (GLuint a = 0; a < 4; ++a) glEnableVertexAttribArray(a);
 
-  glGenTextures(1, &gl_->color);
-  glBindTexture(GL_TEXTURE_2D, gl_->color);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, intrinsics.width, intrinsics.height, 0, GL_RGBA,
-               GL_FLOAT, nullptr);
+  // Two single-channel float targets, read back without any repacking.
+  auto target = [&](GLuint& texture, GLenum attachment) {
+    glGenTextures(1, &texture);
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, intrinsics.width, intrinsics.height, 0, GL_RED, GL_FLOAT, nullptr);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, texture, 0);
+  };
+  glGenFramebuffers(1, &gl_->fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  target(gl_->radiance, GL_COLOR_ATTACHMENT0);
+  target(gl_->depth_out, GL_COLOR_ATTACHMENT1);
   glGenRenderbuffers(1, &gl_->depth);
   glBindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, intrinsics.width, intrinsics.height);
-  glGenFramebuffers(1, &gl_->fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gl_->color, 0);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
+  const GLenum outputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, outputs);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw GlError("Renderer: float framebuffer is incomplete");
   }
-
-  glUseProgram(gl_->program);
-  GLfloat materials[kMaxMaterials * 4][4] = {};
-  for (size_t i = 0; i < scene.materials().size(); ++i) {
-    const Material& m = scene.materials()[i];
-    const GLfloat packed[4][4] = {
-        {float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves)},
-        {float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness)},
-        {float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo), float(wetThreshold(m.wet_fraction))},
-        {float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f}};
-    std::copy(&packed[0][0], &packed[0][0] + 16, &materials[4 * i][0]);
-  }
-  glUniform4fv(gl_->u("u_material"), kMaxMaterials * 4, &materials[0][0]);
-  const LampOptions& lamps = scene.lamps();
-  glUniform4f(gl_->u("u_lamps"), float(lamps.spacing_m), float(lamps.first_x_m), float(lamps.y_m),
-              float(lamps.z_m));
-  glUniform1f(gl_->u("u_lamp_intensity"), lamps.spacing_m > 0 ? float(lamps.intensity_w_sr) : 0.f);
-  glUniform1f(gl_->u("u_scene_length"), float(scene.length()));
-  glUniform4f(gl_->u("u_intrinsics"), float(intrinsics.fx), float(intrinsics.fy),
-              float(intrinsics.cx), float(intrinsics.cy));
-  glUniform2f(gl_->u("u_size"), float(intrinsics.width), float(intrinsics.height));
-  glUniform2f(gl_->u("u_near_far"), float(near_m), float(far_m));
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
-  readback_.resize(size_t(intrinsics.width) * intrinsics.height * 4);
 }
 
 Renderer::~Renderer() {
   context_->makeCurrent();
+  for (auto& [key, p] : gl_->programs) glDeleteProgram(p.id);
   glDeleteFramebuffers(1, &gl_->fbo);
   glDeleteRenderbuffers(1, &gl_->depth);
-  glDeleteTextures(1, &gl_->color);
+  glDeleteTextures(1, &gl_->radiance);
+  glDeleteTextures(1, &gl_->depth_out);
   glDeleteBuffers(1, &gl_->vbo);
   glDeleteVertexArrays(1, &gl_->vao);
-  glDeleteProgram(gl_->program);
 }
 
 RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting) {
+  RenderedView view;
+  render(T_world_camera, lighting, view);
+  return view;
+}
+
+void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into) {
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
   }
   context_->makeCurrent();
   glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
   glViewport(0, 0, intrinsics_.width, intrinsics_.height);
-  glUseProgram(gl_->program);
   glBindVertexArray(gl_->vao);
 
   const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
   const Eigen::Vector3f camera_world = T_world_camera.translation().cast<float>();
-  glUniformMatrix3fv(gl_->u("u_R_camera_world"), 1, GL_FALSE, R_camera_world.data());
-  glUniform3fv(gl_->u("u_camera_world"), 1, camera_world.data());
-  glUniform1f(gl_->u("u_ambient"), float(lighting.ambient_irradiance_w_m2));
-  glUniform1i(gl_->u("u_spot_count"), GLint(lighting.spots.size()));
+  float spot_pos[kMaxSpots][3], spot_axis[kMaxSpots][3], spot_beam[kMaxSpots][2];
   for (size_t s = 0; s < lighting.spots.size(); ++s) {
     const SpotLight& spot = lighting.spots[s];
-    const Eigen::Vector3f p = spot.p_world.cast<float>();
-    const Eigen::Vector3f axis = spot.axis_world.normalized().cast<float>();
-    const std::string index = fmt::format("[{}]", s);
-    glUniform3fv(gl_->u(("u_spot_pos" + index).c_str()), 1, p.data());
-    glUniform3fv(gl_->u(("u_spot_axis" + index).c_str()), 1, axis.data());
-    glUniform2f(gl_->u(("u_spot_beam" + index).c_str()), float(spot.intensity_w_sr),
-                float(spot.cos_exponent));
+    const Eigen::Vector3f p = spot.p_world.cast<float>(), axis = spot.axis_world.normalized().cast<float>();
+    std::copy(p.data(), p.data() + 3, spot_pos[s]);
+    std::copy(axis.data(), axis.data() + 3, spot_axis[s]);
+    spot_beam[s][0] = float(spot.intensity_w_sr);
+    spot_beam[s][1] = float(spot.cos_exponent);
+  }
+  // The tunnel lamps nearest the camera: the view is centimetres wide, so every pixel of it
+  // is lit by the same few.
+  float lamp_pos[2 * kLampsEachSide + 1][3];
+  int lamp_count = 0;
+  if (const LampOptions& lamps = gl_->lamps; lamps.spacing_m > 0) {
+    const double k0 = std::floor((T_world_camera.translation().x() - lamps.first_x_m) / lamps.spacing_m + 0.5);
+    for (int k = -kLampsEachSide; k <= kLampsEachSide; ++k) {
+      const double x = lamps.first_x_m + (k0 + k) * lamps.spacing_m;
+      if (x < 0.0 || x > gl_->scene_length) continue;
+      const float p[3] = {float(x), float(lamps.y_m), float(lamps.z_m)};
+      std::copy(p, p + 3, lamp_pos[lamp_count++]);
+    }
   }
 
-  const bool projecting = lighting.projector.has_value();
-  glUniform1i(gl_->u("u_sl_on"), projecting);
-  if (projecting) {
-    const Projector& p = *lighting.projector;
-    const Eigen::Matrix3f R_projector_world = p.T_world_projector.linear().transpose().cast<float>();
-    const Eigen::Vector3f origin = p.T_world_projector.translation().cast<float>();
-    glUniformMatrix3fv(gl_->u("u_sl_R"), 1, GL_FALSE, R_projector_world.data());
-    glUniform3fv(gl_->u("u_sl_pos"), 1, origin.data());
-    glUniform1i(gl_->u("u_sl_pattern"), static_cast<GLint>(p.pattern));
-    glUniform4f(gl_->u("u_sl_shape"), float(p.pitch_rad), float(p.sigma_rad), float(std::tan(p.half_fov_rad)),
-                float(p.peakIntensity()));
+  const float clear_radiance[] = {0.f}, clear_depth[] = {float(far_m_)};
+  glClearBufferfv(GL_COLOR, 0, clear_radiance);
+  glClearBufferfv(GL_COLOR, 1, clear_depth);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  for (const DrawRange& range : gl_->ranges) {
+    const Program& p = program(range.material, lighting);
+    glUseProgram(p.id);
+    glUniformMatrix3fv(p.R_camera_world, 1, GL_FALSE, R_camera_world.data());
+    glUniform3fv(p.camera_world, 1, camera_world.data());
+    glUniform1f(p.ambient, float(lighting.ambient_irradiance_w_m2));
+    const GLsizei spots = GLsizei(lighting.spots.size());
+    if (spots > 0) {
+      glUniform3fv(p.spot_pos, spots, &spot_pos[0][0]);
+      glUniform3fv(p.spot_axis, spots, &spot_axis[0][0]);
+      glUniform2fv(p.spot_beam, spots, &spot_beam[0][0]);
+    }
+    glUniform1i(p.lamp_count, lamp_count);
+    if (lamp_count > 0) glUniform3fv(p.lamp_pos, lamp_count, &lamp_pos[0][0]);
+    if (lighting.projector) {
+      const Projector& pr = *lighting.projector;
+      const Eigen::Matrix3f R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
+      const Eigen::Vector3f origin = pr.T_world_projector.translation().cast<float>();
+      glUniformMatrix3fv(p.sl_R, 1, GL_FALSE, R_projector_world.data());
+      glUniform3fv(p.sl_pos, 1, origin.data());
+      glUniform4f(p.sl_shape, float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
+                  float(pr.peakIntensity()));
+    }
+    glDrawArrays(GL_TRIANGLES, range.first, range.count);
   }
 
-  glClearColor(0.f, float(far_m_), float(far_m_), -1.f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glDrawArrays(GL_TRIANGLES, 0, gl_->vertex_count);
-  glReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RGBA, GL_FLOAT, readback_.data());
-
-  const cv::Mat rgba(intrinsics_.height, intrinsics_.width, CV_32FC4, readback_.data());
-  RenderedView view;
-  view.radiance.create(intrinsics_.height, intrinsics_.width, CV_32F);
-  view.depth_m.create(intrinsics_.height, intrinsics_.width, CV_32F);
-  const int from_to[] = {0, 0, 1, 1};
-  cv::Mat outputs[] = {view.radiance, view.depth_m};
-  cv::mixChannels(&rgba, 1, outputs, 2, from_to, 2);
-  return view;
+  into.radiance.create(intrinsics_.height, intrinsics_.width, CV_32F);
+  into.depth_m.create(intrinsics_.height, intrinsics_.width, CV_32F);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.radiance.data);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.depth_m.data);
 }
 
 }  // namespace tunnelsim::render

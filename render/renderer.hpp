@@ -60,10 +60,13 @@ struct RenderedView {
   cv::Mat depth_m;   ///< CV_32F, z in the camera frame; `far` where nothing was hit
 };
 
+/// Draws each material with a shader program specialised to it and to the lights that are on
+/// (compiled on first use, then kept), into float targets read straight into the view's images.
 class Renderer {
  public:
   static constexpr int kMaxSpots = 4;
   static constexpr int kMaxMaterials = 16;
+  static constexpr int kLampsEachSide = 4;  ///< tunnel lamps drawn on either side of the nearest
 
   /// Creates its own headless GL context and uploads the scene; throws GlError / SceneError.
   Renderer(const Scene& scene, Intrinsics intrinsics, double near_m = 0.02, double far_m = 500.0);
@@ -71,17 +74,21 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
+  /// Draws into `into`, reusing its images when they already have the right size (no
+  /// allocation from frame to frame).
+  void render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into);
   RenderedView render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting);
   const Intrinsics& intrinsics() const { return intrinsics_; }
   std::string description() const { return context_->description(); }
 
  private:
   struct Gl;
+  struct Program;
+  Program& program(int material, const Lighting& lighting);
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<Gl> gl_;
   Intrinsics intrinsics_;
   double near_m_, far_m_;
-  std::vector<float> readback_;
 };
 
 }  // namespace tunnelsim::render

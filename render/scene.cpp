@@ -82,6 +82,17 @@ int materialIndex(const std::string& name, const SceneOptions& options,
   return static_cast<int>(names.size() - 1);
 }
 
+/// A mesh face's texture coordinates: the two world axes its normal lies least along.
+struct PlanarMap {
+  int u, v;
+};
+PlanarMap planarMap(const Eigen::Vector3f& face_normal) {
+  const Eigen::Vector3f a = face_normal.cwiseAbs();
+  if (a.z() >= a.x() && a.z() >= a.y()) return {0, 1};
+  if (a.y() >= a.x()) return {0, 2};
+  return {1, 2};
+}
+
 Eigen::Vector3f at(double x, const Eigen::Vector2d& yz) {
   return Eigen::Vector3f(float(x), float(yz.x()), float(yz.y()));
 }
@@ -134,14 +145,20 @@ Scene makeProceduralTunnel(const SceneOptions& options) {
   std::vector<std::string> names;
   std::vector<Vertex> vertices;
   const int steps = std::max(1, static_cast<int>(std::ceil(t.length_m / t.segment_m)));
+  double around_m = 0;  // arc length along the cross-section outline: the surface's v
   for (const Section& s : crossSection(t, options.surfaces)) {
     const int m = materialIndex(s.material, options, materials, names);
     const Eigen::Vector3f na(0.f, float(s.normal_a.x()), float(s.normal_a.y()));
     const Eigen::Vector3f nb(0.f, float(s.normal_b.x()), float(s.normal_b.y()));
+    const double va = around_m, vb = around_m + (s.b - s.a).norm();
+    around_m = vb;
+    auto vertex = [&](double x, const Eigen::Vector2d& yz, const Eigen::Vector3f& n, double v) {
+      return Vertex{at(x, yz), n, m, Eigen::Vector2f(float(x), float(v)), Eigen::Vector3f::UnitX()};
+    };
     for (int k = 0; k < steps; ++k) {
       const double x0 = t.length_m * k / steps, x1 = t.length_m * (k + 1) / steps;
-      const Vertex a0{at(x0, s.a), na, m}, b0{at(x0, s.b), nb, m};
-      const Vertex a1{at(x1, s.a), na, m}, b1{at(x1, s.b), nb, m};
+      const Vertex a0 = vertex(x0, s.a, na, va), b0 = vertex(x0, s.b, nb, vb);
+      const Vertex a1 = vertex(x1, s.a, na, va), b1 = vertex(x1, s.b, nb, vb);
       vertices.insert(vertices.end(), {a0, b0, b1, a0, b1, a1});
     }
   }
@@ -179,11 +196,18 @@ Scene loadMeshScene(const SceneOptions& options) {
     for (unsigned f = 0; f < m->mNumFaces; ++f) {
       const aiFace& face = m->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      Eigen::Vector3f corner[3];
       for (unsigned k = 0; k < 3; ++k) {
         const aiVector3D& p = m->mVertices[face.mIndices[k]];
+        corner[k] = Eigen::Vector3f(p.x, p.y, p.z);
+      }
+      const PlanarMap map = planarMap((corner[1] - corner[0]).cross(corner[2] - corner[0]));
+      for (unsigned k = 0; k < 3; ++k) {
         const aiVector3D& n = m->mNormals[face.mIndices[k]];
-        vertices.push_back({Eigen::Vector3f(p.x, p.y, p.z), Eigen::Vector3f(n.x, n.y, n.z), index});
-        max_x = std::max(max_x, p.x);
+        vertices.push_back({corner[k], Eigen::Vector3f(n.x, n.y, n.z), index,
+                            Eigen::Vector2f(corner[k][map.u], corner[k][map.v]),
+                            Eigen::Vector3f::Unit(map.u)});
+        max_x = std::max(max_x, corner[k].x());
       }
     }
   }

@@ -88,6 +88,10 @@ struct Vertex {
   Eigen::Vector3f p_world;
   Eigen::Vector3f normal_world;  ///< points into the tunnel (towards the viewer)
   int material = 0;
+  /// The surface's own 2-D coordinates (m), where its textures live: along the tunnel axis and
+  /// around the cross-section for a procedural tunnel, a planar projection for a mesh.
+  Eigen::Vector2f surface_m = Eigen::Vector2f::Zero();
+  Eigen::Vector3f tangent_world = Eigen::Vector3f::UnitX();  ///< direction of growing surface_m.x
 };
 
 struct RayHit {
