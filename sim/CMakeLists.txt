@@ -3,6 +3,7 @@ add_library(tunnelsim_sim
   trajectory.cpp
   camera_sensor.cpp
   px4flow.cpp
+  px4flow_avx2.cpp
   px4flow_i2c.cpp
   klt_flow.cpp
   lidar.cpp

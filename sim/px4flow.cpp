@@ -1,5 +1,7 @@
 #include "sim/px4flow.hpp"
 
+#include "sim/px4flow_kernels.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -8,42 +10,18 @@ namespace tunnelsim::sim {
 namespace {
 
 using G = Px4FlowGeometry;
+namespace k = px4flow_kernels;
 
 inline uint32_t absDiff(int a, int b) { return static_cast<uint32_t>(std::abs(a - b)); }
 
-/// ABSDIFF: SAD of the 8×8 tile at image1[off1] against image2[off2].
-uint32_t sad8x8(const uint8_t* image1, int off1, const uint8_t* image2, int off2, int row) {
-  uint32_t acc = 0;
-  for (int r = 0; r < 8; ++r)
-    for (int c = 0; c < 8; ++c) acc += absDiff(image1[off1 + r * row + c], image2[off2 + r * row + c]);
-  return acc;
-}
+struct Kernel {
+  k::Match (*search)(const uint8_t*, const uint8_t*, int, int, int);
+  void (*subpixel)(const uint8_t*, const uint8_t*, int, int, uint32_t*);
+};
 
-/// __UHADD8 on one byte lane: truncating average.
-inline int halve(int a, int b) { return (a + b) >> 1; }
-
-/// compute_subpixel: SADs of the image1 tile against the 8 half-pixel neighbours of the image2
-/// tile, each made of truncating averages (diagonals are averages of averages, as in firmware).
-void computeSubpixel(const uint8_t* image1, const uint8_t* image2, int off1, int off2, int row,
-                     uint32_t acc[8]) {
-  for (int k = 0; k < 8; ++k) acc[k] = 0;
-  for (int i = 0; i < 8; ++i) {
-    for (int c = 0; c < 8; ++c) {
-      auto p = [&](int dx, int dy) { return int(image2[off2 + c + dx + (i + dy) * row]); };
-      const int s0 = halve(p(0, 0), p(1, 0));
-      const int s1 = halve(p(0, 1), p(1, 1));
-      const int s2 = halve(p(0, 0), p(0, 1));
-      const int s3 = halve(p(0, 1), p(-1, 1));
-      const int s4 = halve(p(0, 0), p(-1, 0));
-      const int s5 = halve(p(0, -1), p(-1, -1));
-      const int s6 = halve(p(0, 0), p(0, -1));
-      const int s7 = halve(p(0, -1), p(1, -1));
-      const int t1 = halve(s0, s1), t3 = halve(s3, s4), t5 = halve(s4, s5), t7 = halve(s7, s0);
-      const int ref = image1[off1 + c + i * row];
-      const int candidates[8] = {s0, t1, s2, t3, s4, t5, s6, t7};
-      for (int k = 0; k < 8; ++k) acc[k] += absDiff(ref, candidates[k]);
-    }
-  }
+Kernel kernelFor(Px4FlowKernel kernel) {
+  if (kernel == Px4FlowKernel::Avx2) return {k::searchAvx2, k::subpixelAvx2};
+  return {k::searchScalar, k::subpixelScalar};
 }
 
 float subpixelX(int dir) { return (dir == 0 || dir == 1 || dir == 7) ? 0.5f : (dir == 3 || dir == 4 || dir == 5) ? -0.5f : 0.0f; }
@@ -66,8 +44,75 @@ uint32_t px4flowComputeDiff(const uint8_t* image, int x, int y, int row) {
   return acc;
 }
 
+namespace px4flow_kernels {
+
+/// ABSDIFF: SAD of the 8×8 tile at image1[off1] against image2[off2].
+uint32_t sad8x8(const uint8_t* image1, int off1, const uint8_t* image2, int off2) {
+  uint32_t acc = 0;
+  for (int r = 0; r < 8; ++r)
+    for (int c = 0; c < 8; ++c) acc += absDiff(image1[off1 + r * kRow + c], image2[off2 + r * kRow + c]);
+  return acc;
+}
+
+Match searchScalar(const uint8_t* image1, const uint8_t* image2, int x, int y, int search) {
+  Match best;
+  for (int jj = -search; jj <= search; ++jj) {
+    for (int ii = -search; ii <= search; ++ii) {
+      const uint32_t d = sad8x8(image1, y * kRow + x, image2, (y + jj) * kRow + x + ii);
+      if (d < best.sad) best = {d, ii, jj};  // strict: the first minimum in scan order wins
+    }
+  }
+  return best;
+}
+
+/// __UHADD8 on one byte lane: truncating average.
+inline int halve(int a, int b) { return (a + b) >> 1; }
+
+/// compute_subpixel: SADs of the image1 tile against the 8 half-pixel neighbours of the image2
+/// tile, each made of truncating averages (diagonals are averages of averages, as in firmware).
+void subpixelScalar(const uint8_t* image1, const uint8_t* image2, int off1, int off2, uint32_t acc[8]) {
+  for (int d = 0; d < 8; ++d) acc[d] = 0;
+  for (int i = 0; i < 8; ++i) {
+    for (int c = 0; c < 8; ++c) {
+      auto p = [&](int dx, int dy) { return int(image2[off2 + c + dx + (i + dy) * kRow]); };
+      const int s0 = halve(p(0, 0), p(1, 0));
+      const int s1 = halve(p(0, 1), p(1, 1));
+      const int s2 = halve(p(0, 0), p(0, 1));
+      const int s3 = halve(p(0, 1), p(-1, 1));
+      const int s4 = halve(p(0, 0), p(-1, 0));
+      const int s5 = halve(p(0, -1), p(-1, -1));
+      const int s6 = halve(p(0, 0), p(0, -1));
+      const int s7 = halve(p(0, -1), p(1, -1));
+      const int t1 = halve(s0, s1), t3 = halve(s3, s4), t5 = halve(s4, s5), t7 = halve(s7, s0);
+      const int ref = image1[off1 + c + i * kRow];
+      const int candidates[8] = {s0, t1, s2, t3, s4, t5, s6, t7};
+      for (int d = 0; d < 8; ++d) acc[d] += absDiff(ref, candidates[d]);
+    }
+  }
+}
+
+}  // namespace px4flow_kernels
+
+Px4FlowKernel px4flowResolveKernel(Px4FlowKernel kernel, const Px4FlowOptions& o) {
+  const bool avx2 = o.search_size <= 8 && k::avx2Supported();
+  if (kernel == Px4FlowKernel::Best) return avx2 ? Px4FlowKernel::Avx2 : Px4FlowKernel::Scalar;
+  if (kernel == Px4FlowKernel::Avx2 && !avx2) return Px4FlowKernel::Scalar;
+  return kernel;
+}
+
+const char* px4flowKernelName(Px4FlowKernel kernel) {
+  switch (kernel) {
+    case Px4FlowKernel::Best: return "best";
+    case Px4FlowKernel::Scalar: return "scalar";
+    case Px4FlowKernel::Avx2: return "avx2";
+  }
+  return "?";
+}
+
 FlowOutput px4flowComputeFlow(const uint8_t* image1, const uint8_t* image2, const GyroRates& gyro,
-                              uint32_t dt_us, const Px4FlowOptions& o, Px4FlowDetail* detail) {
+                              uint32_t dt_us, const Px4FlowOptions& o, Px4FlowDetail* detail,
+                              Px4FlowKernel which) {
+  const Kernel kernel = kernelFor(px4flowResolveKernel(which, o));
   const int S = o.search_size;
   const int row = G::kFrameSize;
   const int pix_lo = S + 1;
@@ -86,24 +131,15 @@ FlowOutput px4flowComputeFlow(const uint8_t* image1, const uint8_t* image2, cons
       tile.featured = tile.diff >= uint32_t(o.feature_threshold);
       if (tile.featured) {
         const int base1 = j * row + i;
-        uint32_t dist = 0xFFFFFFFFu;
-        int sum_x = 0, sum_y = 0;
-        for (int jj = -S; jj <= S; ++jj) {
-          for (int ii = -S; ii <= S; ++ii) {
-            const uint32_t d = sad8x8(image1, base1, image2, (j + jj) * row + i + ii, row);
-            if (d < dist) {  // strict: the first minimum in scan order wins
-              sum_x = ii;
-              sum_y = jj;
-              dist = d;
-            }
-          }
-        }
+        const k::Match match = kernel.search(image1, image2, i, j, S);
+        const uint32_t dist = match.sad;
+        const int sum_x = match.dx, sum_y = match.dy;
         tile.sad = dist;
         tile.dx = sum_x;
         tile.dy = sum_y;
         if (dist < uint32_t(o.value_threshold)) {
           uint32_t acc[8];
-          computeSubpixel(image1, image2, base1, (j + sum_y) * row + i + sum_x, row, acc);
+          kernel.subpixel(image1, image2, base1, (j + sum_y) * row + i + sum_x, acc);
           uint32_t mindist = dist;
           int mindir = 8;
           for (int k = 0; k < 8; ++k) {
@@ -157,12 +193,13 @@ FlowOutput Px4Flow::process(const cv::Mat& frame, const GyroRates& gyro, uint32_
   if (frame.type() != CV_8U || frame.rows != G::kFrameSize || frame.cols != G::kFrameSize) {
     throw std::invalid_argument("Px4Flow::process(): expected a 64x64 8-bit frame");
   }
-  cv::Mat current = frame.clone();  // continuous, and ours to keep as the next image1
+  frame.copyTo(current_);  // continuous, and ours to keep as the next image1
   FlowOutput out;
-  if (!previous_.empty()) {
-    out = px4flowComputeFlow(previous_.ptr<uint8_t>(), current.ptr<uint8_t>(), gyro, dt_us, options_);
+  if (primed_) {
+    out = px4flowComputeFlow(previous_.ptr<uint8_t>(), current_.ptr<uint8_t>(), gyro, dt_us, options_);
   }
-  previous_ = current;
+  primed_ = true;
+  std::swap(previous_, current_);
   return out;
 }
 

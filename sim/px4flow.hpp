@@ -46,10 +46,22 @@ struct Px4FlowDetail {
 /// compute_diff: 24 absolute neighbour differences on the tile's centre 4×4 pixels.
 uint32_t px4flowComputeDiff(const uint8_t* image, int x, int y, int row_size);
 
+/// How the SADs are computed. The firmware's __USAD8/__USADA8 are what x86's PSADBW and
+/// MPSADBW compute, so the SIMD kernel gives the scalar one's results bit for bit (tested on
+/// every kind of frame pair); the scalar kernel is the portable fallback and the test oracle.
+enum class Px4FlowKernel {
+  Best,    ///< the fastest this CPU runs (chosen once, at run time)
+  Scalar,  ///< plain C++, the firmware's loops as written
+  Avx2,    ///< MPSADBW over 16 shifts at a time (needs AVX2 and search_size <= 8)
+};
+/// The kernel Best stands for on this CPU with these options.
+Px4FlowKernel px4flowResolveKernel(Px4FlowKernel kernel, const Px4FlowOptions& options);
+const char* px4flowKernelName(Px4FlowKernel kernel);
+
 /// One compute_flow call on two 64×64 8-bit frames (image1 = previous, image2 = current).
 FlowOutput px4flowComputeFlow(const uint8_t* image1, const uint8_t* image2, const GyroRates& gyro,
                               uint32_t dt_us, const Px4FlowOptions& options,
-                              Px4FlowDetail* detail = nullptr);
+                              Px4FlowDetail* detail = nullptr, Px4FlowKernel kernel = Px4FlowKernel::Best);
 
 /// The firmware method behind the per-frame interface.
 class Px4Flow final : public FlowMethod {
@@ -59,7 +71,8 @@ class Px4Flow final : public FlowMethod {
 
  private:
   Px4FlowOptions options_;
-  cv::Mat previous_;
+  cv::Mat previous_, current_;  ///< kept buffers, swapped each frame
+  bool primed_ = false;
 };
 
 }  // namespace tunnelsim::sim

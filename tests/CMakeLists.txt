@@ -16,6 +16,7 @@ tunnelsim_test(render_tests
   render/test_renderer.cpp)
 tunnelsim_test(sim_tests
   sim/test_px4flow.cpp
+  sim/test_px4flow_kernels.cpp
   sim/test_integral_frame.cpp
   sim/test_config.cpp
   sim/test_trajectory.cpp
