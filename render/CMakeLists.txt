@@ -2,6 +2,7 @@ add_library(tunnelsim_render
   gl_context.cpp
   scene.cpp
   renderer.cpp
+  motion_blur.cpp
   scene_export.cpp
 )
 add_library(tunnelsim::render ALIAS tunnelsim_render)

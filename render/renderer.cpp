@@ -113,8 +113,8 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, bool lamp
   return fmt::format(
       "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define SPECULAR {}\n"
       "#define SPOTS {}\n#define LAMPS {}\n#define PROJECTOR {}\n",
-      m.contrast != 0 ? m.octaves : 0, m.relief_m > 0, m.tile_size_m > 0, wet, m.specular > 0 || wet,
-      lighting.spots.size(), lamps, pattern);
+      m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
+      int(m.specular > 0 || wet), lighting.spots.size(), int(lamps), pattern);
 }
 
 }  // namespace
@@ -283,10 +283,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     }
   }
 
-  const float clear_radiance[] = {0.f}, clear_depth[] = {float(far_m_)};
-  glClearBufferfv(GL_COLOR, 0, clear_radiance);
-  glClearBufferfv(GL_COLOR, 1, clear_depth);
-  glClear(GL_DEPTH_BUFFER_BIT);
+  clearTargets();
   for (const DrawRange& range : gl_->ranges) {
     const Program& p = program(range.material, lighting);
     glUseProgram(p.id);
@@ -313,6 +310,25 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     glDrawArrays(GL_TRIANGLES, range.first, range.count);
   }
 
+  readTargets(into);
+}
+
+void Renderer::clearAndRead(RenderedView& into) {
+  context_->makeCurrent();
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  glViewport(0, 0, intrinsics_.width, intrinsics_.height);
+  clearTargets();
+  readTargets(into);
+}
+
+void Renderer::clearTargets() {
+  const float clear_radiance[] = {0.f}, clear_depth[] = {float(far_m_)};
+  glClearBufferfv(GL_COLOR, 0, clear_radiance);
+  glClearBufferfv(GL_COLOR, 1, clear_depth);
+  glClear(GL_DEPTH_BUFFER_BIT);
+}
+
+void Renderer::readTargets(RenderedView& into) {
   into.radiance.create(intrinsics_.height, intrinsics_.width, CV_32F);
   into.depth_m.create(intrinsics_.height, intrinsics_.width, CV_32F);
   glReadBuffer(GL_COLOR_ATTACHMENT0);

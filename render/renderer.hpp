@@ -78,6 +78,8 @@ class Renderer {
   /// allocation from frame to frame).
   void render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into);
   RenderedView render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting);
+  /// Clears the targets and reads them back, drawing nothing: the floor a frame cannot beat.
+  void clearAndRead(RenderedView& into);
   const Intrinsics& intrinsics() const { return intrinsics_; }
   std::string description() const { return context_->description(); }
 
@@ -85,6 +87,8 @@ class Renderer {
   struct Gl;
   struct Program;
   Program& program(int material, const Lighting& lighting);
+  void clearTargets();
+  void readTargets(RenderedView& into);
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<Gl> gl_;
   Intrinsics intrinsics_;

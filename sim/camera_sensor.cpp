@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/random.hpp"
+
 namespace tunnelsim::sim {
 namespace {
 constexpr double kPlanck = 6.62607015e-34;
@@ -68,49 +70,71 @@ double CameraSensor::expectedDn8(double radiance) const {
 }
 
 cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
-  const cv::Mat dn = digitise(radiance, rng);
-  cv::Mat frame(dn.size(), CV_8U);
-  const int drop_bits = o_.adc_bits - 8;
-  for (int r = 0; r < frame.rows; ++r) {
-    for (int c = 0; c < frame.cols; ++c) {
-      frame.at<uint8_t>(r, c) = static_cast<uint8_t>(dn.at<int32_t>(r, c) >> drop_bits);
-    }
-  }
-  autoExpose(frame);
+  cv::Mat frame;
+  capture(radiance, rng, frame);
   return frame;
 }
 
-cv::Mat CameraSensor::digitise(const cv::Mat& radiance, cv::RNG& rng) {
-  const int side = binnedSide() * o_.render_samples_per_binned_px;
-  CV_Assert(radiance.type() == CV_32F && radiance.rows == side && radiance.cols == side);
-  // Mean electrons per native pixel (each rendered sample stands for the native pixels it
-  // covers), clipped at the full well, then averaged 4×4 as the chip bins. Shot, dark and read noise are drawn after binning: the mean of 16 independent
-  // Gaussians is one Gaussian of 1/16 their summed variance, so this is the per-pixel
-  // distribution at a sixteenth of the random draws. A full well has no noise left, so saturated
-  // pixels add none. (Poisson is Gaussian to within a few percent at the tens of electrons and
-  // above seen here.) Native-size work goes into kept buffers: fresh 256 KiB temporaries would
-  // cost more in page faults than the arithmetic.
-  Scratch& k = scratch_;
-  radiance.convertTo(k.unclipped, CV_32F, electronsPerRadiance(), o_.dark_current_e_per_s * exposure_s_);
-  cv::min(k.unclipped, o_.full_well_e, k.mean);
-  cv::add(k.mean, o_.read_noise_e * o_.read_noise_e, k.variance);
-  cv::compare(k.unclipped, o_.full_well_e, k.saturated, cv::CMP_GE);
-  k.variance.setTo(0.0, k.saturated);
-  const cv::Size binned_size(binnedSide(), binnedSide());
-  cv::Mat binned_mean, binned_variance, sigma;
-  cv::resize(k.mean, binned_mean, binned_size, 0, 0, cv::INTER_AREA);
-  cv::resize(k.variance, binned_variance, binned_size, 0, 0, cv::INTER_AREA);
-  cv::sqrt(binned_variance / (double(o_.binning) * o_.binning), sigma);
-  cv::Mat noise(binned_size, CV_32F);
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
-  const cv::Mat binned = cv::min(cv::max(binned_mean + noise.mul(sigma), 0.0), o_.full_well_e);
+void CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng, cv::Mat& frame) {
+  digitiseInto(radiance, rng);
+  frame.create(binnedSide(), binnedSide(), CV_8U);
+  const int drop_bits = o_.adc_bits - 8;
+  const int32_t* dn = scratch_.dn.ptr<int32_t>();
+  uint8_t* out = frame.ptr<uint8_t>();
+  for (int i = 0; i < frame.rows * frame.cols; ++i) out[i] = static_cast<uint8_t>(dn[i] >> drop_bits);
+  autoExpose(frame);
+}
 
-  // The ADC (10 bits); capture() keeps the top 8 for the firmware's frame buffer.
-  const double full_scale = std::pow(2.0, o_.adc_bits) - 1;
-  cv::Mat dn = cv::min(binned * (o_.conversion_gain_dn_per_e * gain_), full_scale);
-  cv::Mat dn_int;
-  dn.convertTo(dn_int, CV_32S);  // rounds to nearest
-  return dn_int;
+cv::Mat CameraSensor::digitise(const cv::Mat& radiance, cv::RNG& rng) {
+  digitiseInto(radiance, rng);
+  return scratch_.dn.clone();
+}
+
+void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
+  const int samples = o_.render_samples_per_binned_px;
+  const int side = binnedSide() * samples;
+  CV_Assert(radiance.type() == CV_32F && radiance.rows == side && radiance.cols == side && radiance.isContinuous());
+  // Mean electrons per native pixel (each rendered sample stands for the native pixels it
+  // covers), clipped at the full well, then averaged over the binned pixel as the chip bins.
+  // Shot, dark and read noise are drawn after binning: the mean of 16 independent Gaussians is
+  // one Gaussian of 1/16 their summed variance, so this is the per-pixel distribution at a
+  // sixteenth of the random draws. A full well has no noise left, so saturated pixels add
+  // none. (Poisson is Gaussian to within a few percent at the tens of electrons and above seen
+  // here.) One pass, kept buffers: no image is allocated from frame to frame.
+  const int binned = binnedSide();
+  Scratch& k = scratch_;
+  k.noise.create(binned, binned, CV_32F);
+  k.dn.create(binned, binned, CV_32S);
+  NormalTable::instance().fill(k.noise.ptr<float>(), binned * binned, [&] { return unsigned(rng); });
+  const float gain_e = float(electronsPerRadiance());
+  const float dark_e = float(o_.dark_current_e_per_s * exposure_s_);
+  const float full_well = float(o_.full_well_e);
+  const float read_var = float(o_.read_noise_e * o_.read_noise_e);
+  const float per_sample = 1.0f / float(samples * samples);
+  const float per_native = 1.0f / float(o_.binning * o_.binning);
+  const float dn_per_e = float(o_.conversion_gain_dn_per_e * gain_);
+  const float full_scale = float(std::pow(2.0, o_.adc_bits) - 1);
+  const float* noise = k.noise.ptr<float>();
+  int32_t* dn = k.dn.ptr<int32_t>();
+  for (int by = 0; by < binned; ++by) {
+    for (int bx = 0; bx < binned; ++bx) {
+      float mean = 0, variance = 0;
+      for (int sy = 0; sy < samples; ++sy) {
+        const float* row = radiance.ptr<float>(by * samples + sy) + bx * samples;
+        for (int sx = 0; sx < samples; ++sx) {
+          const float e = row[sx] * gain_e + dark_e;
+          const float clipped = std::min(e, full_well);
+          mean += clipped;
+          variance += e >= full_well ? 0.0f : clipped + read_var;
+        }
+      }
+      mean *= per_sample;
+      const float sigma = std::sqrt(variance * per_sample * per_native);
+      const int i = by * binned + bx;
+      const float electrons = std::clamp(mean + noise[i] * sigma, 0.0f, full_well);
+      dn[i] = cvRound(std::min(electrons * dn_per_e, full_scale));  // the ADC rounds to nearest
+    }
+  }
 }
 
 }  // namespace tunnelsim::sim

@@ -22,6 +22,8 @@ struct AutoExposureOptions {
   double lag_frames = 4.0;           ///< the loop closes 1/lag of the (log) error per frame
 };
 
+enum class MotionBlurMethod { Image, Renders };
+
 struct CameraOptions {
   double focal_length_mm = 16.0;       ///< M12 lens of the PX4Flow
   double pixel_pitch_um = 6.0;         ///< MT9V034 native pixel
@@ -43,8 +45,12 @@ struct CameraOptions {
   double dark_current_e_per_s = 50.0;  ///< per native pixel
   double conversion_gain_dn_per_e = 0.0512;  ///< 10-bit DN per e⁻ at gain 1: full well fills the ADC
   int adc_bits = 10;                   ///< ADC resolution; the firmware keeps the top 8 bits
-  double motion_blur_px_per_sample = 2.0;  ///< sub-frame renders: one per this much image motion (native px)
-  int motion_blur_max_samples = 16;     ///< at most this many renders per frame (1: no motion blur)
+  /// image: one render at mid-exposure blurred along the image motion (fast); renders: one
+  /// render per sub-exposure (the reference: also right for what moves with the module, such
+  /// as an LED's highlight).
+  MotionBlurMethod motion_blur = MotionBlurMethod::Image;
+  double motion_blur_px_per_sample = 2.0;  ///< renders: one per this much image motion (native px)
+  int motion_blur_max_samples = 16;     ///< at most this many renders per frame (1: no motion blur, either method)
   AutoExposureOptions auto_exposure;   ///< on-chip exposure and gain control
 };
 
@@ -79,15 +85,19 @@ class CameraSensor {
   /// Exposes, bins and digitises a radiance image drawn with renderIntrinsics() into the 8-bit frame, then
   /// lets AEC/AGC react to it for the next frame.
   cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng);
+  /// The same into `frame`, reusing it when it is already 64×64 8-bit (no allocation).
+  void capture(const cv::Mat& radiance, cv::RNG& rng, cv::Mat& frame);
   /// The binned image at the ADC's resolution (CV_32S), before the firmware drops low bits;
   /// exposure control does not react to it.
   cv::Mat digitise(const cv::Mat& radiance, cv::RNG& rng);
 
  private:
-  /// Rendered-resolution working images, kept between frames.
+  /// Binned-resolution working images, kept between frames.
   struct Scratch {
-    cv::Mat unclipped, mean, variance, saturated;
+    cv::Mat noise, dn;
   };
+  /// One pass over the samples: expose, clip, bin, add noise, digitise into scratch_.dn.
+  void digitiseInto(const cv::Mat& radiance, cv::RNG& rng);
   void autoExpose(const cv::Mat& frame);
   CameraOptions o_;
   double electrons_per_radiance_at_1s_;  // per second of exposure

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "render/motion_blur.hpp"
 #include "sim/px4flow_i2c.hpp"
 #include "sim/random.hpp"
 
@@ -130,22 +131,48 @@ int Scenario::blurSamples(double t_s) const {
                     c.motion_blur_max_samples);
 }
 
-render::RenderedView Scenario::exposeAt(double t_s) {
+const render::RenderedView& Scenario::exposeAt(double t_s) {
+  if (config_.module.camera.motion_blur == MotionBlurMethod::Renders) {
+    exposeByRenders(t_s);
+  } else {
+    exposeByImageBlur(t_s);
+  }
+  return exposed_;
+}
+
+void Scenario::exposeByRenders(double t_s) {
   const int samples = blurSamples(t_s);
   const double exposure = camera_.exposure_s();
-  render::RenderedView sum;
   for (int i = 0; i < samples; ++i) {
     const double t = samples == 1 ? t_s : t_s - exposure + (i + 0.5) * exposure / samples;
     const Eigen::Isometry3d T = trajectory_->T_world_camera(t);
-    render::RenderedView v = renderer_->render(T, lighting(T));
-    if (i == 0) {
-      sum = std::move(v);
-    } else {
-      sum.radiance += v.radiance;
-    }
+    renderer_->render(T, lighting(T), i == 0 ? exposed_ : sub_exposure_);
+    if (i > 0) exposed_.radiance += sub_exposure_.radiance;
   }
-  if (samples > 1) sum.radiance /= samples;
-  return sum;
+  if (samples > 1) exposed_.radiance /= samples;
+}
+
+void Scenario::exposeByImageBlur(double t_s) {
+  const double exposure = camera_.exposure_s();
+  const Eigen::Isometry3d T_mid = trajectory_->T_world_camera(t_s - 0.5 * exposure);
+  renderer_->render(T_mid, lighting(T_mid), sub_exposure_);
+  if (config_.module.camera.motion_blur_max_samples <= 1) {
+    std::swap(exposed_, sub_exposure_);
+    return;
+  }
+  // The surface point at the image centre mid-exposure (its depth from the render), seen
+  // from the poses that open and close the exposure: its image motion is the view's.
+  const render::Intrinsics& k = renderer_->intrinsics();
+  const cv::Mat& depth = sub_exposure_.depth_m;
+  const double z = depth.at<float>(depth.rows / 2, depth.cols / 2);
+  const Eigen::Vector3d p_world = T_mid * Eigen::Vector3d(0, 0, z);
+  auto pixel = [&](double t) {
+    const Eigen::Vector3d p = trajectory_->T_world_camera(t).inverse() * p_world;
+    return Eigen::Vector2d(k.fx * p.x() / p.z(), k.fy * p.y() / p.z());
+  };
+  const Eigen::Vector2d motion = pixel(t_s) - pixel(t_s - exposure);
+  render::blurAlongMotion(sub_exposure_.radiance, motion, exposed_.radiance);
+  sub_exposure_.depth_m.copyTo(exposed_.depth_m);
 }
 
 double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
@@ -157,9 +184,10 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
   cv::RNG rng(streamSeed(config_.seed, "camera_noise"));
   SensorView v;
   for (int i = 0; i <= settle_frames; ++i) {
-    v.native = exposeAt(t_s);
-    v.frame = camera_.capture(v.native.radiance, rng);
+    const render::RenderedView& exposed = exposeAt(t_s);
+    v.frame = camera_.capture(exposed.radiance, rng);
   }
+  v.native = {exposed_.radiance.clone(), exposed_.depth_m.clone()};  // ours: the caller may keep it
   return v;
 }
 
@@ -182,13 +210,14 @@ RunResult Scenario::run(const std::atomic<bool>* cancel) {
   int range_raw_cm = 0;
   int64_t valid_frames = 0;
   int64_t frame_us = camera_.framePeriod_us();
+  cv::Mat frame;
   for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
     if (cancel && cancel->load()) throw ScenarioCancelled();
     const double t = t_us * 1e-6;
     const auto t0 = Clock::now();
-    const render::RenderedView view = exposeAt(t);
+    const render::RenderedView& view = exposeAt(t);
     const auto t1 = Clock::now();
-    const cv::Mat frame = camera_.capture(view.radiance, camera_rng);
+    camera_.capture(view.radiance, camera_rng, frame);
     const auto t2 = Clock::now();
     const int64_t dt_us = frame_us;  // since the previous frame
     frame_us = camera_.framePeriod_us();  // AEC has set the next exposure

@@ -158,10 +158,16 @@ class Scenario {
   /// Runs the estimators on a log and scores them against the truth.
   void score(RunResult& result) const;
 
- private:
+  /// The module's lights at a camera pose.
   render::Lighting lighting(const Eigen::Isometry3d& T_world_camera) const;
-  /// Radiance over the exposure that ends at t (motion blur from sub-frame renders).
-  render::RenderedView exposeAt(double t_s);
+  /// Radiance over the exposure that ends at t, with motion blur; the view is kept by the
+  /// scenario and valid until the next call.
+  const render::RenderedView& exposeAt(double t_s);
+  render::Renderer& renderer() { return *renderer_; }
+
+ private:
+  void exposeByRenders(double t_s);
+  void exposeByImageBlur(double t_s);
   /// Sub-frame renders needed for the image motion during the exposure ending at t.
   int blurSamples(double t_s) const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
@@ -171,6 +177,7 @@ class Scenario {
   CameraSensor camera_;
   std::unique_ptr<Trajectory> trajectory_;
   std::unique_ptr<render::Renderer> renderer_;
+  render::RenderedView exposed_, sub_exposure_;  ///< kept between frames: no per-frame allocation
 };
 
 }  // namespace tunnelsim::sim

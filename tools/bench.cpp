@@ -1,6 +1,11 @@
 #include "tools/bench.hpp"
 
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <iostream>
+#include <map>
+#include <numeric>
 
 #include "estimator/estimators.hpp"
 #include "sim/config.hpp"
@@ -11,42 +16,96 @@
 namespace tunnelsim::tools {
 namespace {
 
-/// Scenario shared by the benchmarks, built once.
-sim::Scenario* g_scenario = nullptr;
+/// The scenario under LEDs (lit) and without module lights (dark), built once.
+struct Scenarios {
+  std::unique_ptr<sim::Scenario> lit, dark;
+};
+Scenarios* g = nullptr;
 
-/// Two consecutive sensor frames of the scenario.
-std::pair<cv::Mat, cv::Mat> framePair() {
-  const double dt = 1.0 / g_scenario->config().module.camera.frame_rate_hz;
-  return {g_scenario->view(1.0).frame, g_scenario->view(1.0 + dt).frame};
+/// Two consecutive sensor frames of a settled scenario.
+std::pair<cv::Mat, cv::Mat> framePair(sim::Scenario& s) {
+  const double dt = 1.0 / s.config().module.camera.frame_rate_hz;
+  const cv::Mat a = s.view(1.0, 40).frame;
+  return {a, s.view(1.0 + dt).frame};
 }
 
-void BM_RenderNativeWindow(benchmark::State& state) {
+void renderFrames(benchmark::State& state, sim::Scenario& s) {
+  s.view(1.0, 40);  // exposure settled, programs compiled
+  render::RenderedView view;
   double t = 1.0;
   for (auto _ : state) {
-    auto v = g_scenario->view(t);
-    benchmark::DoNotOptimize(v.native.radiance.data);
+    const Eigen::Isometry3d T = s.trajectory().T_world_camera(t);
+    s.renderer().render(T, s.lighting(T), view);
+    benchmark::DoNotOptimize(view.radiance.data);
     t += 0.0025;
   }
 }
+void BM_RenderLit(benchmark::State& state) { renderFrames(state, *g->lit); }
+void BM_RenderDark(benchmark::State& state) { renderFrames(state, *g->dark); }
 
-void BM_CameraCapture(benchmark::State& state) {
-  const cv::Mat radiance = g_scenario->view(1.0).native.radiance;
-  cv::RNG rng(1);
-  for (auto _ : state) benchmark::DoNotOptimize(g_scenario->camera().capture(radiance, rng).data);
-}
-
-void BM_Px4FlowComputeFlow(benchmark::State& state) {
-  auto [a, b] = framePair();
-  const sim::Px4FlowOptions options = g_scenario->config().module.flow.px4flow;
+/// The OSMesa floor: clear the same targets and read them back, drawing nothing.
+void BM_RenderFloor(benchmark::State& state) {
+  render::RenderedView view;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sim::px4flowComputeFlow(a.ptr<uint8_t>(), b.ptr<uint8_t>(), {}, 2500, options));
+    g->lit->renderer().clearAndRead(view);
+    benchmark::DoNotOptimize(view.radiance.data);
   }
 }
 
-void BM_KltFlow(benchmark::State& state) {
-  auto [a, b] = framePair();
+/// A whole frame of the run loop: exposure (with motion blur) and capture, as `run` does it.
+void BM_ExposeAndCapture(benchmark::State& state, sim::Scenario& s) {
+  s.view(1.0, 40);
+  cv::RNG rng(1);
+  cv::Mat frame;
+  double t = 1.0;
   for (auto _ : state) {
-    sim::KltFlow klt(g_scenario->config().module.flow.klt);
+    s.camera().capture(s.exposeAt(t).radiance, rng, frame);
+    benchmark::DoNotOptimize(frame.data);
+    t += 0.0025;
+  }
+}
+void BM_FrameLit(benchmark::State& state) { BM_ExposeAndCapture(state, *g->lit); }
+void BM_FrameDark(benchmark::State& state) { BM_ExposeAndCapture(state, *g->dark); }
+
+void BM_CameraCapture(benchmark::State& state) {
+  const cv::Mat radiance = g->lit->view(1.0, 40).native.radiance;
+  cv::RNG rng(1);
+  cv::Mat frame;
+  for (auto _ : state) {
+    g->lit->camera().capture(radiance, rng, frame);
+    benchmark::DoNotOptimize(frame.data);
+  }
+}
+
+/// The camera's floor: one pass over the radiance samples and the 64×64 noise draws, the
+/// least any capture must do.
+void BM_CameraFloor(benchmark::State& state) {
+  const cv::Mat radiance = g->lit->view(1.0, 40).native.radiance;
+  cv::RNG rng(1);
+  std::vector<float> noise(64 * 64);
+  for (auto _ : state) {
+    sim::NormalTable::instance().fill(noise.data(), int(noise.size()), [&] { return unsigned(rng); });
+    const float* r = radiance.ptr<float>();
+    benchmark::DoNotOptimize(std::accumulate(r, r + radiance.total(), 0.0f) + noise[0]);
+  }
+}
+
+void px4flow(benchmark::State& state, sim::Px4FlowKernel kernel) {
+  auto [a, b] = framePair(*g->lit);
+  const sim::Px4FlowOptions options = g->lit->config().module.flow.px4flow;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sim::px4flowComputeFlow(a.ptr<uint8_t>(), b.ptr<uint8_t>(), {}, 2500, options,
+                                                     nullptr, kernel));
+  }
+  state.SetLabel(sim::px4flowKernelName(sim::px4flowResolveKernel(kernel, options)));
+}
+void BM_Px4FlowBest(benchmark::State& state) { px4flow(state, sim::Px4FlowKernel::Best); }
+void BM_Px4FlowScalar(benchmark::State& state) { px4flow(state, sim::Px4FlowKernel::Scalar); }
+
+void BM_KltFlow(benchmark::State& state) {
+  auto [a, b] = framePair(*g->lit);
+  for (auto _ : state) {
+    sim::KltFlow klt(g->lit->config().module.flow.klt);
     klt.process(a, {}, 2500);
     benchmark::DoNotOptimize(klt.process(b, {}, 2500));
   }
@@ -75,27 +134,85 @@ void BM_PredictionEstimator(benchmark::State& state) {
   }
 }
 
+/// Console output as usual, and each run's time kept for the floor table.
+class Recorder : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) times_us[r.benchmark_name()] = r.GetAdjustedRealTime() * unitToUs(r.time_unit);
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> times_us;
+
+ private:
+  static double unitToUs(benchmark::TimeUnit u) {
+    switch (u) {
+      case benchmark::kNanosecond: return 1e-3;
+      case benchmark::kMicrosecond: return 1.0;
+      case benchmark::kMillisecond: return 1e3;
+      case benchmark::kSecond: return 1e6;
+    }
+    return 1.0;
+  }
+};
+
+/// stage, its benchmark, the floor it is measured against, and the goal as a ratio.
+struct FloorRow {
+  const char* stage;
+  const char* bench;
+  const char* floor;
+};
+constexpr FloorRow kFloorRows[] = {
+    {"render, lit (floor + LEDs)", "render/lit", "render/floor_clear_readback"},
+    {"render, dark (lamps only)", "render/dark", "render/floor_clear_readback"},
+    {"frame, lit: render + blur + capture", "frame/lit", "render/floor_clear_readback"},
+    {"frame, dark: render + blur + capture", "frame/dark", "render/floor_clear_readback"},
+    {"camera capture", "sim/camera_capture", "sim/camera_floor"},
+    {"PX4Flow compute_flow (best kernel)", "sim/px4flow_compute_flow", "sim/px4flow_compute_flow_scalar"},
+};
+
+void printFloorTable(const std::map<std::string, double>& t) {
+  std::cout << "\n| stage | time (µs) | floor | floor (µs) | ratio |\n|---|---|---|---|---|\n";
+  for (const FloorRow& row : kFloorRows) {
+    auto b = t.find(row.bench), f = t.find(row.floor);
+    if (b == t.end() || f == t.end()) continue;
+    std::cout << fmt::format("| {} | {:.1f} | {} | {:.1f} | {:.2f} |\n", row.stage, b->second, row.floor,
+                             f->second, b->second / f->second);
+  }
+}
+
 }  // namespace
 
 int runBenchmarks(const std::string& config_path, std::vector<std::string> args) {
-  sim::ScenarioConfig config = sim::loadScenario(config_path);
-  sim::Scenario scenario(config);
-  g_scenario = &scenario;
-  benchmark::RegisterBenchmark("render/native_window_256", BM_RenderNativeWindow)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("sim/camera_capture", BM_CameraCapture)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("sim/px4flow_compute_flow", BM_Px4FlowComputeFlow)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("sim/klt_flow_two_frames", BM_KltFlow)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("sim/integral_accumulator", BM_IntegralAccumulator);
-  benchmark::RegisterBenchmark("estimator/prediction_update", BM_PredictionEstimator);
+  sim::ScenarioConfig lit = sim::loadScenario(config_path);
+  sim::ScenarioConfig dark = lit;
+  lit.module.lighting = sim::LightingPreset::Leds;
+  dark.module.lighting = sim::LightingPreset::NoLeds;
+  Scenarios scenarios{std::make_unique<sim::Scenario>(lit), std::make_unique<sim::Scenario>(dark)};
+  g = &scenarios;
+  using benchmark::RegisterBenchmark;
+  RegisterBenchmark("render/floor_clear_readback", BM_RenderFloor)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("render/lit", BM_RenderLit)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("render/dark", BM_RenderDark)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("frame/lit", BM_FrameLit)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("frame/dark", BM_FrameDark)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/camera_floor", BM_CameraFloor)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/camera_capture", BM_CameraCapture)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/px4flow_compute_flow_scalar", BM_Px4FlowScalar)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/px4flow_compute_flow", BM_Px4FlowBest)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/klt_flow_two_frames", BM_KltFlow)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/integral_accumulator", BM_IntegralAccumulator);
+  RegisterBenchmark("estimator/prediction_update", BM_PredictionEstimator);
   std::vector<char*> argv;
   static std::string name = "tunnelsim bench";
   argv.push_back(name.data());
   for (std::string& a : args) argv.push_back(a.data());
   int argc = static_cast<int>(argv.size());
   benchmark::Initialize(&argc, argv.data());
-  benchmark::RunSpecifiedBenchmarks();
+  Recorder recorder;
+  benchmark::RunSpecifiedBenchmarks(&recorder);
   benchmark::Shutdown();
-  g_scenario = nullptr;
+  printFloorTable(recorder.times_us);
+  g = nullptr;
   return 0;
 }
 
