@@ -13,7 +13,7 @@ surfaces:
 materials:
   textured_concrete:
     albedo: 0.30
-    contrast: 0.35
+    contrast: 0.3788
     grain_m: 0.0015
     octaves: 7
     relief_m: 0.0003
@@ -22,7 +22,7 @@ materials:
     roughness: 0.6
   white_tiles:
     albedo: 0.80
-    contrast: 0.02
+    contrast: 0.02165
     grain_m: 0.002
     octaves: 5
     specular: 0.05
@@ -32,7 +32,7 @@ materials:
     grout_albedo: 0.45
   white_ceiling:
     albedo: 0.80
-    contrast: 0.004
+    contrast: 0.00433
     grain_m: 0.002
     octaves: 6
     relief_m: 0.00030225

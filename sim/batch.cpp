@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
@@ -246,8 +248,13 @@ void writeRuns(const std::string& dir, const std::map<std::string, nlohmann::jso
 
 namespace {
 
+/// Frame counters shared by the workers, for the progress callback.
+struct FrameCounts {
+  std::atomic<int64_t> done{0}, total{0};
+};
+
 /// Runs one scenario of the batch; returns its runs.jsonl record.
-nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOptions& o) {
+nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOptions& o, FrameCounts& frames) {
   nlohmann::json record;
   record["index"] = run.index;
   record["id"] = run.id;
@@ -259,7 +266,10 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
                                                    fs::path(spec.base_file).parent_path().string());
     record["seed"] = config.seed;
     Scenario scenario(config);
-    const RunResult result = scenario.run(o.cancel);
+    const int64_t nominal = scenario.nominalFrames();
+    frames.total += nominal;
+    const RunResult result = scenario.run(o.cancel, &frames.done);
+    frames.total += result.times.frames - nominal;  // the real count, now that it is known
     record["result"] = resultJson(config, result);
     if (o.write_runs) {
       const std::string dir = (fs::path(o.out_dir) / "runs" / run.id).string();
@@ -324,12 +334,19 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   RunsLog log(o.out_dir);
   std::atomic<size_t> next{0};
   std::mutex progress_mutex;
+  FrameCounts frames;
+  auto report = [&] {  // with progress_mutex held
+    if (o.progress) {
+      o.progress({summary.done + summary.skipped, summary.total, summary.failed, frames.done.load(),
+                  std::max(frames.total.load(), frames.done.load())});
+    }
+  };
   auto worker = [&] {
     for (size_t i; (i = next++) < todo.size();) {
       if (o.cancel && o.cancel->load()) return;
       nlohmann::json record;
       try {
-        record = runOne(spec, *todo[i], o);
+        record = runOne(spec, *todo[i], o, frames);
       } catch (const ScenarioCancelled&) {
         return;
       }
@@ -337,12 +354,33 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
       std::lock_guard<std::mutex> lock(progress_mutex);
       ++summary.done;
       if (record["status"] != "ok") ++summary.failed;
-      if (o.progress) o.progress(summary.done + summary.skipped, summary.total, summary.failed);
+      report();
     }
   };
   std::vector<std::thread> threads;
   for (int t = 0; t < std::max(o.jobs, 1); ++t) threads.emplace_back(worker);
+  // While the workers run, the frames they have done (the bar moves within runs).
+  std::atomic<int> running{int(threads.size())};
+  std::mutex tick_mutex;
+  std::condition_variable tick;
+  std::thread ticker;
+  if (o.progress) {
+    ticker = std::thread([&] {
+      std::unique_lock<std::mutex> lock(tick_mutex);
+      const auto interval = std::chrono::duration<double>(o.progress_interval_s);
+      while (!tick.wait_for(lock, interval, [&] { return running.load() == 0; })) {
+        std::lock_guard<std::mutex> guard(progress_mutex);
+        report();
+      }
+    });
+  }
   for (std::thread& t : threads) t.join();
+  {
+    std::lock_guard<std::mutex> lock(tick_mutex);
+    running = 0;
+  }
+  tick.notify_all();
+  if (ticker.joinable()) ticker.join();
   summary.cancelled = o.cancel && o.cancel->load();
   if (!summary.cancelled) writeRuns(o.out_dir, readRuns(o.out_dir));
   for (const auto& [id, j] : existing)

@@ -66,6 +66,13 @@ std::vector<BatchRun> expandBatch(const BatchSpec& spec);
 /// The scenario YAML of one run: the base with the run's overrides applied.
 std::string runScenarioText(const BatchSpec& spec, const BatchRun& run);
 
+/// Where a batch stands: runs, and camera frames over all workers (the total is the runs'
+/// nominal frame counts, corrected to the real count as each run ends).
+struct BatchProgress {
+  size_t runs_done = 0, runs_total = 0, failed = 0;
+  int64_t frames_done = 0, frames_total = 0;
+};
+
 struct BatchOptions {
   std::string out_dir;
   int jobs = 1;                      ///< worker threads
@@ -73,8 +80,9 @@ struct BatchOptions {
   int shard = 0, shards = 1;         ///< run only indices ≡ shard (mod shards)
   bool write_runs = true;            ///< per-run folders (log.csv, ..., frame.png)
   const std::atomic<bool>* cancel = nullptr;  ///< set to stop early (runs under way are dropped)
-  /// Called after each run with (done, total, failed); from worker threads, serialised.
-  std::function<void(size_t, size_t, size_t)> progress;
+  /// Called every progress_interval_s while runs go on, and after each run; serialised.
+  std::function<void(const BatchProgress&)> progress;
+  double progress_interval_s = 0.5;
 };
 
 struct BatchSummary {

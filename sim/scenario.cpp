@@ -191,7 +191,11 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
   return v;
 }
 
-RunResult Scenario::run(const std::atomic<bool>* cancel) {
+int64_t Scenario::nominalFrames() const {
+  return static_cast<int64_t>(duration_s() * config_.module.camera.frame_rate_hz);
+}
+
+RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {
   const ModuleOptions& m = config_.module;
   const int64_t readout_us = periodUs(m.readout_rate_hz);
   const int64_t lidar_us = periodUs(m.lidar.rate_hz);
@@ -213,6 +217,7 @@ RunResult Scenario::run(const std::atomic<bool>* cancel) {
   cv::Mat frame;
   for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
     if (cancel && cancel->load()) throw ScenarioCancelled();
+    if (frames_done) frames_done->fetch_add(1, std::memory_order_relaxed);
     const double t = t_us * 1e-6;
     const auto t0 = Clock::now();
     const render::RenderedView& view = exposeAt(t);

@@ -146,8 +146,11 @@ class Scenario {
   /// Duration simulated: the trajectory plus one readout period to flush the last frames.
   double duration_s() const;
 
-  /// Simulates the whole run; checks `cancel` every frame and throws ScenarioCancelled.
-  RunResult run(const std::atomic<bool>* cancel = nullptr);
+  /// Simulates the whole run; checks `cancel` every frame and throws ScenarioCancelled;
+  /// counts each frame into `frames_done` when given.
+  RunResult run(const std::atomic<bool>* cancel = nullptr, std::atomic<int64_t>* frames_done = nullptr);
+  /// Camera frames in a run at the nominal frame rate (fewer when the exposure stretches them).
+  int64_t nominalFrames() const;
   /// What the camera sees at time t: radiance of the native window and the 8-bit frame.
   struct SensorView {
     render::RenderedView native;

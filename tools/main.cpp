@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <csignal>
@@ -181,12 +182,21 @@ int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bo
   if (!shard.empty()) std::tie(o.shard, o.shards) = parseShard(shard);
   o.cancel = stopOnSignals();
   const auto start = std::chrono::steady_clock::now();
-  o.progress = [&](size_t done, size_t total, size_t failed) {
+  // On a terminal the bar redraws in place; in a log, a line every few seconds.
+  const bool terminal = isatty(STDERR_FILENO);
+  double last_line_s = -1e9;
+  o.progress_interval_s = terminal ? 0.5 : 5.0;
+  o.progress = [&, terminal](const sim::BatchProgress& p) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = done > 0 ? elapsed / done * (total - done) : 0;
-    const int width = 30, filled = total ? int(width * done / total) : width;
-    std::cerr << fmt::format("\r[{}{}] {}/{} runs, {} failed, ETA {:.0f} s   ", std::string(filled, '#'),
-                             std::string(width - filled, '.'), done, total, failed, eta)
+    if (!terminal && elapsed - last_line_s < 5.0 && p.runs_done < p.runs_total) return;
+    last_line_s = elapsed;
+    const double share = p.frames_total > 0 ? double(p.frames_done) / p.frames_total : 0.0;
+    const double eta = share > 0 ? elapsed / share * (1 - share) : 0;
+    const int width = 30, filled = std::clamp(int(width * share), 0, width);
+    std::cerr << fmt::format("{}[{}{}] {:.0f} % of ~{} frames, {}/{} runs, {} failed, {:.0f} s, ETA {:.0f} s{}",
+                             terminal ? "\r" : "", std::string(filled, '#'), std::string(width - filled, '.'),
+                             100 * share, p.frames_total, p.runs_done, p.runs_total, p.failed, elapsed, eta,
+                             terminal ? "   " : "\n")
               << std::flush;
   };
   fs::create_directories(out);

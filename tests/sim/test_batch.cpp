@@ -347,3 +347,30 @@ TEST_F(Batch, FitMovesTowardsTheReferenceAndReportsSensitivities) {
 
 }  // namespace
 }  // namespace tunnelsim::sim
+
+namespace tunnelsim::sim {
+namespace {
+
+TEST(BatchProgress, TheBarMovesWithinARunNotOnlyWhenItEnds) {
+  const std::filesystem::path dir = test::freshTestDir("batch_progress");
+  const std::string batch = (dir / "one.yaml").string();
+  std::ofstream(batch) << "base: " << test::sourcePath("configs/floor_leds.yaml") << "\n"
+                       << "overrides: {trajectory.distance_m: 1.0}\n"
+                       << "matrix:\n  - {name: seed, key: seed, values: [1]}\n";
+  BatchOptions o;
+  o.out_dir = (dir / "out").string();
+  o.write_runs = false;
+  o.progress_interval_s = 0.005;
+  std::vector<BatchProgress> seen;
+  o.progress = [&](const BatchProgress& p) { seen.push_back(p); };
+  runBatch(loadBatch(batch), o);
+  ASSERT_FALSE(seen.empty());
+  bool within_run = false;
+  for (const BatchProgress& p : seen) within_run |= p.runs_done == 0 && p.frames_done > 0;
+  EXPECT_TRUE(within_run);
+  EXPECT_EQ(seen.back().runs_done, 1u);
+  EXPECT_EQ(seen.back().frames_done, seen.back().frames_total);  // the total corrected to the real count
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim

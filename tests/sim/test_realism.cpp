@@ -168,3 +168,40 @@ TEST(Realism, EveryFieldTestConditionRunsEndToEnd) {
 
 }  // namespace
 }  // namespace tunnelsim::sim
+
+namespace tunnelsim::sim {
+namespace {
+
+/// The dark floor of the field test (lamps only, exposure at its 9.5 ms cap): the radiance over
+/// one exposure by the given motion-blur method, and with no blur at all.
+cv::Mat darkFloorExposure(MotionBlurMethod method, int max_samples = 16) {
+  ScenarioConfig c = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
+  c.module.lighting = LightingPreset::NoLeds;
+  c.trajectory.distance_m = 3.0;
+  c.module.camera.motion_blur = method;
+  c.module.camera.motion_blur_px_per_sample = 1.0;  // the reference: a render per native pixel of motion
+  c.module.camera.motion_blur_max_samples = max_samples;
+  c.module.camera.exposure_s = 0.0095;
+  c.module.camera.auto_exposure.aec = false;
+  Scenario s(c);
+  return s.exposeAt(1.3).radiance.clone();
+}
+
+double relativeRms(const cv::Mat& a, const cv::Mat& b) {
+  return cv::norm(a, b, cv::NORM_L2) / cv::norm(b, cv::NORM_L2);
+}
+
+TEST(Realism, ImageSpaceMotionBlurStaysCloseToTheSubExposureRenders) {
+  const cv::Mat reference = darkFloorExposure(MotionBlurMethod::Renders);
+  const cv::Mat image = darkFloorExposure(MotionBlurMethod::Image);
+  const cv::Mat sharp = darkFloorExposure(MotionBlurMethod::Image, 1);
+  const double blur_error = relativeRms(image, reference), no_blur_error = relativeRms(sharp, reference);
+  // Measured: 0.62 % against 6.5 % without blur (4.6 mm of travel in the 9.5 ms exposure).
+  RecordProperty("blur_error", std::to_string(blur_error));
+  RecordProperty("no_blur_error", std::to_string(no_blur_error));
+  EXPECT_LT(blur_error, 0.01);
+  EXPECT_GT(no_blur_error, 5 * blur_error);  // the blur is there, and it is the right one
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim
