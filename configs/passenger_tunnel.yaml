@@ -7,10 +7,10 @@ scene: ../scenes/passenger_tunnel.yaml
 trajectory:
   facing: floor
   standoff_m: 1.0
-  standoff_by_facing_m: {floor: 1.45, ceiling: 1.16607}
+  standoff_by_facing_m: {floor: 1.45, ceiling: 1.19}
   start_x_m: 2.0
   distance_m: 50.0
-  speed_mps: 0.480416
+  speed_mps: 0.445256
   surge_fraction: 0.15
   surge_frequency_hz: 1.8
   heave_amplitude_m: 0.005
@@ -20,9 +20,10 @@ trajectory:
 module:
   lighting: leds
   structured_light:
-    power_mw: 0.0582778
+    power_mw: 0.0500111
   camera:
-    # Batch speed: one rendered sample per 2×2 native pixels and one motion-blur render per
-    # binned pixel of image motion (9× faster than native; see scenes/README.md).
+    # Batch speed: one rendered sample per 2×2 native pixels (4× less shading than native;
+    # one per binned pixel loses fine texture the dark floor depends on: README, "Speed"),
+    # motion blur in image space (the default).
     render_samples_per_binned_px: 2
     motion_blur_px_per_sample: 4

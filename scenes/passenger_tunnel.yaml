@@ -26,7 +26,7 @@ materials:
     grain_m: 0.002
     octaves: 5
     specular: 0.05
-    roughness: 0.0658516
+    roughness: 0.0580637
     tile_size_m: 0.15
     grout_width_m: 0.003
     grout_albedo: 0.45
@@ -35,7 +35,7 @@ materials:
     contrast: 0.00433
     grain_m: 0.002
     octaves: 6
-    relief_m: 0.00030225
+    relief_m: 0.000308665
     relief_scale_m: 0.005
     specular: 0.01
     roughness: 0.5
@@ -44,5 +44,5 @@ lamps:
   first_x_m: 1.0
   y_m: 0.0
   z_m: 2.85
-  intensity_w_sr: 0.677511
+  intensity_w_sr: 0.72
 ambient_irradiance_w_m2: 0.005
