@@ -84,7 +84,7 @@ GLuint link(const char* vertex, const char* fragment) {
 /// A compiled program and the uniform locations it is driven by.
 struct Renderer::Program {
   GLuint id = 0;
-  GLint R_camera_world, camera_world, ambient, spot_pos, spot_axis, spot_beam, lamp_count, lamp_pos,
+  GLint R_camera_world, camera_world, ambient, spot_pos, spot_axis, spot_beam, lamp_pos, far_lamp_pos,
       lamp_intensity, sl_R, sl_pos, sl_shape;
 };
 
@@ -107,22 +107,23 @@ struct Renderer::Gl {
 namespace {
 
 /// The specialisation of the fragment shader for one material under one set of lights.
-std::string shaderDefines(const Material& m, const Lighting& lighting, bool lamps) {
+std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far) {
+  const bool lamps = lamps_near + lamps_far > 0;
   const bool wet = m.wet_fraction > 0;
   const int pattern = lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
   return fmt::format(
       "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define SPECULAR {}\n"
-      "#define SPOTS {}\n#define LAMPS {}\n#define PROJECTOR {}\n",
+      "#define SPOTS {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n#define PROJECTOR {}\n",
       m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
-      int(m.specular > 0 || wet), lighting.spots.size(), int(lamps), pattern);
+      int(m.specular > 0 || wet), lighting.spots.size(), int(lamps), lamps_near, lamps_far, pattern);
 }
 
 }  // namespace
 
-Renderer::Program& Renderer::program(int material, const Lighting& lighting) {
+Renderer::Program& Renderer::program(int material, const Lighting& lighting, int lamps_near, int lamps_far) {
   const Material& m = gl_->materials[material];
-  const bool lamps = gl_->lamps.spacing_m > 0 && gl_->lamps.intensity_w_sr > 0;
-  const std::string defines = shaderDefines(m, lighting, lamps);
+  if (gl_->lamps.intensity_w_sr <= 0) lamps_near = lamps_far = 0;
+  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far);
   const std::string key = fmt::format("{}\n{}", material, defines);
   auto it = gl_->programs.find(key);
   if (it != gl_->programs.end()) return it->second;
@@ -138,8 +139,8 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting) {
   p.spot_pos = u("u_spot_pos");
   p.spot_axis = u("u_spot_axis");
   p.spot_beam = u("u_spot_beam");
-  p.lamp_count = u("u_lamp_count");
   p.lamp_pos = u("u_lamp_pos");
+  p.far_lamp_pos = u("u_far_lamp_pos");
   p.lamp_intensity = u("u_lamp_intensity");
   p.sl_R = u("u_sl_R");
   p.sl_pos = u("u_sl_pos");
@@ -271,21 +272,24 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   }
   // The tunnel lamps nearest the camera: the view is centimetres wide, so every pixel of it
   // is lit by the same few.
-  float lamp_pos[2 * kLampsEachSide + 1][3];
-  int lamp_count = 0;
+  // The two that bracket the camera are shaded in full, the others as summed diffuse light.
+  float lamp_pos[2 * kLampsEachSide + 1][3], far_lamp_pos[2 * kLampsEachSide + 1][3];
+  int lamp_count = 0, far_lamp_count = 0;
   if (const LampOptions& lamps = gl_->lamps; lamps.spacing_m > 0) {
-    const double k0 = std::floor((T_world_camera.translation().x() - lamps.first_x_m) / lamps.spacing_m + 0.5);
+    const double camera_x = T_world_camera.translation().x();
+    const double k0 = std::floor((camera_x - lamps.first_x_m) / lamps.spacing_m + 0.5);
     for (int k = -kLampsEachSide; k <= kLampsEachSide; ++k) {
       const double x = lamps.first_x_m + (k0 + k) * lamps.spacing_m;
       if (x < 0.0 || x > gl_->scene_length) continue;
       const float p[3] = {float(x), float(lamps.y_m), float(lamps.z_m)};
-      std::copy(p, p + 3, lamp_pos[lamp_count++]);
+      const bool near = std::abs(x - camera_x) < lamps.spacing_m;
+      std::copy(p, p + 3, near ? lamp_pos[lamp_count++] : far_lamp_pos[far_lamp_count++]);
     }
   }
 
   clearTargets();
   for (const DrawRange& range : gl_->ranges) {
-    const Program& p = program(range.material, lighting);
+    const Program& p = program(range.material, lighting, lamp_count, far_lamp_count);
     glUseProgram(p.id);
     glUniformMatrix3fv(p.R_camera_world, 1, GL_FALSE, R_camera_world.data());
     glUniform3fv(p.camera_world, 1, camera_world.data());
@@ -296,8 +300,8 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
       glUniform3fv(p.spot_axis, spots, &spot_axis[0][0]);
       glUniform2fv(p.spot_beam, spots, &spot_beam[0][0]);
     }
-    glUniform1i(p.lamp_count, lamp_count);
     if (lamp_count > 0) glUniform3fv(p.lamp_pos, lamp_count, &lamp_pos[0][0]);
+    if (far_lamp_count > 0) glUniform3fv(p.far_lamp_pos, far_lamp_count, &far_lamp_pos[0][0]);
     if (lighting.projector) {
       const Projector& pr = *lighting.projector;
       const Eigen::Matrix3f R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();

@@ -86,7 +86,7 @@ class Renderer {
  private:
   struct Gl;
   struct Program;
-  Program& program(int material, const Lighting& lighting);
+  Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far);
   void clearTargets();
   void readTargets(RenderedView& into);
   std::unique_ptr<GlContext> context_;

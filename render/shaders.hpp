@@ -37,8 +37,9 @@ void main() {
 }
 )";
 
-// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, SPECULAR, SPOTS, LAMPS, PROJECTOR
-// (-1 off, else the pattern) before it.
+// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, SPECULAR, SPOTS, LAMPS (with
+// LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern) before it. Loop counts are
+// defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
 inline constexpr const char* kFragment = R"(
 const float PI = 3.14159265358979;
 // Std of one octave of the 2-D value noise below (lattice uniform in [-1, 1], quintic fade):
@@ -50,8 +51,8 @@ uniform vec4 u_m0, u_m1, u_m2, u_m3;
 uniform vec3 u_spot_pos[4];
 uniform vec3 u_spot_axis[4];
 uniform vec2 u_spot_beam[4];   // intensity W/sr, cos exponent
-uniform int u_lamp_count;
-uniform vec3 u_lamp_pos[9];
+uniform vec3 u_lamp_pos[9];      // the nearest LAMPS_NEAR, shaded in full
+uniform vec3 u_far_lamp_pos[9];  // LAMPS_FAR more: diffuse only, summed as one irradiance vector
 uniform float u_lamp_intensity;  // W/sr, isotropic
 uniform float u_ambient;
 uniform vec3 u_camera_world;
@@ -90,12 +91,11 @@ vec3 valueNoise(vec2 p, uint layer) {
 
 // Multi-octave noise with unit std at full resolution, and its gradient per metre. Octaves
 // finer than about two pixel footprints fade out, as the pixel's own area would average them
-// away (no aliasing); octaves already gone are not evaluated.
+// away (no aliasing).
 vec3 fbm(vec2 p, float finest, int octaves, float footprint, uint layer) {
   vec3 sum = vec3(0.0);
-  int first = int(max(floor(log2(footprint / finest)) + 1.0, 0.0));  // keep(first - 1) = 0
-  float lambda = finest * exp2(float(first));
-  for (int k = first; k < octaves; ++k) {
+  float lambda = finest;
+  for (int k = 0; k < octaves; ++k) {  // constant bounds: llvmpipe unrolls it
     float keep = smoothstep(1.0, 2.0, lambda / footprint);
     vec3 n = valueNoise(p / lambda, layer + uint(k));  // each octave its own lattice
     sum += keep * vec3(n.x, n.yz / lambda);
@@ -215,11 +215,21 @@ void main() {
   }
 #endif
 #if LAMPS
-  for (int k = 0; k < u_lamp_count; ++k) {
+  for (int k = 0; k < LAMPS_NEAR; ++k) {
     vec3 to_light = u_lamp_pos[k] - v_world;
     float d2 = dot(to_light, to_light);
     radiance += shade(s, view, to_light * inversesqrt(d2), u_lamp_intensity / d2);
   }
+  // Lamps a spacing or more away: Σ E·cos = n · Σ E·l while every one is above the (tilted)
+  // surface's horizon, and their glaze highlights are nowhere near a view that looks at the
+  // surface square on.
+  vec3 far = vec3(0.0);
+  for (int k = 0; k < LAMPS_FAR; ++k) {
+    vec3 to_light = u_far_lamp_pos[k] - v_world;
+    float inv = inversesqrt(dot(to_light, to_light));
+    far += to_light * (inv * inv * inv);
+  }
+  radiance += s.rho / PI * u_lamp_intensity * max(dot(s.n, far), 0.0);
 #endif
 #if PROJECTOR >= 0
   vec3 q = u_sl_R * (v_world - u_sl_pos);
