@@ -253,6 +253,17 @@ struct FrameCounts {
   std::atomic<int64_t> done{0}, total{0};
 };
 
+/// A run's camera frames at the nominal rate (0 for a run whose config does not load: it
+/// will be recorded as failed, having run no frame).
+int64_t nominalFrames(const BatchSpec& spec, const BatchRun& run) {
+  try {
+    return Scenario::nominalFrames(loadScenarioText(runScenarioText(spec, run), spec.file,
+                                                    fs::path(spec.base_file).parent_path().string()));
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 /// Runs one scenario of the batch; returns its runs.jsonl record.
 nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOptions& o, FrameCounts& frames) {
   nlohmann::json record;
@@ -267,7 +278,6 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
     record["seed"] = config.seed;
     Scenario scenario(config);
     const int64_t nominal = scenario.nominalFrames();
-    frames.total += nominal;
     const RunResult result = scenario.run(o.cancel, &frames.done);
     frames.total += result.times.frames - nominal;  // the real count, now that it is known
     record["result"] = resultJson(config, result);
@@ -335,6 +345,7 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   std::atomic<size_t> next{0};
   std::mutex progress_mutex;
   FrameCounts frames;
+  for (const BatchRun* run : todo) frames.total += nominalFrames(spec, *run);
   auto report = [&] {  // with progress_mutex held
     if (o.progress) {
       o.progress({summary.done + summary.skipped, summary.total, summary.failed, frames.done.load(),
@@ -381,6 +392,8 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   }
   tick.notify_all();
   if (ticker.joinable()) ticker.join();
+  frames.total = frames.done.load();  // failed and cancelled runs did fewer frames than planned
+  report();
   summary.cancelled = o.cancel && o.cancel->load();
   if (!summary.cancelled) writeRuns(o.out_dir, readRuns(o.out_dir));
   for (const auto& [id, j] : existing)

@@ -62,9 +62,22 @@ Scenario::Scenario(ScenarioConfig config)
 
 Scenario::~Scenario() = default;
 
+namespace {
+/// The trajectory plus one readout period to flush the last frames.
+double runDuration_s(double trajectory_s, double readout_rate_hz) {
+  const double readout_s = 1.0 / readout_rate_hz;
+  return (std::ceil(trajectory_s / readout_s) + 1) * readout_s;
+}
+}  // namespace
+
 double Scenario::duration_s() const {
-  const double readout_s = 1.0 / config_.module.readout_rate_hz;
-  return (std::ceil(trajectory_->duration_s() / readout_s) + 1) * readout_s;
+  return runDuration_s(trajectory_->duration_s(), config_.module.readout_rate_hz);
+}
+
+int64_t Scenario::nominalFrames(const ScenarioConfig& c) {
+  const Trajectory trajectory(c.trajectory, Eigen::Vector3d::Zero());  // its timing needs no scene
+  return static_cast<int64_t>(runDuration_s(trajectory.duration_s(), c.module.readout_rate_hz) *
+                              c.module.camera.frame_rate_hz);
 }
 
 double LedOptions::intensity_w_sr() const {
@@ -189,10 +202,6 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
   }
   v.native = {exposed_.radiance.clone(), exposed_.depth_m.clone()};  // ours: the caller may keep it
   return v;
-}
-
-int64_t Scenario::nominalFrames() const {
-  return static_cast<int64_t>(duration_s() * config_.module.camera.frame_rate_hz);
 }
 
 RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {

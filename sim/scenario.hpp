@@ -150,7 +150,9 @@ class Scenario {
   /// counts each frame into `frames_done` when given.
   RunResult run(const std::atomic<bool>* cancel = nullptr, std::atomic<int64_t>* frames_done = nullptr);
   /// Camera frames in a run at the nominal frame rate (fewer when the exposure stretches them).
-  int64_t nominalFrames() const;
+  int64_t nominalFrames() const { return nominalFrames(config_); }
+  /// The same from a config alone, without building the scene or a renderer.
+  static int64_t nominalFrames(const ScenarioConfig& config);
   /// What the camera sees at time t: radiance of the native window and the 8-bit frame.
   struct SensorView {
     render::RenderedView native;

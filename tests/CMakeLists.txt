@@ -27,3 +27,9 @@ tunnelsim_test(sim_tests
 tunnelsim_test(cli_tests
   tools/test_cli.cpp)
 add_dependencies(cli_tests tunnelsim)
+
+# A real single-node Slurm (installs slurm-wlm and munge, starts the daemons): labelled, so
+# `tools/test` leaves it out; run it with TUNNELSIM_LONG=1 tools/test -L slurm.
+add_test(NAME SlurmBatch.QuickAsJobArrayMergesToTheUnshardedBatch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_batch_test)
+set_tests_properties(SlurmBatch.QuickAsJobArrayMergesToTheUnshardedBatch PROPERTIES LABELS "long;slurm" TIMEOUT 1200)

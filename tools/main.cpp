@@ -240,9 +240,9 @@ int cmdMerge(const std::vector<std::string>& dirs, const std::string& out) {
   return 0;
 }
 
-int cmdCheck(const std::string& suite_path, const std::string& out, const std::string& junit, int jobs) {
+int cmdCheck(const std::string& suite_path, const std::string& out, const std::string& junit, int jobs, bool resume) {
   const sim::CheckSuite suite = sim::loadCheckSuite(suite_path);
-  const int code = cmdBatch(suite.batch.file, out, jobs, false, "");
+  const int code = cmdBatch(suite.batch.file, out, jobs, resume, "");
   const auto outcomes = sim::evaluateChecks(suite, sim::readRuns(out));
   int failures = 0;
   for (const sim::CheckOutcome& o : outcomes) {
@@ -392,6 +392,7 @@ int main(int argc, char** argv) {
   check->add_option("--out", out, "output folder (default out/<suite name>)");
   check->add_option("--junit", junit, "write a JUnit XML report here");
   check->add_option("--jobs", jobs, "worker threads (default: all cores)");
+  check->add_flag("--resume", resume, "keep the runs already recorded in --out (e.g. a finished batch)");
 
   CLI::App* fit = app.add_subcommand("fit", "Fit a batch's parameters to its reference table; print residuals and sensitivities");
   std::string fit_path;
@@ -438,7 +439,7 @@ int main(int argc, char** argv) {
     };
     if (*batch) return cmdBatch(batch_path, defaultOut(batch_path), jobs, resume, shard);
     if (*merge) return cmdMerge(merge_dirs, out);
-    if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs);
+    if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs, resume);
     if (*fit) return cmdFit(fit_path, out, jobs, scan_key, scan_steps);
     if (*scene_export) {
       render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);
