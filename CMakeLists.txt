@@ -14,6 +14,7 @@ option(TUNNELSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 # Every dependency comes from Debian's packages (tools/bootstrap installs them).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video features2d)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)

@@ -1,4 +1,5 @@
 add_library(tunnelsim_render
+  gl_api.cpp
   gl_context.cpp
   scene.cpp
   renderer.cpp
@@ -9,4 +10,4 @@ add_library(tunnelsim::render ALIAS tunnelsim_render)
 target_include_directories(tunnelsim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunnelsim_render
   PUBLIC Eigen3::Eigen opencv_core
-  PRIVATE PkgConfig::OSMESA assimp::assimp fmt::fmt)
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL assimp::assimp fmt::fmt)

@@ -1,8 +1,5 @@
 #include "render/renderer.hpp"
 
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
-#include <GL/glext.h>
 
 #include <fmt/format.h>
 
@@ -45,35 +42,35 @@ double wetThreshold(double fraction) {
   return 0.5 * (lo + hi);
 }
 
-GLuint compile(GLenum kind, const char* source) {
-  const GLuint shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
+GLuint compile(const GlApi& gl, GLenum kind, const char* source) {
+  const GLuint shader = gl.CreateShader(kind);
+  gl.ShaderSource(shader, 1, &source, nullptr);
+  gl.CompileShader(shader);
   GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[4096];
-    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-    glDeleteShader(shader);
+    gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
+    gl.DeleteShader(shader);
     throw GlError(fmt::format("Renderer: shader does not compile: {}", log));
   }
   return shader;
 }
 
-GLuint link(const char* vertex, const char* fragment) {
-  const GLuint vs = compile(GL_VERTEX_SHADER, vertex);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment);
-  const GLuint program = glCreateProgram();
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
-  glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+GLuint link(const GlApi& gl, const char* vertex, const char* fragment) {
+  const GLuint vs = compile(gl, GL_VERTEX_SHADER, vertex);
+  const GLuint fs = compile(gl, GL_FRAGMENT_SHADER, fragment);
+  const GLuint program = gl.CreateProgram();
+  gl.AttachShader(program, vs);
+  gl.AttachShader(program, fs);
+  gl.LinkProgram(program);
+  gl.DeleteShader(vs);
+  gl.DeleteShader(fs);
   GLint ok = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[4096];
-    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
     throw GlError(fmt::format("Renderer: program does not link: {}", log));
   }
   return program;
@@ -121,6 +118,7 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
 }  // namespace
 
 Renderer::Program& Renderer::program(int material, const Lighting& lighting, int lamps_near, int lamps_far) {
+  const GlApi& gl = context_->api();
   const Material& m = gl_->materials[material];
   if (gl_->lamps.intensity_w_sr <= 0) lamps_near = lamps_far = 0;
   const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far);
@@ -131,8 +129,8 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   const std::string vertex = std::string("#version 330 core\n") + shaders::kVertex;
   const std::string fragment = "#version 330 core\n" + defines + shaders::kFragment;
   Program p;
-  p.id = link(vertex.c_str(), fragment.c_str());
-  auto u = [&](const char* name) { return glGetUniformLocation(p.id, name); };
+  p.id = link(gl, vertex.c_str(), fragment.c_str());
+  auto u = [&](const char* name) { return gl.GetUniformLocation(p.id, name); };
   p.R_camera_world = u("u_R_camera_world");
   p.camera_world = u("u_camera_world");
   p.ambient = u("u_ambient");
@@ -146,23 +144,24 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.sl_pos = u("u_sl_pos");
   p.sl_shape = u("u_sl_shape");
 
-  glUseProgram(p.id);
-  glUniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
-  glUniform4f(u("u_m1"), float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness));
-  glUniform4f(u("u_m2"), float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo),
+  gl.UseProgram(p.id);
+  gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
+  gl.Uniform4f(u("u_m1"), float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness));
+  gl.Uniform4f(u("u_m2"), float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo),
               float(wetThreshold(m.wet_fraction)));
-  glUniform4f(u("u_m3"), float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f);
-  glUniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
-  glUniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
+  gl.Uniform4f(u("u_m3"), float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f);
+  gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
+  gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
               float(intrinsics_.cy));
-  glUniform2f(u("u_size"), float(intrinsics_.width), float(intrinsics_.height));
-  glUniform2f(u("u_near_far"), float(near_m_), float(far_m_));
+  gl.Uniform2f(u("u_size"), float(intrinsics_.width), float(intrinsics_.height));
+  gl.Uniform2f(u("u_near_far"), float(near_m_), float(far_m_));
   return gl_->programs.emplace(key, p).first->second;
 }
 
-Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, double far_m)
-    : context_(createHeadlessContext()), gl_(std::make_unique<Gl>()), intrinsics_(intrinsics),
+Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, double far_m, GlBackend backend)
+    : context_(createHeadlessContext(backend)), gl_(std::make_unique<Gl>()), intrinsics_(intrinsics),
       near_m_(near_m), far_m_(far_m) {
+  const GlApi& gl = context_->api();
   if (scene.materials().size() > kMaxMaterials) {
     throw SceneError(fmt::format("Renderer: at most {} materials per scene", kMaxMaterials));
   }
@@ -197,51 +196,52 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
     }
     gl_->ranges.back().count += 3;
   }
-  glGenVertexArrays(1, &gl_->vao);
-  glBindVertexArray(gl_->vao);
-  glGenBuffers(1, &gl_->vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
-  glBufferData(GL_ARRAY_BUFFER, packed.size() * sizeof(Packed), packed.data(), GL_STATIC_DRAW);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, p));
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, n));
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, s));
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, t));
-  for (GLuint a = 0; a < 4; ++a) glEnableVertexAttribArray(a);
+  gl.GenVertexArrays(1, &gl_->vao);
+  gl.BindVertexArray(gl_->vao);
+  gl.GenBuffers(1, &gl_->vbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, packed.size() * sizeof(Packed), packed.data(), GL_STATIC_DRAW);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, p));
+  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, n));
+  gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, s));
+  gl.VertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, t));
+  for (GLuint a = 0; a < 4; ++a) gl.EnableVertexAttribArray(a);
 
   // Two single-channel float targets, read back without any repacking.
   auto target = [&](GLuint& texture, GLenum attachment) {
-    glGenTextures(1, &texture);
-    glBindTexture(GL_TEXTURE_2D, texture);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, intrinsics.width, intrinsics.height, 0, GL_RED, GL_FLOAT, nullptr);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, texture, 0);
+    gl.GenTextures(1, &texture);
+    gl.BindTexture(GL_TEXTURE_2D, texture);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R32F, intrinsics.width, intrinsics.height, 0, GL_RED, GL_FLOAT, nullptr);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, texture, 0);
   };
-  glGenFramebuffers(1, &gl_->fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  gl.GenFramebuffers(1, &gl_->fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
   target(gl_->radiance, GL_COLOR_ATTACHMENT0);
   target(gl_->depth_out, GL_COLOR_ATTACHMENT1);
-  glGenRenderbuffers(1, &gl_->depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, intrinsics.width, intrinsics.height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
+  gl.GenRenderbuffers(1, &gl_->depth);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
+  gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, intrinsics.width, intrinsics.height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
   const GLenum outputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glDrawBuffers(2, outputs);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+  gl.DrawBuffers(2, outputs);
+  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw GlError("Renderer: float framebuffer is incomplete");
   }
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glEnable(GL_DEPTH_TEST);
-  glDisable(GL_CULL_FACE);
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.Disable(GL_CULL_FACE);
 }
 
 Renderer::~Renderer() {
+  const GlApi& gl = context_->api();
   context_->makeCurrent();
-  for (auto& [key, p] : gl_->programs) glDeleteProgram(p.id);
-  glDeleteFramebuffers(1, &gl_->fbo);
-  glDeleteRenderbuffers(1, &gl_->depth);
-  glDeleteTextures(1, &gl_->radiance);
-  glDeleteTextures(1, &gl_->depth_out);
-  glDeleteBuffers(1, &gl_->vbo);
-  glDeleteVertexArrays(1, &gl_->vao);
+  for (auto& [key, p] : gl_->programs) gl.DeleteProgram(p.id);
+  gl.DeleteFramebuffers(1, &gl_->fbo);
+  gl.DeleteRenderbuffers(1, &gl_->depth);
+  gl.DeleteTextures(1, &gl_->radiance);
+  gl.DeleteTextures(1, &gl_->depth_out);
+  gl.DeleteBuffers(1, &gl_->vbo);
+  gl.DeleteVertexArrays(1, &gl_->vao);
 }
 
 RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting) {
@@ -251,13 +251,14 @@ RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lig
 }
 
 void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into) {
+  const GlApi& gl = context_->api();
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
   }
   context_->makeCurrent();
-  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
-  glViewport(0, 0, intrinsics_.width, intrinsics_.height);
-  glBindVertexArray(gl_->vao);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  gl.Viewport(0, 0, intrinsics_.width, intrinsics_.height);
+  gl.BindVertexArray(gl_->vao);
 
   const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
   const Eigen::Vector3f camera_world = T_world_camera.translation().cast<float>();
@@ -290,55 +291,58 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   clearTargets();
   for (const DrawRange& range : gl_->ranges) {
     const Program& p = program(range.material, lighting, lamp_count, far_lamp_count);
-    glUseProgram(p.id);
-    glUniformMatrix3fv(p.R_camera_world, 1, GL_FALSE, R_camera_world.data());
-    glUniform3fv(p.camera_world, 1, camera_world.data());
-    glUniform1f(p.ambient, float(lighting.ambient_irradiance_w_m2));
+    gl.UseProgram(p.id);
+    gl.UniformMatrix3fv(p.R_camera_world, 1, GL_FALSE, R_camera_world.data());
+    gl.Uniform3fv(p.camera_world, 1, camera_world.data());
+    gl.Uniform1f(p.ambient, float(lighting.ambient_irradiance_w_m2));
     const GLsizei spots = GLsizei(lighting.spots.size());
     if (spots > 0) {
-      glUniform3fv(p.spot_pos, spots, &spot_pos[0][0]);
-      glUniform3fv(p.spot_axis, spots, &spot_axis[0][0]);
-      glUniform2fv(p.spot_beam, spots, &spot_beam[0][0]);
+      gl.Uniform3fv(p.spot_pos, spots, &spot_pos[0][0]);
+      gl.Uniform3fv(p.spot_axis, spots, &spot_axis[0][0]);
+      gl.Uniform2fv(p.spot_beam, spots, &spot_beam[0][0]);
     }
-    if (lamp_count > 0) glUniform3fv(p.lamp_pos, lamp_count, &lamp_pos[0][0]);
-    if (far_lamp_count > 0) glUniform3fv(p.far_lamp_pos, far_lamp_count, &far_lamp_pos[0][0]);
+    if (lamp_count > 0) gl.Uniform3fv(p.lamp_pos, lamp_count, &lamp_pos[0][0]);
+    if (far_lamp_count > 0) gl.Uniform3fv(p.far_lamp_pos, far_lamp_count, &far_lamp_pos[0][0]);
     if (lighting.projector) {
       const Projector& pr = *lighting.projector;
       const Eigen::Matrix3f R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
       const Eigen::Vector3f origin = pr.T_world_projector.translation().cast<float>();
-      glUniformMatrix3fv(p.sl_R, 1, GL_FALSE, R_projector_world.data());
-      glUniform3fv(p.sl_pos, 1, origin.data());
-      glUniform4f(p.sl_shape, float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
+      gl.UniformMatrix3fv(p.sl_R, 1, GL_FALSE, R_projector_world.data());
+      gl.Uniform3fv(p.sl_pos, 1, origin.data());
+      gl.Uniform4f(p.sl_shape, float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
                   float(pr.peakIntensity()));
     }
-    glDrawArrays(GL_TRIANGLES, range.first, range.count);
+    gl.DrawArrays(GL_TRIANGLES, range.first, range.count);
   }
 
   readTargets(into);
 }
 
 void Renderer::clearAndRead(RenderedView& into) {
+  const GlApi& gl = context_->api();
   context_->makeCurrent();
-  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
-  glViewport(0, 0, intrinsics_.width, intrinsics_.height);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  gl.Viewport(0, 0, intrinsics_.width, intrinsics_.height);
   clearTargets();
   readTargets(into);
 }
 
 void Renderer::clearTargets() {
+  const GlApi& gl = context_->api();
   const float clear_radiance[] = {0.f}, clear_depth[] = {float(far_m_)};
-  glClearBufferfv(GL_COLOR, 0, clear_radiance);
-  glClearBufferfv(GL_COLOR, 1, clear_depth);
-  glClear(GL_DEPTH_BUFFER_BIT);
+  gl.ClearBufferfv(GL_COLOR, 0, clear_radiance);
+  gl.ClearBufferfv(GL_COLOR, 1, clear_depth);
+  gl.Clear(GL_DEPTH_BUFFER_BIT);
 }
 
 void Renderer::readTargets(RenderedView& into) {
+  const GlApi& gl = context_->api();
   into.radiance.create(intrinsics_.height, intrinsics_.width, CV_32F);
   into.depth_m.create(intrinsics_.height, intrinsics_.width, CV_32F);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.radiance.data);
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.depth_m.data);
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl.ReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.radiance.data);
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
+  gl.ReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.depth_m.data);
 }
 
 }  // namespace tunnelsim::render

@@ -69,7 +69,8 @@ class Renderer {
   static constexpr int kLampsEachSide = 4;  ///< tunnel lamps drawn on either side of the nearest
 
   /// Creates its own headless GL context and uploads the scene; throws GlError / SceneError.
-  Renderer(const Scene& scene, Intrinsics intrinsics, double near_m = 0.02, double far_m = 500.0);
+  Renderer(const Scene& scene, Intrinsics intrinsics, double near_m = 0.02, double far_m = 500.0,
+           GlBackend backend = GlBackend::Auto);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -82,6 +83,7 @@ class Renderer {
   void clearAndRead(RenderedView& into);
   const Intrinsics& intrinsics() const { return intrinsics_; }
   std::string description() const { return context_->description(); }
+  GlBackend backend() const { return context_->backend(); }
 
  private:
   struct Gl;

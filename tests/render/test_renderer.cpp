@@ -180,3 +180,57 @@ TEST(Scene, HorseshoeArchHasTheRightCrownAndWalls) {
 
 }  // namespace
 }  // namespace tunnelsim::render
+
+namespace tunnelsim::render {
+namespace {
+
+/// Every lighting and material feature at once: textured, relieved, glazed, tiled, wet.
+SceneOptions everythingTunnel() {
+  SceneOptions o = uniformTunnel();
+  Material m;
+  m.contrast = 0.3;
+  m.relief_m = 0.0004;
+  m.specular = 0.05;
+  m.roughness = 0.1;
+  m.tile_size_m = 0.15;
+  m.wet_fraction = 0.3;
+  o.materials["plain"] = m;
+  o.lamps.spacing_m = 6.0;
+  o.lamps.z_m = 2.8;
+  return o;
+}
+
+TEST(Renderer, OsMesaAndEglDrawTheSameFrames) {
+  const Scene scene = buildScene(everythingTunnel());
+  const Intrinsics k = Intrinsics::centred(128, 1333.33);
+  Renderer osmesa(scene, k, 0.02, 500.0, GlBackend::OsMesa);
+  std::unique_ptr<Renderer> egl;
+  try {
+    egl = std::make_unique<Renderer>(scene, k, 0.02, 500.0, GlBackend::Egl);
+  } catch (const GlError& e) {
+    GTEST_SKIP() << "no EGL context here: " << e.what();
+  }
+  EXPECT_EQ(osmesa.backend(), GlBackend::OsMesa);
+  EXPECT_EQ(egl->backend(), GlBackend::Egl);
+  SpotLight led;
+  led.intensity_w_sr = 2.0;
+  Projector laser;
+  laser.power_w = 0.002;
+  for (sim::Facing facing : {sim::Facing::Floor, sim::Facing::LeftWall, sim::Facing::Ceiling}) {
+    const Eigen::Isometry3d T = lookingAt(facing, {7.3, 0.3, 1.4});
+    led.p_world = T * Eigen::Vector3d(0, 0.04, 0);
+    led.axis_world = T.linear().col(2);
+    laser.T_world_projector = T;
+    const Lighting lighting{0.01, {led}, laser};
+    const RenderedView a = osmesa.render(T, lighting), b = egl->render(T, lighting);
+    RecordProperty("max_radiance_difference", std::to_string(cv::norm(a.radiance, b.radiance, cv::NORM_INF)));
+    // Both are llvmpipe here, with the same programs: measured identical (max difference 0);
+    // the bound allows float rounding for a driver that schedules differently.
+    EXPECT_LE(cv::norm(a.radiance, b.radiance, cv::NORM_INF), 1e-6 * cv::norm(a.radiance, cv::NORM_INF));
+    EXPECT_LE(cv::norm(a.depth_m, b.depth_m, cv::NORM_INF), 1e-6);
+    EXPECT_GT(cv::norm(a.radiance, cv::NORM_INF), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace tunnelsim::render
