@@ -5,6 +5,7 @@
 #include <GL/osmesa.h>
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -119,7 +120,14 @@ std::string GlContext::description() const {
                      reinterpret_cast<const char*>(api_.GetString(GL_VERSION)));
 }
 
+namespace {
+std::atomic<bool> g_context_made{false};
+}  // namespace
+
+bool glContextMadeInThisProcess() { return g_context_made.load(); }
+
 std::unique_ptr<GlContext> createHeadlessContext(GlBackend backend) {
+  g_context_made = true;
   if (backend == GlBackend::Auto) backend = fromEnvironment();
   if (backend != GlBackend::Auto) return make(backend);
   try {

@@ -39,6 +39,9 @@ class GlContext {
 
 /// One context per thread; throws GlError when none can be made (naming what was tried).
 std::unique_ptr<GlContext> createHeadlessContext(GlBackend backend = GlBackend::Auto);
+/// Whether this process has made a GL context: once it has, the driver's threads and locks
+/// exist, and a forked child must not use GL (it would wait on threads it does not have).
+bool glContextMadeInThisProcess();
 const char* glBackendName(GlBackend backend);
 
 }  // namespace tunnelsim::render

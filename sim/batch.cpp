@@ -1,6 +1,8 @@
 #include "sim/batch.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -9,13 +11,15 @@
 #include <filesystem>
 #include <fstream>
 #include <chrono>
-#include <condition_variable>
+#include <csignal>
+#include <functional>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "render/gl_context.hpp"
 #include "sim/config.hpp"
 #include "sim/random.hpp"
 #include "sim/run_output.hpp"
@@ -248,9 +252,29 @@ void writeRuns(const std::string& dir, const std::map<std::string, nlohmann::jso
 
 namespace {
 
-/// Frame counters shared by the workers, for the progress callback.
-struct FrameCounts {
-  std::atomic<int64_t> done{0}, total{0};
+/// Counters the workers share: in memory mapped shared, so that forked worker processes share
+/// them too (lock-free atomics work across processes).
+struct Tally {
+  std::atomic<size_t> next{0}, done{0}, failed{0};
+  std::atomic<int64_t> frames_done{0}, frames_total{0};
+};
+static_assert(std::atomic<size_t>::is_always_lock_free && std::atomic<int64_t>::is_always_lock_free);
+
+/// A Tally in an anonymous shared mapping, unmapped when it goes.
+class SharedTally {
+ public:
+  SharedTally() {
+    void* p = ::mmap(nullptr, sizeof(Tally), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) throw std::runtime_error("runBatch(): cannot map the workers' shared counters");
+    tally_ = new (p) Tally;
+  }
+  ~SharedTally() { ::munmap(tally_, sizeof(Tally)); }
+  SharedTally(const SharedTally&) = delete;
+  SharedTally& operator=(const SharedTally&) = delete;
+  Tally& operator*() { return *tally_; }
+
+ private:
+  Tally* tally_;
 };
 
 /// A run's camera frames at the nominal rate (0 for a run whose config does not load: it
@@ -265,7 +289,7 @@ int64_t nominalFrames(const BatchSpec& spec, const BatchRun& run) {
 }
 
 /// Runs one scenario of the batch; returns its runs.jsonl record.
-nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOptions& o, FrameCounts& frames) {
+nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOptions& o, Tally& tally) {
   nlohmann::json record;
   record["index"] = run.index;
   record["id"] = run.id;
@@ -278,8 +302,8 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
     record["seed"] = config.seed;
     Scenario scenario(config);
     const int64_t nominal = scenario.nominalFrames();
-    const RunResult result = scenario.run(o.cancel, &frames.done);
-    frames.total += result.times.frames - nominal;  // the real count, now that it is known
+    const RunResult result = scenario.run(o.cancel, &tally.frames_done);
+    tally.frames_total += result.times.frames - nominal;  // the real count, now that it is known
     record["result"] = resultJson(config, result);
     if (o.write_runs) {
       const std::string dir = (fs::path(o.out_dir) / "runs" / run.id).string();
@@ -319,6 +343,80 @@ class RunsLog {
   std::mutex mutex_;
 };
 
+/// `count` workers running `work`, as threads or as forked processes (llvmpipe serialises the
+/// contexts of one process on one rasteriser: only processes render side by side).
+class WorkerPool {
+ public:
+  WorkerPool(int count, bool processes, const std::function<void()>& work) {
+    for (int k = 0; k < count; ++k) {
+      if (!processes) {
+        ++running_threads_;
+        threads_.emplace_back([this, work] {  // a copy: the caller's function may be a temporary
+          work();
+          --running_threads_;
+        });
+        continue;
+      }
+      const pid_t pid = ::fork();
+      if (pid < 0) throw std::runtime_error("runBatch(): cannot fork a worker process");
+      if (pid == 0) {  // the worker: no return into the caller's stack, no exit handlers
+        // One core's worth each: llvmpipe's own threads would only contend with the other
+        // workers (read when the worker makes its first GL context; the user's value wins).
+        ::setenv("LP_NUM_THREADS", "0", 0);
+        int code = 0;
+        try {
+          work();
+        } catch (...) {
+          code = 3;
+        }
+        ::_exit(code);
+      }
+      children_.push_back(pid);
+    }
+  }
+  ~WorkerPool() { join(); }
+
+  bool running() {
+    if (!processes()) return running_threads_ > 0;
+    reap(WNOHANG);
+    return !children_.empty();
+  }
+  /// Asks worker processes to stop (threads see the cancel flag themselves); true once done.
+  bool cancel() {
+    for (pid_t pid : children_) ::kill(pid, SIGTERM);
+    return true;
+  }
+  /// Waits for every worker; describes the first that did not end well ("" when all did).
+  std::string join() {
+    for (std::thread& t : threads_)
+      if (t.joinable()) t.join();
+    reap(0);
+    return died_;
+  }
+
+ private:
+  bool processes() const { return threads_.empty(); }
+  void reap(int flags) {
+    for (auto it = children_.begin(); it != children_.end();) {
+      int status = 0;
+      const pid_t r = ::waitpid(*it, &status, flags);
+      if (r == 0) {
+        ++it;
+        continue;
+      }
+      if (r == *it && died_.empty() && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+        died_ = WIFSIGNALED(status) ? fmt::format("a worker process died of signal {}", WTERMSIG(status))
+                                    : fmt::format("a worker process failed (exit {})", WEXITSTATUS(status));
+      }
+      it = children_.erase(it);
+    }
+  }
+  std::vector<std::thread> threads_;
+  std::atomic<int> running_threads_{0};
+  std::vector<pid_t> children_;
+  std::string died_;
+};
+
 }  // namespace
 
 BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
@@ -342,58 +440,55 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
     todo.push_back(&run);
   }
   RunsLog log(o.out_dir);
-  std::atomic<size_t> next{0};
-  std::mutex progress_mutex;
-  FrameCounts frames;
-  for (const BatchRun* run : todo) frames.total += nominalFrames(spec, *run);
-  auto report = [&] {  // with progress_mutex held
-    if (o.progress) {
-      o.progress({summary.done + summary.skipped, summary.total, summary.failed, frames.done.load(),
-                  std::max(frames.total.load(), frames.done.load())});
-    }
-  };
+  SharedTally shared;
+  Tally& tally = *shared;
+  for (const BatchRun* run : todo) tally.frames_total += nominalFrames(spec, *run);
   auto worker = [&] {
-    for (size_t i; (i = next++) < todo.size();) {
+    for (size_t i; (i = tally.next++) < todo.size();) {
       if (o.cancel && o.cancel->load()) return;
       nlohmann::json record;
       try {
-        record = runOne(spec, *todo[i], o, frames);
+        record = runOne(spec, *todo[i], o, tally);
       } catch (const ScenarioCancelled&) {
         return;
       }
       log.append(record);
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      ++summary.done;
-      if (record["status"] != "ok") ++summary.failed;
-      report();
+      if (record["status"] != "ok") ++tally.failed;
+      ++tally.done;
     }
   };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < std::max(o.jobs, 1); ++t) threads.emplace_back(worker);
+  auto report = [&] {
+    if (o.progress) {
+      o.progress({tally.done + summary.skipped, summary.total, tally.failed, tally.frames_done.load(),
+                  std::max(tally.frames_total.load(), tally.frames_done.load())});
+    }
+  };
+  const int workers = int(std::clamp<size_t>(size_t(std::max(o.jobs, 1)), 1, std::max<size_t>(todo.size(), 1)));
+  // A process that has used GL already cannot fork workers that use it: threads then.
+  const bool processes =
+      workers > 1 && o.workers == BatchWorkers::Processes && !render::glContextMadeInThisProcess();
+  WorkerPool pool(workers, processes, worker);
   // While the workers run, the frames they have done (the bar moves within runs).
-  std::atomic<int> running{int(threads.size())};
-  std::mutex tick_mutex;
-  std::condition_variable tick;
-  std::thread ticker;
-  if (o.progress) {
-    ticker = std::thread([&] {
-      std::unique_lock<std::mutex> lock(tick_mutex);
-      const auto interval = std::chrono::duration<double>(o.progress_interval_s);
-      while (!tick.wait_for(lock, interval, [&] { return running.load() == 0; })) {
-        std::lock_guard<std::mutex> guard(progress_mutex);
-        report();
-      }
-    });
+  auto last_report = std::chrono::steady_clock::now();
+  bool forwarded = false;
+  while (pool.running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (o.cancel && o.cancel->load() && !forwarded) forwarded = pool.cancel();
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_report).count() >= o.progress_interval_s) {
+      last_report = now;
+      report();
+    }
   }
-  for (std::thread& t : threads) t.join();
-  {
-    std::lock_guard<std::mutex> lock(tick_mutex);
-    running = 0;
-  }
-  tick.notify_all();
-  if (ticker.joinable()) ticker.join();
-  frames.total = frames.done.load();  // failed and cancelled runs did fewer frames than planned
+  const std::string died = pool.join();
+  tally.frames_total = tally.frames_done.load();  // failed and cancelled runs did fewer frames than planned
   report();
+  summary.done = tally.done;
+  summary.failed = tally.failed;
+  if (!died.empty() && !(o.cancel && o.cancel->load())) {
+    throw std::runtime_error(fmt::format("{}: {}; the runs it had under way are not recorded (--resume goes on)",
+                                         o.out_dir, died));
+  }
   summary.cancelled = o.cancel && o.cancel->load();
   if (!summary.cancelled) writeRuns(o.out_dir, readRuns(o.out_dir));
   for (const auto& [id, j] : existing)

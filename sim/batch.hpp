@@ -73,14 +73,22 @@ struct BatchProgress {
   int64_t frames_done = 0, frames_total = 0;
 };
 
+/// How jobs > 1 run side by side.
+enum class BatchWorkers {
+  Processes,  ///< forked worker processes (default: llvmpipe renders one context at a time per
+              ///< process); threads instead when this process has used GL already
+  Threads,    ///< threads of this process, one GL context each
+};
+
 struct BatchOptions {
   std::string out_dir;
-  int jobs = 1;                      ///< worker threads
+  int jobs = 1;                      ///< workers
+  BatchWorkers workers = BatchWorkers::Processes;  ///< what a worker is, when jobs > 1
   bool resume = false;               ///< skip runs already in runs.jsonl
   int shard = 0, shards = 1;         ///< run only indices ≡ shard (mod shards)
   bool write_runs = true;            ///< per-run folders (log.csv, ..., frame.png)
   const std::atomic<bool>* cancel = nullptr;  ///< set to stop early (runs under way are dropped)
-  /// Called every progress_interval_s while runs go on, and after each run; serialised.
+  /// Called every progress_interval_s while runs go on, and once at the end; from the calling thread.
   std::function<void(const BatchProgress&)> progress;
   double progress_interval_s = 0.5;
 };

@@ -175,8 +175,8 @@ int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bo
   const sim::BatchSpec spec = sim::loadBatch(batch_path);
   sim::BatchOptions o;
   o.out_dir = out;
-  // llvmpipe keeps its own rasteriser threads: measured, two workers whose contexts each render
-  // single-threaded (LP_NUM_THREADS=0) take turns instead of running side by side.
+  // Workers are processes (sim::BatchWorkers): llvmpipe renders one context at a time per
+  // process, so threads would take turns.
   o.jobs = workerCount(jobs);
   o.resume = resume;
   if (!shard.empty()) std::tie(o.shard, o.shards) = parseShard(shard);

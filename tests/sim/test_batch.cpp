@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "render/gl_context.hpp"
 #include "sim/batch.hpp"
 #include "sim/check.hpp"
 #include "sim/config_binder.hpp"
@@ -128,6 +129,18 @@ TEST_F(Batch, JobsAndShardsGiveTheSameRecords) {
   EXPECT_EQ(slurp(dir_ / "merged" / "runs.jsonl"), reference);
   // And the tables made from either are the same bytes.
   EXPECT_EQ(makeTables(spec, merged).markdown, makeTables(spec, readRuns((dir_ / "jobs1").string())).markdown);
+}
+
+TEST_F(Batch, WorkerProcessesGiveTheSameRecordsAsOneWorker) {
+  // Processes first: this test's process has made no GL context yet, so jobs 2 forks.
+  ASSERT_FALSE(render::glContextMadeInThisProcess());
+  const BatchSpec spec = loadBatch(batchFile(kMatrix).string());
+  const BatchSummary forked = runBatch(spec, options("processes", 2));
+  EXPECT_EQ(forked.done, 4u);
+  EXPECT_FALSE(render::glContextMadeInThisProcess());  // the workers rendered, not this process
+  runBatch(spec, options("one", 1));
+  EXPECT_TRUE(render::glContextMadeInThisProcess());
+  EXPECT_EQ(slurp(dir_ / "processes" / "runs.jsonl"), slurp(dir_ / "one" / "runs.jsonl"));
 }
 
 TEST_F(Batch, ResumeAfterAnInterruptionGivesTheSameRecords) {
