@@ -9,6 +9,10 @@ void blurAlongMotion(const cv::Mat& src, const Eigen::Vector2d& motion_px, cv::M
   CV_Assert(src.type() == CV_32F && src.data != dst.data);
   dst.create(src.size(), CV_32F);
   const int samples = std::clamp(static_cast<int>(std::ceil(2.0 * motion_px.norm())), 1, 256);
+  if (samples == 1) {  // under half a pixel of motion: the one sample is the image itself
+    src.copyTo(dst);
+    return;
+  }
   dst.setTo(0.0);
   const int w = src.cols, h = src.rows;
   for (int i = 0; i < samples; ++i) {

@@ -6,6 +6,7 @@
 #include "render/shaders.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -92,16 +93,25 @@ struct DrawRange {
   GLsizei count;
 };
 
+/// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off).
+using ProgramKey = std::array<int, 6>;
+
 struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, depth = 0;
   std::vector<DrawRange> ranges;
   std::vector<Material> materials;
   LampOptions lamps;
   double scene_length = 0;
-  std::map<std::string, Program> programs;  ///< by their specialisation defines
+  std::map<ProgramKey, Program> programs;
 };
 
 namespace {
+
+/// Every spot a cos¹ beam (a bare LED die).
+bool cosineBeams(const Lighting& lighting) {
+  return std::all_of(lighting.spots.begin(), lighting.spots.end(),
+                     [](const SpotLight& s) { return s.cos_exponent == 1.0; });
+}
 
 /// The specialisation of the fragment shader for one material under one set of lights.
 std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far) {
@@ -110,9 +120,11 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
   const int pattern = lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
   return fmt::format(
       "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define SPECULAR {}\n"
-      "#define SPOTS {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n#define PROJECTOR {}\n",
+      "#define SPOTS {}\n#define BEAM_COSINE {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n"
+      "#define PROJECTOR {}\n",
       m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
-      int(m.specular > 0 || wet), lighting.spots.size(), int(lamps), lamps_near, lamps_far, pattern);
+      int(m.specular > 0 || wet), lighting.spots.size(), int(cosineBeams(lighting)), int(lamps), lamps_near,
+      lamps_far, pattern);
 }
 
 }  // namespace
@@ -121,10 +133,12 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   const GlApi& gl = context_->api();
   const Material& m = gl_->materials[material];
   if (gl_->lamps.intensity_w_sr <= 0) lamps_near = lamps_far = 0;
-  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far);
-  const std::string key = fmt::format("{}\n{}", material, defines);
+  // What the specialisation depends on beyond the material (no strings: this runs every frame).
+  const ProgramKey key{material, int(lighting.spots.size()), int(cosineBeams(lighting)), lamps_near, lamps_far,
+                       lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1};
   auto it = gl_->programs.find(key);
   if (it != gl_->programs.end()) return it->second;
+  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far);
 
   const std::string vertex = std::string("#version 330 core\n") + shaders::kVertex;
   const std::string fragment = "#version 330 core\n" + defines + shaders::kFragment;

@@ -37,7 +37,7 @@ void main() {
 }
 )";
 
-// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, SPECULAR, SPOTS, LAMPS (with
+// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, SPECULAR, SPOTS (BEAM_COSINE), LAMPS (with
 // LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern) before it. Loop counts are
 // defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
 inline constexpr const char* kFragment = R"(
@@ -210,7 +210,11 @@ void main() {
     vec3 to_light = u_spot_pos[i] - v_world;
     float d2 = dot(to_light, to_light);
     vec3 l = to_light * inversesqrt(d2);
+#if BEAM_COSINE  // bare dies: cos¹, no pow (two transcendentals a light a pixel)
+    float beam = max(dot(-l, u_spot_axis[i]), 0.0);
+#else
     float beam = pow(max(dot(-l, u_spot_axis[i]), 0.0), u_spot_beam[i].y);
+#endif
     radiance += shade(s, view, l, u_spot_beam[i].x * beam / d2);
   }
 #endif

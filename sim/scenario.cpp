@@ -98,6 +98,13 @@ Scenario::ModuleLights Scenario::lightsOn() const {
 
 render::Lighting Scenario::lighting(const Eigen::Isometry3d& T_world_camera) const {
   render::Lighting light;
+  lighting(T_world_camera, light);
+  return light;
+}
+
+void Scenario::lighting(const Eigen::Isometry3d& T_world_camera, render::Lighting& light) const {
+  light.spots.clear();  // keeps its capacity: no allocation from frame to frame
+  light.projector.reset();
   light.ambient_irradiance_w_m2 = config_.scene.ambient_irradiance_w_m2;
   const LedOptions& leds = config_.module.leds;
   const ModuleLights on = lightsOn();
@@ -126,7 +133,6 @@ render::Lighting Scenario::lighting(const Eigen::Isometry3d& T_world_camera) con
     p.power_w = sl.power_mw * 1e-3;
     light.projector = p;
   }
-  return light;
 }
 
 int Scenario::blurSamples(double t_s) const {
@@ -159,7 +165,8 @@ void Scenario::exposeByRenders(double t_s) {
   for (int i = 0; i < samples; ++i) {
     const double t = samples == 1 ? t_s : t_s - exposure + (i + 0.5) * exposure / samples;
     const Eigen::Isometry3d T = trajectory_->T_world_camera(t);
-    renderer_->render(T, lighting(T), i == 0 ? exposed_ : sub_exposure_);
+    lighting(T, lighting_);
+    renderer_->render(T, lighting_, i == 0 ? exposed_ : sub_exposure_);
     if (i > 0) exposed_.radiance += sub_exposure_.radiance;
   }
   if (samples > 1) exposed_.radiance /= samples;
@@ -168,7 +175,8 @@ void Scenario::exposeByRenders(double t_s) {
 void Scenario::exposeByImageBlur(double t_s) {
   const double exposure = camera_.exposure_s();
   const Eigen::Isometry3d T_mid = trajectory_->T_world_camera(t_s - 0.5 * exposure);
-  renderer_->render(T_mid, lighting(T_mid), sub_exposure_);
+  lighting(T_mid, lighting_);
+  renderer_->render(T_mid, lighting_, sub_exposure_);
   if (config_.module.camera.motion_blur_max_samples <= 1) {
     std::swap(exposed_, sub_exposure_);
     return;

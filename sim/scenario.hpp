@@ -165,6 +165,7 @@ class Scenario {
 
   /// The module's lights at a camera pose.
   render::Lighting lighting(const Eigen::Isometry3d& T_world_camera) const;
+  void lighting(const Eigen::Isometry3d& T_world_camera, render::Lighting& into) const;
   /// Radiance over the exposure that ends at t, with motion blur; the view is kept by the
   /// scenario and valid until the next call.
   const render::RenderedView& exposeAt(double t_s);
@@ -183,6 +184,7 @@ class Scenario {
   std::unique_ptr<Trajectory> trajectory_;
   std::unique_ptr<render::Renderer> renderer_;
   render::RenderedView exposed_, sub_exposure_;  ///< kept between frames: no per-frame allocation
+  render::Lighting lighting_;
 };
 
 }  // namespace tunnelsim::sim
