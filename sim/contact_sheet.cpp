@@ -70,7 +70,9 @@ cv::Mat composeSheet(const std::vector<SheetCell>& cells) {
     cv::Mat frame_big;
     cv::resize(c.frame, frame_big, cv::Size(kPanel, kPanel), 0, 0, cv::INTER_NEAREST);
     frame_big.copyTo(sheet(cv::Rect(x, y + kLabel, kPanel, kPanel)));
-    c.native_8bit.copyTo(sheet(cv::Rect(x + kPanel + 4, y + kLabel, kPanel, kPanel)));
+    // The rendered view at whatever resolution it was drawn (render_samples_per_binned_px).
+    cv::Mat native_panel = sheet(cv::Rect(x + kPanel + 4, y + kLabel, kPanel, kPanel));
+    cv::resize(c.native_8bit, native_panel, native_panel.size(), 0, 0, cv::INTER_NEAREST);
     const cv::Scalar ink(0);
     cv::putText(sheet, fmt::format("{} / {}", c.surface, c.lighting), {x + 4, y + 16},
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1, cv::LINE_AA);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "sim/contact_sheet.hpp"
 #include "sim/px4flow.hpp"
 #include "sim/scenario.hpp"
 #include "support.hpp"
@@ -201,6 +202,28 @@ TEST(Realism, ImageSpaceMotionBlurStaysCloseToTheSubExposureRenders) {
   RecordProperty("no_blur_error", std::to_string(no_blur_error));
   EXPECT_LT(blur_error, 0.01);
   EXPECT_GT(no_blur_error, 5 * blur_error);  // the blur is there, and it is the right one
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim
+
+namespace tunnelsim::sim {
+namespace {
+
+TEST(ContactSheet, TakesRenderedViewsOfAnyResolution) {
+  // The README's example: the passenger tunnel renders 128² for its 64² sensor.
+  ScenarioConfig c = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
+  ASSERT_EQ(c.module.camera.render_samples_per_binned_px, 2);
+  SheetCell cell;
+  cell.surface = "floor";
+  cell.lighting = "leds";
+  cell.frame = cv::Mat(64, 64, CV_8U, cv::Scalar(80));
+  for (int side : {64, 128, 256}) {
+    cell.native_8bit = cv::Mat(side, side, CV_8U, cv::Scalar(200));
+    const cv::Mat sheet = composeSheet({cell});
+    // The right-hand panel is the rendered view, filled whatever its resolution.
+    EXPECT_EQ(sheet.at<uint8_t>(sheet.rows - 10, 256 + 4 + 128), 200) << side;
+  }
 }
 
 }  // namespace
