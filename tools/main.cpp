@@ -69,6 +69,8 @@ int cmdRun(const std::string& scenario_path, const std::string& out_dir, std::op
   return 0;
 }
 
+constexpr int kSettleFrames = 200;  // frames for AEC/AGC to settle (as the contact sheet does)
+
 int cmdRender(const std::string& scenario_path, double time_s, const std::string& out,
               const std::string& raw, std::optional<uint64_t> seed) {
   const sim::ScenarioConfig config = load(scenario_path, seed);
@@ -76,7 +78,9 @@ int cmdRender(const std::string& scenario_path, double time_s, const std::string
   if (time_s < 0 || time_s > scenario.duration_s()) {
     throw UsageError(fmt::format("--time {} is outside the scenario's 0 .. {:.3f} s", time_s, scenario.duration_s()));
   }
-  const sim::Scenario::SensorView view = scenario.view(time_s);
+  // The exposure a run has at T: AEC/AGC settled on what the camera sees there (its loop closes
+  // 1/4 of the error a frame, so a run's exposure at T is the settled one at T's pose).
+  const sim::Scenario::SensorView view = scenario.view(time_s, kSettleFrames);
   if (!out.empty()) {
     if (!cv::imwrite(out, view.frame)) throw std::runtime_error(fmt::format("{}: cannot write PNG", out));
     fmt::print("wrote {} ({}x{} 8-bit, what the PX4Flow sees at t = {} s)\n", out, view.frame.cols,

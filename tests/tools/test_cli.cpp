@@ -142,5 +142,14 @@ TEST_F(Cli, RenderWritesTheSensorFrameAndRawRadiance) {
   EXPECT_EQ(run("render " + scenario.string() + " --time 999 --out " + (dir_ / "g.png").string()).code, 2);
 }
 
+TEST_F(Cli, RenderShowsTheSettledExposureOfARun) {
+  // The README's venue, 20 s into the walk: a run's AEC has long settled there at BRIGHT 20
+  // (mean 80 of 255); the unsettled first frame it used to show was far from it.
+  const std::string scenario = test::sourcePath("configs/passenger_tunnel.yaml");
+  const fs::path out = dir_ / "lamps.png";
+  ASSERT_EQ(run("render " + scenario + " --time 20 --out " + out.string()).code, 0);
+  EXPECT_NEAR(cv::mean(cv::imread(out.string(), cv::IMREAD_UNCHANGED))[0], 80.0, 8.0);
+}
+
 }  // namespace
 }  // namespace tunnelsim
