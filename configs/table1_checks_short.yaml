@@ -1,5 +1,5 @@
 # CI's hold on the calibration (tunnelsim check configs/table1_checks_short.yaml): the 12 field
-# conditions on 6 m each (configs/table1_short.yaml, ~2 min on two cores), every standard cell
+# conditions on 6 m each (configs/table1_short.yaml, ~25 s on two cores), every standard cell
 # within the field's ±2.5 m. The order of conditions is checked on the full table only
 # (configs/table1_checks.yaml): here the one pair it asks for (ceiling LEDs below LEDs +
 # structured light, 13.0 vs 17.2 m in the field) is a tie in the simulation (15.30 vs 15.31 m),
