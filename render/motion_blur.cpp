@@ -16,7 +16,7 @@ void blurAlongMotion(const cv::Mat& src, const Eigen::Vector2d& motion_px, cv::M
   dst.setTo(0.0);
   const int w = src.cols, h = src.rows;
   for (int i = 0; i < samples; ++i) {
-    const double s = samples == 1 ? 0.0 : (i + 0.5) / samples - 0.5;
+    const double s = (i + 0.5) / samples - 0.5;
     const double ox = s * motion_px.x(), oy = s * motion_px.y();
     // One shift for the whole image: split into whole pixels and bilinear weights once.
     const int ix = static_cast<int>(std::floor(ox)), iy = static_cast<int>(std::floor(oy));

@@ -269,9 +269,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
   }
-  context_->makeCurrent();
-  gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
-  gl.Viewport(0, 0, intrinsics_.width, intrinsics_.height);
+  beginFrame();
   gl.BindVertexArray(gl_->vao);
 
   const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
@@ -285,9 +283,8 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     spot_beam[s][0] = float(spot.intensity_w_sr);
     spot_beam[s][1] = float(spot.cos_exponent);
   }
-  // The tunnel lamps nearest the camera: the view is centimetres wide, so every pixel of it
-  // is lit by the same few.
-  // The two that bracket the camera are shaded in full, the others as summed diffuse light.
+  // The tunnel lamps nearest the camera (the view is centimetres wide, so every pixel of it is
+  // lit by the same few): the two that bracket it shaded in full, the others as summed diffuse.
   float lamp_pos[2 * kLampsEachSide + 1][3], far_lamp_pos[2 * kLampsEachSide + 1][3];
   int lamp_count = 0, far_lamp_count = 0;
   if (const LampOptions& lamps = gl_->lamps; lamps.spacing_m > 0) {
@@ -302,7 +299,18 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     }
   }
 
-  clearTargets();
+  Eigen::Matrix3f R_projector_world = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f projector_world = Eigen::Vector3f::Zero();
+  float projector_shape[4] = {};  // pitch, sigma, tan(half fov), peak intensity
+  if (lighting.projector) {
+    const Projector& pr = *lighting.projector;
+    R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
+    projector_world = pr.T_world_projector.translation().cast<float>();
+    const float shape[4] = {float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
+                            float(pr.peakIntensity())};
+    std::copy(shape, shape + 4, projector_shape);
+  }
+
   for (const DrawRange& range : gl_->ranges) {
     const Program& p = program(range.material, lighting, lamp_count, far_lamp_count);
     gl.UseProgram(p.id);
@@ -318,13 +326,9 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     if (lamp_count > 0) gl.Uniform3fv(p.lamp_pos, lamp_count, &lamp_pos[0][0]);
     if (far_lamp_count > 0) gl.Uniform3fv(p.far_lamp_pos, far_lamp_count, &far_lamp_pos[0][0]);
     if (lighting.projector) {
-      const Projector& pr = *lighting.projector;
-      const Eigen::Matrix3f R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
-      const Eigen::Vector3f origin = pr.T_world_projector.translation().cast<float>();
       gl.UniformMatrix3fv(p.sl_R, 1, GL_FALSE, R_projector_world.data());
-      gl.Uniform3fv(p.sl_pos, 1, origin.data());
-      gl.Uniform4f(p.sl_shape, float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
-                  float(pr.peakIntensity()));
+      gl.Uniform3fv(p.sl_pos, 1, projector_world.data());
+      gl.Uniform4f(p.sl_shape, projector_shape[0], projector_shape[1], projector_shape[2], projector_shape[3]);
     }
     gl.DrawArrays(GL_TRIANGLES, range.first, range.count);
   }
@@ -333,16 +337,15 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
 }
 
 void Renderer::clearAndRead(RenderedView& into) {
+  beginFrame();
+  readTargets(into);
+}
+
+void Renderer::beginFrame() {
   const GlApi& gl = context_->api();
   context_->makeCurrent();
   gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
   gl.Viewport(0, 0, intrinsics_.width, intrinsics_.height);
-  clearTargets();
-  readTargets(into);
-}
-
-void Renderer::clearTargets() {
-  const GlApi& gl = context_->api();
   const float clear_radiance[] = {0.f}, clear_depth[] = {float(far_m_)};
   gl.ClearBufferfv(GL_COLOR, 0, clear_radiance);
   gl.ClearBufferfv(GL_COLOR, 1, clear_depth);

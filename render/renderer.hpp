@@ -89,7 +89,8 @@ class Renderer {
   struct Gl;
   struct Program;
   Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far);
-  void clearTargets();
+  /// Binds the context and targets and clears them.
+  void beginFrame();
   void readTargets(RenderedView& into);
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<Gl> gl_;

@@ -277,12 +277,17 @@ class SharedTally {
   Tally* tally_;
 };
 
+/// One run's scenario: the base with its overrides, errors naming the run.
+ScenarioConfig loadRunConfig(const BatchSpec& spec, const BatchRun& run) {
+  return loadScenarioText(runScenarioText(spec, run), fmt::format("{} (run {})", spec.file, run.id),
+                          fs::path(spec.base_file).parent_path().string());
+}
+
 /// A run's camera frames at the nominal rate (0 for a run whose config does not load: it
 /// will be recorded as failed, having run no frame).
 int64_t nominalFrames(const BatchSpec& spec, const BatchRun& run) {
   try {
-    return Scenario::nominalFrames(loadScenarioText(runScenarioText(spec, run), spec.file,
-                                                    fs::path(spec.base_file).parent_path().string()));
+    return Scenario::nominalFrames(loadRunConfig(spec, run));
   } catch (const std::exception&) {
     return 0;
   }
@@ -296,9 +301,7 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
   record["labels"] = run.labels;
   for (const auto& [key, value] : run.overrides) record["overrides"][key] = scalarText(value);
   try {
-    const ScenarioConfig config = loadScenarioText(runScenarioText(spec, run),
-                                                   fmt::format("{} (run {})", spec.file, run.id),
-                                                   fs::path(spec.base_file).parent_path().string());
+    const ScenarioConfig config = loadRunConfig(spec, run);
     record["seed"] = config.seed;
     Scenario scenario(config);
     const int64_t nominal = scenario.nominalFrames();
@@ -381,10 +384,9 @@ class WorkerPool {
     reap(WNOHANG);
     return !children_.empty();
   }
-  /// Asks worker processes to stop (threads see the cancel flag themselves); true once done.
-  bool cancel() {
+  /// Asks worker processes to stop (threads see the cancel flag themselves).
+  void cancel() {
     for (pid_t pid : children_) ::kill(pid, SIGTERM);
-    return true;
   }
   /// Waits for every worker; describes the first that did not end well ("" when all did).
   std::string join() {
@@ -473,7 +475,10 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   bool forwarded = false;
   while (pool.running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (o.cancel && o.cancel->load() && !forwarded) forwarded = pool.cancel();
+    if (o.cancel && o.cancel->load() && !forwarded) {
+      pool.cancel();
+      forwarded = true;
+    }
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_report).count() >= o.progress_interval_s) {
       last_report = now;

@@ -195,10 +195,9 @@ FlowOutput Px4Flow::process(const cv::Mat& frame, const GyroRates& gyro, uint32_
   }
   frame.copyTo(current_);  // continuous, and ours to keep as the next image1
   FlowOutput out;
-  if (primed_) {
+  if (!previous_.empty()) {  // the first frame only primes
     out = px4flowComputeFlow(previous_.ptr<uint8_t>(), current_.ptr<uint8_t>(), gyro, dt_us, options_);
   }
-  primed_ = true;
   std::swap(previous_, current_);
   return out;
 }

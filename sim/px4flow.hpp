@@ -72,7 +72,6 @@ class Px4Flow final : public FlowMethod {
  private:
   Px4FlowOptions options_;
   cv::Mat previous_, current_;  ///< kept buffers, swapped each frame
-  bool primed_ = false;
 };
 
 }  // namespace tunnelsim::sim

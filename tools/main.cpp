@@ -188,12 +188,9 @@ int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bo
   const auto start = std::chrono::steady_clock::now();
   // On a terminal the bar redraws in place; in a log, a line every few seconds.
   const bool terminal = isatty(STDERR_FILENO);
-  double last_line_s = -1e9;
   o.progress_interval_s = terminal ? 0.5 : 5.0;
   o.progress = [&, terminal](const sim::BatchProgress& p) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!terminal && elapsed - last_line_s < 5.0 && p.runs_done < p.runs_total) return;
-    last_line_s = elapsed;
     const double share = p.frames_total > 0 ? double(p.frames_done) / p.frames_total : 0.0;
     const double eta = share > 0 ? elapsed / share * (1 - share) : 0;
     const int width = 30, filled = std::clamp(int(width * share), 0, width);
