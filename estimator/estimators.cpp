@@ -85,11 +85,15 @@ double PredictionEstimator::update(const Readout& r) {
 
   const bool good = r.quality > options_.quality_threshold && r.integration_timespan_us > 0;
   if (good) {
-    // The measured speed is the mean over the valid frames, which end at the read.
-    const double span_s = r.integration_timespan_us * 1e-6;
     distance_m_ += step_m;
-    history_.push_back({r.t_us * 1e-6 - 0.5 * span_s, step_m / span_s});
-    while (static_cast<int>(history_.size()) > std::max(options_.history, 1)) history_.pop_front();
+    // The interval the speed is the mean over, ending at the read.
+    const int64_t span_us = options_.velocity == PredictionVelocity::ReadInterval ? interval_us
+                                                                                 : r.integration_timespan_us;
+    if (span_us > 0) {
+      const double span_s = span_us * 1e-6;
+      history_.push_back({r.t_us * 1e-6 - 0.5 * span_s, step_m / span_s});
+      while (static_cast<int>(history_.size()) > std::max(options_.history, 1)) history_.pop_front();
+    }
   } else if (history_.empty() || interval_us == 0) {
     distance_m_ += step_m;  // nothing to predict from yet: take what the sensor says
   } else {
@@ -107,6 +111,26 @@ DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log) {
     track.distance_m.push_back(estimator.update(r));
   }
   return track;
+}
+
+std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options) {
+  std::vector<NamedEstimator> set;
+  set.push_back({"standard", std::make_unique<StandardEstimator>(options.standard)});
+  set.push_back({"prediction", std::make_unique<PredictionEstimator>(options.prediction)});
+  if (options.compare_velocity_readings) {
+    PredictionOptions other = options.prediction;
+    const bool read_interval = other.velocity == PredictionVelocity::ReadInterval;
+    other.velocity = read_interval ? PredictionVelocity::IntegrationTimespan : PredictionVelocity::ReadInterval;
+    set.push_back({read_interval ? "prediction_integration_timespan" : "prediction_read_interval",
+                   std::make_unique<PredictionEstimator>(other)});
+  }
+  return set;
+}
+
+std::map<std::string, DistanceTrack> runEstimators(const EstimatorsOptions& options, const SensorLog& log) {
+  std::map<std::string, DistanceTrack> tracks;
+  for (NamedEstimator& e : makeEstimators(options)) tracks[e.name] = runEstimator(*e.estimator, log);
+  return tracks;
 }
 
 }  // namespace tunnelsim::estimator

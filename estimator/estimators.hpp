@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,6 +64,17 @@ enum class PredictionCombine {
   LeastSquares,  ///< least-squares line through (t[i], v[i]), evaluated at t_p
 };
 
+/// What "the velocity received" is. Over a read interval Δt the good branch adds θ·r, the
+/// displacement of the whole interval (frames the sensor left out count as no motion), and the
+/// bad branch adds v·Δt; only v = θ·r/Δt makes the two measure the same thing. Dividing by the
+/// integration timespan instead gives the speed over the valid frames alone: a readout whose one
+/// valid frame matched noise (a timespan of one frame) then yields a speed 40 times too large
+/// for every bad readout it bridges.
+enum class PredictionVelocity {
+  ReadInterval,         ///< v = θ·r / Δt, Δt the time since the previous read (default)
+  IntegrationTimespan,  ///< v = θ·r / integration_timespan (the sensor's valid-frame time)
+};
+
 struct PredictionOptions {
   MeasurementOptions measurement;      ///< how θ and r are read
   int quality_threshold = 100;         ///< readouts with quality above it are measured
@@ -72,13 +84,15 @@ struct PredictionOptions {
   int history = 10;
   PredictionCombine combine = PredictionCombine::Mean;  ///< how predictions are combined
   bool clamp_negative = true;          ///< a predicted speed below zero becomes zero
+  PredictionVelocity velocity = PredictionVelocity::ReadInterval;  ///< how v is read
 };
 
 /// The paper's prediction algorithm: while quality is above the threshold, distance grows by
-/// θ·r and v = θ·r/Δt is remembered; below it, the velocity is extrapolated from the history
-/// (a[i] = (v[j]−v[i])/(t[j]−t[i]), v_pred[i] = v[i] + (t_p−t[i])·a[i]) and the readout's
-/// interval is bridged with it. Samples are stamped at their interval's midpoint and t_p is the
-/// midpoint of the bridged interval, so a linearly changing speed is bridged exactly.
+/// θ·r and v = θ·r/Δt is remembered (Δt per PredictionVelocity); below it, the velocity is
+/// extrapolated from the history (a[i] = (v[j]−v[i])/(t[j]−t[i]),
+/// v_pred[i] = v[i] + (t_p−t[i])·a[i]) and the readout's interval is bridged with it. Samples
+/// are stamped at their interval's midpoint and t_p is the midpoint of the bridged interval, so
+/// a linearly changing speed is bridged exactly.
 class PredictionEstimator final : public Estimator {
  public:
   explicit PredictionEstimator(PredictionOptions options = {});
@@ -99,6 +113,23 @@ class PredictionEstimator final : public Estimator {
   bool started_ = false;
 };
 
+/// The estimators every run and replay scores, by name.
+struct EstimatorsOptions {
+  MeasurementOptions standard;     ///< "standard": the paper's s = Σ θ·r
+  PredictionOptions prediction;    ///< "prediction": the paper's prediction algorithm
+  /// Also run "prediction_<other reading>": the prediction with the other velocity reading, so
+  /// a table shows what the choice does.
+  bool compare_velocity_readings = true;
+};
+
+struct NamedEstimator {
+  std::string name;
+  std::unique_ptr<Estimator> estimator;
+};
+
+/// One fresh instance of each estimator the options name, in table order.
+std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options);
+
 /// Distance over time, one value per readout.
 struct DistanceTrack {
   std::vector<int64_t> t_us;
@@ -106,5 +137,8 @@ struct DistanceTrack {
 };
 
 DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log);
+
+/// Every estimator of `options` over the whole log.
+std::map<std::string, DistanceTrack> runEstimators(const EstimatorsOptions& options, const SensorLog& log);
 
 }  // namespace tunnelsim::estimator

@@ -38,6 +38,9 @@ void bind(sim::Binder& b, PredictionOptions& o) {
             {"median", PredictionCombine::Median},
             {"least_squares", PredictionCombine::LeastSquares}});
   b.field("clamp_negative", o.clamp_negative);
+  b.choice("velocity", o.velocity,
+           {{"read_interval", PredictionVelocity::ReadInterval},
+            {"integration_timespan", PredictionVelocity::IntegrationTimespan}});
 }
 }  // namespace tunnelsim::estimator
 
@@ -255,11 +258,13 @@ void bind(Binder& b, ModuleOptions& m) {
   b.field("lidar_offset_m", m.lidar_offset_m);
   b.section("gyro", m.gyro);
   b.field("readout_rate_hz", m.readout_rate_hz, Bounds::between(0.1, 1000));
+  b.field("i2c_read_bytes", m.i2c_read_bytes, Bounds::between(1, 255));
 }
 
 void bind(Binder& b, EstimatorsOptions& e) {
   b.section("standard", e.standard);
   b.section("prediction", e.prediction);
+  b.field("compare_velocity_readings", e.compare_velocity_readings);
 }
 
 // ---- the scenario ------------------------------------------------------------------------

@@ -27,22 +27,26 @@ void IntegralAccumulator::onFrame(uint32_t now_us, const FlowOutput& flow, const
   if (flow.quality > 0) {  // quality-0 frames are left out of sums and of the timespan
     const uint32_t delta = now_us - last_time_;
     integration_timespan_ += delta;
-    accumulated_flow_x_ += flow.flow_y_px / focal_px * 1.0f;   // axes swapped: x flow is
-    accumulated_flow_y_ += flow.flow_x_px / focal_px * -1.0f;  // rotation about y
-    accumulated_gyro_x_ += gyro.x * float(delta) / 1000000.0f;
-    accumulated_gyro_y_ += gyro.y * float(delta) / 1000000.0f;
-    accumulated_gyro_z_ += gyro.z * float(delta) / 1000000.0f;
+    // Milliradians, as the firmware accumulates them (axes swapped: x flow is rotation about y).
+    accumulated_flow_x_ += flow.flow_y_px * 1000.0f / focal_px * 1.0f;
+    accumulated_flow_y_ += flow.flow_x_px * 1000.0f / focal_px * -1.0f;
+    // `acc += rate * dt * 0.001f`: arm-none-eabi-gcc -O3 (the firmware's flags, GNU C's default
+    // -ffp-contract=fast) emits VMUL then VFMA for it, one rounding fewer than a multiply-add.
+    const float dt = float(delta);
+    accumulated_gyro_x_ = std::fma(gyro.x * dt, 0.001f, accumulated_gyro_x_);
+    accumulated_gyro_y_ = std::fma(gyro.y * dt, 0.001f, accumulated_gyro_y_);
+    accumulated_gyro_z_ = std::fma(gyro.z * dt, 0.001f, accumulated_gyro_z_);
     ++accumulated_framecount_;
     accumulated_quality_ = static_cast<uint16_t>(accumulated_quality_ + flow.quality);
   }
   last_time_ = now_us;
 
   latest_.frame_count_since_last_readout = accumulated_framecount_;
-  latest_.gyro_x_rate_integral = armFloatToInt16(accumulated_gyro_x_ * 10000.0f);
-  latest_.gyro_y_rate_integral = armFloatToInt16(accumulated_gyro_y_ * 10000.0f);
-  latest_.gyro_z_rate_integral = armFloatToInt16(accumulated_gyro_z_ * 10000.0f);
-  latest_.pixel_flow_x_integral = armFloatToInt16(accumulated_flow_x_ * 10000.0f);
-  latest_.pixel_flow_y_integral = armFloatToInt16(accumulated_flow_y_ * 10000.0f);
+  latest_.gyro_x_rate_integral = armFloatToInt16(accumulated_gyro_x_ * 10.0f);  // mrad × 10
+  latest_.gyro_y_rate_integral = armFloatToInt16(accumulated_gyro_y_ * 10.0f);
+  latest_.gyro_z_rate_integral = armFloatToInt16(accumulated_gyro_z_ * 10.0f);
+  latest_.pixel_flow_x_integral = armFloatToInt16(accumulated_flow_x_ * 10.0f);
+  latest_.pixel_flow_y_integral = armFloatToInt16(accumulated_flow_y_ * 10.0f);
   latest_.integration_timespan = integration_timespan_;
   latest_.ground_distance = 0;       // no sonar on this module
   latest_.sonar_timestamp = now_us;  // no sonar reading ever: time since boot
@@ -53,8 +57,8 @@ void IntegralAccumulator::onFrame(uint32_t now_us, const FlowOutput& flow, const
   latest_.gyro_temperature = gyro_temperature_;
 }
 
-I2cIntegralFrame IntegralAccumulator::read() {
-  stop_accumulation_ = true;
+I2cIntegralFrame IntegralAccumulator::read(int bytes) {
+  if (bytes >= kIntegralFrameBytes) stop_accumulation_ = true;
   return latest_;
 }
 

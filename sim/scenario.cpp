@@ -256,7 +256,7 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
       for (; next_lidar_us <= next_readout_us; next_lidar_us += lidar_us) {
         range_raw_cm = lidar.measure(rangeAlong(trajectory_->T_world_camera(next_lidar_us * 1e-6), m.lidar_offset_m));
       }
-      result.log.push_back(toReadout(integral.read(), next_readout_us, range_raw_cm));
+      result.log.push_back(toReadout(integral.read(m.i2c_read_bytes), next_readout_us, range_raw_cm));
       const double tr = next_readout_us * 1e-6;
       const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
       result.truth.push_back({next_readout_us, Tr.translation(), trajectory_->alongTrack(tr),
@@ -293,10 +293,7 @@ void Scenario::score(RunResult& result) const {
     reference.t_us.push_back(s.t_us);
     reference.distance_m.push_back(s.distance_m);
   }
-  estimator::StandardEstimator standard(config_.estimators.standard);
-  estimator::PredictionEstimator prediction(config_.estimators.prediction);
-  result.tracks["standard"] = estimator::runEstimator(standard, result.log);
-  result.tracks["prediction"] = estimator::runEstimator(prediction, result.log);
+  result.tracks = estimator::runEstimators(config_.estimators, result.log);
   for (const auto& [name, track] : result.tracks) {
     result.scores[name] = estimator::score(track, reference);
   }

@@ -71,12 +71,12 @@ struct ModuleOptions {
   Eigen::Vector3d lidar_offset_m{-0.04, 0.0, 0.0};  ///< from the lens, camera frame, parallel axis
   GyroOptions gyro;                ///< PX4Flow's L3GD20
   double readout_rate_hz = 10.0;   ///< Teensy reads the integral frame this often
+  /// Bytes the Teensy clocks out of register 0x16 per read: the whole padded frame (28) resets
+  /// the sensor's accumulation, fewer leave it running (see IntegralAccumulator::read).
+  int i2c_read_bytes = 28;
 };
 
-struct EstimatorsOptions {
-  estimator::MeasurementOptions standard;     ///< the standard algorithm s = Σ θ·r
-  estimator::PredictionOptions prediction;    ///< the paper's prediction algorithm
-};
+using EstimatorsOptions = estimator::EstimatorsOptions;
 
 struct ScenarioConfig {
   uint64_t seed = 1;                  ///< scenario seed; every random stream derives from it

@@ -293,11 +293,7 @@ int cmdReplay(const std::string& log_path, const std::string& truth_path, const 
   const estimator::SensorLog log = estimator::readLogFile(log_path);
   sim::EstimatorsOptions options;
   if (!scenario_path.empty()) options = sim::loadScenario(scenario_path).estimators;
-  estimator::StandardEstimator standard(options.standard);
-  estimator::PredictionEstimator prediction(options.prediction);
-  const std::map<std::string, estimator::DistanceTrack> tracks = {
-      {"standard", estimator::runEstimator(standard, log)},
-      {"prediction", estimator::runEstimator(prediction, log)}};
+  const std::map<std::string, estimator::DistanceTrack> tracks = estimator::runEstimators(options, log);
   std::optional<estimator::ReferenceTrack> reference;
   if (!truth_path.empty()) {
     std::ifstream in(truth_path);

@@ -34,6 +34,14 @@ Readout dark(int64_t t_us) {
   return r;
 }
 
+/// A prediction estimator that has had its first read at t = 0: under the default velocity
+/// reading a read's speed needs the interval since the previous read, which the first lacks.
+PredictionEstimator startedAtZero(PredictionOptions o = {}) {
+  PredictionEstimator p(o);
+  p.update(moving(0, 0.0));
+  return p;
+}
+
 TEST(Measurement, CalibratesRangeAndKeepsLastOnNoReturn) {
   Measurement m;
   Readout r;
@@ -122,7 +130,7 @@ TEST(PredictionEstimator, MeanOfThePapersPredictionsLagsByTheNewestSample) {
 TEST(PredictionEstimator, PredictsFromThePapersFormula) {
   // Two samples: v=1 at t=0.05, v=2 at t=0.15. a[0] = 10, a[1] = 0.
   // t_p = 0.25: v_pred = {1 + 0.2·10, 2 + 0} = {3, 2}; mean 2.5.
-  PredictionEstimator p;
+  PredictionEstimator p = startedAtZero();
   p.update(moving(kPeriodUs, 1.0));
   p.update(moving(2 * kPeriodUs, 2.0));
   EXPECT_NEAR(p.predict(0.25), 2.5, 1e-9);
@@ -139,16 +147,57 @@ TEST(PredictionEstimator, HistoryLengthLimitsTheSamplesUsed) {
 }
 
 TEST(PredictionEstimator, ClampsANegativePredictionToZero) {
-  PredictionEstimator clamped;
+  PredictionEstimator clamped = startedAtZero();
   PredictionOptions o;
   o.clamp_negative = false;
-  PredictionEstimator free(o);
+  PredictionEstimator free = startedAtZero(o);
   for (PredictionEstimator* p : {&clamped, &free}) {
     p->update(moving(kPeriodUs, 1.0));
     p->update(moving(2 * kPeriodUs, 0.5));
   }
   EXPECT_EQ(clamped.predict(5.0), 0.0);
   EXPECT_LT(free.predict(5.0), 0.0);
+}
+
+/// Walking at 0.5 m/s, then one readout whose only valid frame (2.5 ms) matched noise: 3 px of
+/// flow, quality 150, then 10 dark readouts.
+SensorLog noiseMatchThenDark() {
+  SensorLog log;
+  for (int k = 0; k <= 20; ++k) log.push_back(moving(k * kPeriodUs, 0.5));
+  Readout noise = moving(21 * kPeriodUs, 0.0, 150);
+  noise.frame_count_since_last_readout = 1;
+  noise.integration_timespan_us = 2500;
+  noise.pixel_flow_y_integral_rad = 3.0 * 24e-6 / 16e-3;  // 3 px at f = 16 mm, 24 µm pixels
+  log.push_back(noise);
+  for (int k = 22; k <= 31; ++k) log.push_back(dark(k * kPeriodUs));
+  return log;
+}
+
+TEST(PredictionEstimator, ANoiseMatchedReadoutDoesNotCarryAPredictionPastTheCarriersSpeed) {
+  const SensorLog log = noiseMatchThenDark();
+  const double walked = 0.5 * 2.1 + 0.0045 * kRange;  // 21 good readouts, then the noise step
+  PredictionEstimator read_interval;                    // the default
+  const DistanceTrack a = runEstimator(read_interval, log);
+  // The bridged second: at most the carrier's 0.5 m/s. (The noise sample reads 0.05 m/s, so the
+  // paper's extrapolation heads down and the clamp holds it at zero: short, not dangerous.)
+  EXPECT_LE(a.distance_m.back() - walked, 0.5 * 1.0 + 1e-9);
+  EXPECT_GE(a.distance_m.back() - walked, -1e-9);
+
+  PredictionOptions o;
+  o.velocity = PredictionVelocity::IntegrationTimespan;
+  PredictionEstimator timespan(o);
+  const DistanceTrack b = runEstimator(timespan, log);
+  // The noise frame's 0.0045 rad × 1.14 m in 2.5 ms is 2 m/s; its extrapolation overshoots.
+  EXPECT_GT(b.distance_m.back() - walked, 1.0);
+}
+
+TEST(PredictionEstimator, BothVelocityReadingsAgreeWhenEveryFrameIsValid) {
+  const SensorLog log = linearRamp(60, 21, 41);
+  PredictionOptions o;
+  o.velocity = PredictionVelocity::IntegrationTimespan;
+  PredictionEstimator timespan(o), read_interval;
+  EXPECT_NEAR(runEstimator(timespan, log).distance_m.back(), runEstimator(read_interval, log).distance_m.back(),
+              1e-9);
 }
 
 TEST(PredictionEstimator, WithoutHistoryTakesTheMeasurement) {
@@ -159,7 +208,7 @@ TEST(PredictionEstimator, WithoutHistoryTakesTheMeasurement) {
 
 TEST(PredictionEstimator, QualityAtTheThresholdIsPredicted) {
   // "while quality > 100": a readout of exactly 100 is bridged, not measured.
-  PredictionEstimator p;
+  PredictionEstimator p = startedAtZero();
   p.update(moving(kPeriodUs, 1.0));
   const double d = p.update(moving(2 * kPeriodUs, 3.0, 100));
   EXPECT_NEAR(d, 0.1 + 0.1, 1e-9);

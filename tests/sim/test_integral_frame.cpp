@@ -32,6 +32,49 @@ TEST(IntegralFrame, QuantisesRadTimes10000TruncatingTowardZero) {
   EXPECT_EQ(f.pixel_flow_y_integral, -1);
 }
 
+TEST(IntegralFrame, AccumulatesMilliradiansAndScalesByTenAsTheFirmwareDoes) {
+  // −8 px in x is +0.012 rad about y. The firmware: 8·1000/f = 12.0f mrad, × 10 = 120. Radians
+  // × 10⁴ in float would give 8/f·10⁴ = 119.99999 and truncate to 119.
+  IntegralAccumulator acc;
+  acc.onFrame(2500, {-8.0f, 0.0f, 255}, {});
+  EXPECT_EQ(acc.read().pixel_flow_y_integral, 120);
+  EXPECT_EQ(armFloatToInt16(8.0f / kFocalPx * 10000.0f), 119);  // the other way, for the record
+}
+
+TEST(IntegralFrame, GyroIntegralFusesTheMultiplyAddAsTheFirmwareBuildDoes) {
+  // arm-none-eabi-gcc -O3 -mfpu=fpv4-sp-d16 compiles `acc += rate * dt * 0.001f` to VMUL +
+  // VFMA. Find a rate whose fused and unfused sums differ in float after 40 frames, and check
+  // the accumulator follows the fused one (to the LSB the int16 keeps).
+  for (float rate = 0.1234f; rate < 2.0f; rate += 0.0173f) {
+    float fused = 0, unfused = 0;
+    for (int k = 0; k < 40; ++k) {
+      fused = std::fma(rate * 2500.0f, 0.001f, fused);
+      volatile float product = rate * 2500.0f * 0.001f;  // rounded before the add
+      unfused = unfused + product;
+    }
+    if (armFloatToInt16(fused * 10.0f) == armFloatToInt16(unfused * 10.0f)) continue;
+    IntegralAccumulator acc;
+    for (int k = 1; k <= 40; ++k) acc.onFrame(2500 * k, {0.0f, 0.0f, 255}, {0.0f, 0.0f, rate});
+    EXPECT_EQ(acc.read().gyro_z_rate_integral, armFloatToInt16(fused * 10.0f)) << "rate " << rate;
+    return;
+  }
+  GTEST_SKIP() << "no rate in the sweep separates fused from unfused";
+}
+
+TEST(IntegralFrame, OnlyAReadOfTheWholePaddedFrameResetsTheAccumulation) {
+  // A reader that clocks out the 25 payload bytes (sizeof of a packed struct) never gets the
+  // handler's index to 27: every later read carries all earlier frames.
+  for (int bytes : {25, 27, 28}) {
+    IntegralAccumulator acc;
+    acc.onFrame(2500, {0.0f, 1.0f, 255}, {});
+    acc.read(bytes);
+    acc.onFrame(5000, {0.0f, 1.0f, 255}, {});
+    const I2cIntegralFrame f = acc.read(bytes);
+    EXPECT_EQ(f.frame_count_since_last_readout, bytes >= 28 ? 1 : 2) << bytes << " bytes";
+    EXPECT_EQ(f.integration_timespan, bytes >= 28 ? 2500u : 5000u) << bytes << " bytes";
+  }
+}
+
 TEST(IntegralFrame, ArmConversionWrapsPastInt16) {
   EXPECT_EQ(armFloatToInt16(1.9f), 1);
   EXPECT_EQ(armFloatToInt16(-1.9f), -1);
@@ -50,7 +93,7 @@ TEST(IntegralFrame, QualityZeroFramesAreLeftOutOfSumsAndTimespan) {
   // Only the valid frames' own intervals count: 2500 (from boot) + 2500.
   EXPECT_EQ(f.integration_timespan, 5000u);
   EXPECT_EQ(f.pixel_flow_x_integral, 0);
-  EXPECT_EQ(f.pixel_flow_y_integral, armFloatToInt16(-2.0f / kFocalPx * 10000.0f));
+  EXPECT_EQ(f.pixel_flow_y_integral, -30);  // −2 px: 2·1000/f = 3.0 mrad, × 10
   EXPECT_EQ(f.gyro_z_rate_integral, 50);  // 1 rad/s × 5 ms
   EXPECT_EQ(f.qual, (255 + 153) / 2);     // integer mean over valid frames only
 }
