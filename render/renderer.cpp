@@ -28,19 +28,45 @@ double Projector::peakIntensity() const {
 
 namespace {
 
-/// The noise level above which a point is wet, for a wet share `fraction` of a unit-σ field
-/// (the inverse of the normal CDF).
-double wetThreshold(double fraction) {
-  if (fraction <= 0) return 1e9;
-  if (fraction >= 1) return -1e9;
-  // Bisection on the normal CDF: exact to 1e-6, and this runs once per material.
-  double lo = -8, hi = 8;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    const double above = 0.5 * std::erfc(mid / std::sqrt(2.0));
-    (above > fraction ? lo : hi) = mid;
+// Lattice layers of the patch fields (each octave k of a field uses layer + k): apart from the
+// texture's (0..15) and the relief's (20..22), so the fields are independent of each other.
+constexpr uint32_t kWetLayer = 40, kWornLayer = 60;
+
+/// The shader's lattice hash and 2-D value noise (render/shaders.hpp), on the CPU.
+uint32_t latticeHash(uint32_t x, uint32_t y, uint32_t layer) {
+  uint32_t h = x * 0x8da6b343u ^ y * 0xd8163841u ^ layer * 0xcb1ab31fu;
+  h ^= h >> 16, h *= 0x7feb352du, h ^= h >> 15, h *= 0x846ca68bu, h ^= h >> 16;
+  return h;
+}
+double valueNoise(double px, double py, uint32_t layer) {
+  const double fx = std::floor(px), fy = std::floor(py);
+  const uint32_t ix = uint32_t(int32_t(fx)), iy = uint32_t(int32_t(fy));
+  auto corner = [&](uint32_t dx, uint32_t dy) { return latticeHash(ix + dx, iy + dy, layer) / 4294967295.0 * 2 - 1; };
+  auto fade = [](double f) { return f * f * f * (f * (f * 6 - 15) + 10); };
+  const double u = fade(px - fx), v = fade(py - fy);
+  const double a = corner(0, 0), b = corner(1, 0), c = corner(0, 1), d = corner(1, 1);
+  return a + (b - a) * u + (c - a) * v + (a - b - c + d) * u * v;
+}
+
+/// The level of the shader's two-octave patch field (unit σ) that `share` of a surface lies
+/// above: the field's own quantile from 2¹⁶ samples of it (value noise is not Gaussian).
+double patchThreshold(double share, uint32_t layer) {
+  if (share <= 0) return 1e9;
+  if (share >= 1) return -1e9;
+  constexpr double kNoiseStd = 0.45238;  // NOISE_STD in the shader
+  constexpr int kSide = 256;
+  std::vector<double> field;
+  field.reserve(kSide * kSide);
+  for (int i = 0; i < kSide; ++i) {
+    for (int j = 0; j < kSide; ++j) {
+      const double x = 0.2371 * i + 0.0113 * j, y = 0.2419 * j + 0.0071 * i;  // ~60 lattice cells a side
+      const double sum = valueNoise(x, y, layer) + valueNoise(x / 2, y / 2, layer + 1);
+      field.push_back(sum / (std::sqrt(2.0) * kNoiseStd));
+    }
   }
-  return 0.5 * (lo + hi);
+  const size_t k = std::min(field.size() - 1, size_t((1.0 - share) * field.size()));
+  std::nth_element(field.begin(), field.begin() + k, field.end());
+  return field[k];
 }
 
 GLuint compile(const GlApi& gl, GLenum kind, const char* source) {
@@ -117,13 +143,15 @@ bool cosineBeams(const Lighting& lighting) {
 std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far) {
   const bool lamps = lamps_near + lamps_far > 0;
   const bool wet = m.wet_fraction > 0;
+  const bool worn = m.worn_fraction > 0;
   const int pattern = lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
   return fmt::format(
-      "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define SPECULAR {}\n"
+      "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define WORN {}\n"
+      "#define SPECULAR {}\n#define WET_LAYER {}u\n#define WORN_LAYER {}u\n"
       "#define SPOTS {}\n#define BEAM_COSINE {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n"
       "#define PROJECTOR {}\n",
       m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
-      int(m.specular > 0 || wet), lighting.spots.size(), int(cosineBeams(lighting)), int(lamps), lamps_near,
+      int(worn), int(m.specular > 0 || wet), kWetLayer, kWornLayer, lighting.spots.size(), int(cosineBeams(lighting)), int(lamps), lamps_near,
       lamps_far, pattern);
 }
 
@@ -162,8 +190,10 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
   gl.Uniform4f(u("u_m1"), float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness));
   gl.Uniform4f(u("u_m2"), float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo),
-              float(wetThreshold(m.wet_fraction)));
+              float(patchThreshold(m.wet_fraction, kWetLayer)));
   gl.Uniform4f(u("u_m3"), float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f);
+  gl.Uniform4f(u("u_m4"), float(patchThreshold(m.worn_fraction, kWornLayer)), float(m.worn_scale_m),
+              float(m.worn_texture), 0.f);
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
   gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
               float(intrinsics_.cy));

@@ -33,6 +33,9 @@ struct Material {
   double wet_fraction = 0.0;    ///< share of the surface under a water film (0..1)
   double wet_scale_m = 0.3;     ///< size of the wet patches
   double wet_darkening = 0.5;   ///< fraction of the albedo lost under water
+  double worn_fraction = 0.0;   ///< share of the surface worn smooth (traffic, cleaning) (0..1)
+  double worn_scale_m = 0.5;    ///< size of the worn patches
+  double worn_texture = 0.2;    ///< share of the texture contrast and relief left where worn
 };
 
 /// A row of tunnel lamps along the axis: isotropic point lights every `spacing_m`.

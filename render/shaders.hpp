@@ -37,7 +37,7 @@ void main() {
 }
 )";
 
-// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, SPECULAR, SPOTS (BEAM_COSINE), LAMPS (with
+// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, WORN, SPECULAR, WET_LAYER, WORN_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
 // LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern) before it. Loop counts are
 // defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
 inline constexpr const char* kFragment = R"(
@@ -46,8 +46,9 @@ const float PI = 3.14159265358979;
 // sqrt(E[w²]² / 3) with E[w²] = ∫(1-u)² + u² df = 0.78355.
 const float NOISE_STD = 0.45238;
 // (albedo, contrast, grain, octaves), (relief, relief scale, specular, roughness),
-// (tile size, grout width, grout albedo, wet threshold), (wet scale, wet darkening, -, -).
-uniform vec4 u_m0, u_m1, u_m2, u_m3;
+// (tile size, grout width, grout albedo, wet threshold), (wet scale, wet darkening, -, -),
+// (worn threshold, worn scale, worn texture, -).
+uniform vec4 u_m0, u_m1, u_m2, u_m3, u_m4;
 uniform vec3 u_spot_pos[4];
 uniform vec3 u_spot_axis[4];
 uniform vec2 u_spot_beam[4];   // intensity W/sr, cos exponent
@@ -128,16 +129,26 @@ struct Surface {
   vec3 n;          // shading normal
 };
 
+// A patch field: 1 inside the patches that cover the share of the surface whose threshold is
+// `level`, 0 outside, with soft edges.
+float patches(vec2 uv, float level, float scale, float footprint, uint layer) {
+  return smoothstep(level - 0.1, level + 0.1, fbm(uv, scale, 2, footprint, layer).x);
+}
+
 Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   Surface s;
+  float texture_strength = 1.0;
+#if WORN  // worn smooth in patches: the texture's contrast and relief mostly gone
+  texture_strength = mix(1.0, u_m4.z, patches(uv, u_m4.x, u_m4.y, footprint, WORN_LAYER));
+#endif
   s.rho = u_m0.x;
 #if TEXTURE_OCTAVES > 0
-  s.rho *= 1.0 + u_m0.y * fbm(uv, u_m0.z, TEXTURE_OCTAVES, footprint, 0u).x;
+  s.rho *= 1.0 + texture_strength * u_m0.y * fbm(uv, u_m0.z, TEXTURE_OCTAVES, footprint, 0u).x;
 #endif
   s.f0 = u_m1.z;
   s.alpha = max(u_m1.w, 0.01);
   s.n = n;
-  float relief = u_m1.x;
+  float relief = u_m1.x * texture_strength;
 #if TILES  // matte grout lines between glazed faces
   vec2 cell = uv / u_m2.x;
   vec2 edge = min(fract(cell), 1.0 - fract(cell)) * u_m2.x;  // distance to the nearest grout centre line
@@ -147,8 +158,7 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   s.f0 = mix(s.f0, 0.0, grout);
 #endif
 #if WET  // water film in patches: darker, a near-perfect mirror, relief drowned
-  float patch = fbm(uv, u_m3.x, 2, footprint, 40u).x;
-  float wet = smoothstep(u_m2.w - 0.1, u_m2.w + 0.1, patch);
+  float wet = patches(uv, u_m2.w, u_m3.x, footprint, WET_LAYER);
   s.rho *= 1.0 - u_m3.y * wet;
   s.f0 = mix(s.f0, 0.02, wet);
   s.alpha = mix(s.alpha, 0.02, wet);

@@ -62,6 +62,9 @@ void bind(sim::Binder& b, Material& m) {
   b.field("wet_fraction", m.wet_fraction, sim::Bounds::between(0, 1));
   b.field("wet_scale_m", m.wet_scale_m, sim::Bounds::positive());
   b.field("wet_darkening", m.wet_darkening, sim::Bounds::between(0, 1));
+  b.field("worn_fraction", m.worn_fraction, sim::Bounds::between(0, 1));
+  b.field("worn_scale_m", m.worn_scale_m, sim::Bounds::positive());
+  b.field("worn_texture", m.worn_texture, sim::Bounds::between(0, 1));
 }
 
 void bind(sim::Binder& b, LampOptions& l) {

@@ -150,6 +150,31 @@ TEST(Realism, NoiseOfAFlatPatchMatchesTheModel) {
   EXPECT_NEAR(sd[0] * sd[0], predicted, 0.1 * predicted);
 }
 
+/// Share of a run's readouts the paper's prediction would bridge (quality ≤ 100).
+double lowQualityShare(const RunResult& r) {
+  size_t low = 0;
+  for (const estimator::Readout& x : r.log) low += x.quality <= 100;
+  return double(low) / r.log.size();
+}
+
+TEST(Realism, WornPatchesDropALitFloorsReadoutsInProportionToTheirShare) {
+  // The field's lit floor: quality 255 everywhere on a uniform texture. Worn smooth patches
+  // (no texture left) of 0.25 m: the readouts inside them fail, about as often as their share.
+  ScenarioConfig c = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
+  c.trajectory.distance_m = 8.0;
+  render::Material& floor = c.scene.materials.at("textured_concrete");
+  floor.worn_texture = 0.0;
+  floor.worn_scale_m = 0.25;
+  std::vector<double> shares;
+  for (double fraction : {0.0, 0.15, 0.4}) {
+    floor.worn_fraction = fraction;
+    shares.push_back(lowQualityShare(Scenario(c).run()));
+    EXPECT_NEAR(shares.back(), fraction, 0.1) << "worn fraction " << fraction;
+  }
+  EXPECT_EQ(shares[0], 0.0);
+  EXPECT_LT(shares[1], shares[2]);
+}
+
 TEST(Realism, EveryFieldTestConditionRunsEndToEnd) {
   const ScenarioConfig base = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
   for (Facing f : {Facing::Floor, Facing::LeftWall, Facing::Ceiling}) {
