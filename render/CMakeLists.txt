@@ -4,6 +4,7 @@ add_library(tunnelsim_render
   scene.cpp
   renderer.cpp
   motion_blur.cpp
+  noise.cpp
   scene_export.cpp
 )
 add_library(tunnelsim::render ALIAS tunnelsim_render)

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "render/noise.hpp"
 #include "render/shaders.hpp"
 
 #include <algorithm>
@@ -14,6 +15,10 @@ namespace tunnelsim::render {
 
 Intrinsics Intrinsics::centred(int side, double f_px) {
   return Intrinsics{side, side, f_px, f_px, 0.5 * side, 0.5 * side};
+}
+
+double Projector::zeroOrderPeakIntensity() const {
+  return zero_order_w / (2 * M_PI * sigma_rad * sigma_rad);
 }
 
 double Projector::peakIntensity() const {
@@ -28,46 +33,7 @@ double Projector::peakIntensity() const {
 
 namespace {
 
-// Lattice layers of the patch fields (each octave k of a field uses layer + k): apart from the
-// texture's (0..15) and the relief's (20..22), so the fields are independent of each other.
-constexpr uint32_t kWetLayer = 40, kWornLayer = 60;
 
-/// The shader's lattice hash and 2-D value noise (render/shaders.hpp), on the CPU.
-uint32_t latticeHash(uint32_t x, uint32_t y, uint32_t layer) {
-  uint32_t h = x * 0x8da6b343u ^ y * 0xd8163841u ^ layer * 0xcb1ab31fu;
-  h ^= h >> 16, h *= 0x7feb352du, h ^= h >> 15, h *= 0x846ca68bu, h ^= h >> 16;
-  return h;
-}
-double valueNoise(double px, double py, uint32_t layer) {
-  const double fx = std::floor(px), fy = std::floor(py);
-  const uint32_t ix = uint32_t(int32_t(fx)), iy = uint32_t(int32_t(fy));
-  auto corner = [&](uint32_t dx, uint32_t dy) { return latticeHash(ix + dx, iy + dy, layer) / 4294967295.0 * 2 - 1; };
-  auto fade = [](double f) { return f * f * f * (f * (f * 6 - 15) + 10); };
-  const double u = fade(px - fx), v = fade(py - fy);
-  const double a = corner(0, 0), b = corner(1, 0), c = corner(0, 1), d = corner(1, 1);
-  return a + (b - a) * u + (c - a) * v + (a - b - c + d) * u * v;
-}
-
-/// The level of the shader's two-octave patch field (unit σ) that `share` of a surface lies
-/// above: the field's own quantile from 2¹⁶ samples of it (value noise is not Gaussian).
-double patchThreshold(double share, uint32_t layer) {
-  if (share <= 0) return 1e9;
-  if (share >= 1) return -1e9;
-  constexpr double kNoiseStd = 0.45238;  // NOISE_STD in the shader
-  constexpr int kSide = 256;
-  std::vector<double> field;
-  field.reserve(kSide * kSide);
-  for (int i = 0; i < kSide; ++i) {
-    for (int j = 0; j < kSide; ++j) {
-      const double x = 0.2371 * i + 0.0113 * j, y = 0.2419 * j + 0.0071 * i;  // ~60 lattice cells a side
-      const double sum = valueNoise(x, y, layer) + valueNoise(x / 2, y / 2, layer + 1);
-      field.push_back(sum / (std::sqrt(2.0) * kNoiseStd));
-    }
-  }
-  const size_t k = std::min(field.size() - 1, size_t((1.0 - share) * field.size()));
-  std::nth_element(field.begin(), field.begin() + k, field.end());
-  return field[k];
-}
 
 GLuint compile(const GlApi& gl, GLenum kind, const char* source) {
   const GLuint shader = gl.CreateShader(kind);
@@ -109,7 +75,7 @@ GLuint link(const GlApi& gl, const char* vertex, const char* fragment) {
 struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_world, ambient, spot_pos, spot_axis, spot_beam, lamp_pos, far_lamp_pos,
-      lamp_intensity, sl_R, sl_pos, sl_shape;
+      lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra;
 };
 
 /// The scene's triangles of one material, contiguous in the vertex buffer.
@@ -120,7 +86,7 @@ struct DrawRange {
 };
 
 /// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off).
-using ProgramKey = std::array<int, 6>;
+using ProgramKey = std::array<int, 7>;
 
 struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, depth = 0;
@@ -145,14 +111,15 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
   const bool wet = m.wet_fraction > 0;
   const bool worn = m.worn_fraction > 0;
   const int pattern = lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
+  const bool speckle = lighting.projector && lighting.projector->speckle_contrast > 0;
   return fmt::format(
       "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define WORN {}\n"
       "#define SPECULAR {}\n#define WET_LAYER {}u\n#define WORN_LAYER {}u\n"
       "#define SPOTS {}\n#define BEAM_COSINE {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n"
-      "#define PROJECTOR {}\n",
+      "#define PROJECTOR {}\n#define LASER_SPECKLE {}\n#define SPECKLE_LAYER {}u\n",
       m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
-      int(worn), int(m.specular > 0 || wet), kWetLayer, kWornLayer, lighting.spots.size(), int(cosineBeams(lighting)), int(lamps), lamps_near,
-      lamps_far, pattern);
+      int(worn), int(m.specular > 0 || wet), kWetLayer, kWornLayer, lighting.spots.size(),
+      int(cosineBeams(lighting)), int(lamps), lamps_near, lamps_far, pattern, int(speckle), kSpeckleLayer);
 }
 
 }  // namespace
@@ -162,8 +129,13 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   const Material& m = gl_->materials[material];
   if (gl_->lamps.intensity_w_sr <= 0) lamps_near = lamps_far = 0;
   // What the specialisation depends on beyond the material (no strings: this runs every frame).
-  const ProgramKey key{material, int(lighting.spots.size()), int(cosineBeams(lighting)), lamps_near, lamps_far,
-                       lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1};
+  const ProgramKey key{material,
+                       int(lighting.spots.size()),
+                       int(cosineBeams(lighting)),
+                       lamps_near,
+                       lamps_far,
+                       lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1,
+                       int(lighting.projector && lighting.projector->speckle_contrast > 0)};
   auto it = gl_->programs.find(key);
   if (it != gl_->programs.end()) return it->second;
   const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far);
@@ -185,6 +157,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.sl_R = u("u_sl_R");
   p.sl_pos = u("u_sl_pos");
   p.sl_shape = u("u_sl_shape");
+  p.sl_extra = u("u_sl_extra");
 
   gl.UseProgram(p.id);
   gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
@@ -332,6 +305,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   Eigen::Matrix3f R_projector_world = Eigen::Matrix3f::Identity();
   Eigen::Vector3f projector_world = Eigen::Vector3f::Zero();
   float projector_shape[4] = {};  // pitch, sigma, tan(half fov), peak intensity
+  float projector_extra[4] = {};  // zero-order peak intensity, speckle cell, speckle amplitude
   if (lighting.projector) {
     const Projector& pr = *lighting.projector;
     R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
@@ -339,6 +313,9 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     const float shape[4] = {float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
                             float(pr.peakIntensity())};
     std::copy(shape, shape + 4, projector_shape);
+    const float extra[4] = {float(pr.zeroOrderPeakIntensity()), float(pr.speckle_cell_m), float(pr.speckle_contrast),
+                            0.f};
+    std::copy(extra, extra + 4, projector_extra);
   }
 
   for (const DrawRange& range : gl_->ranges) {
@@ -359,6 +336,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
       gl.UniformMatrix3fv(p.sl_R, 1, GL_FALSE, R_projector_world.data());
       gl.Uniform3fv(p.sl_pos, 1, projector_world.data());
       gl.Uniform4f(p.sl_shape, projector_shape[0], projector_shape[1], projector_shape[2], projector_shape[3]);
+      gl.Uniform4f(p.sl_extra, projector_extra[0], projector_extra[1], projector_extra[2], projector_extra[3]);
     }
     gl.DrawArrays(GL_TRIANGLES, range.first, range.count);
   }

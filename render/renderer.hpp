@@ -43,9 +43,16 @@ struct Projector {
   double pitch_rad = 0.01;      ///< angular spacing of dots or lines
   double sigma_rad = 0.001;     ///< angular 1σ radius of a dot or half-width of a line
   double half_fov_rad = 0.35;   ///< the pattern covers ±this about the axis (square)
-  double power_w = 0.005;       ///< optical power leaving the projector
+  double power_w = 0.005;       ///< optical power in the pattern (camera-equivalent, see below)
+  double zero_order_w = 0.0;    ///< power in the undiffracted spot on the axis (same units)
+  /// Laser speckle, fixed to the surface: relative std of the light at a render sample, and
+  /// the surface cell over which it decorrelates (0: none).
+  double speckle_contrast = 0.0;
+  double speckle_cell_m = 1e-3;
   /// Peak radiant intensity (W/sr) of one dot or line, from the power spread over the pattern.
   double peakIntensity() const;
+  /// Peak radiant intensity (W/sr) of the zero-order spot (a dot of the pattern's σ).
+  double zeroOrderPeakIntensity() const;
 };
 
 struct Lighting {

@@ -38,7 +38,8 @@ void main() {
 )";
 
 // Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, WORN, SPECULAR, WET_LAYER, WORN_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
-// LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern) before it. Loop counts are
+// LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER
+// before it. Loop counts are
 // defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
 inline constexpr const char* kFragment = R"(
 const float PI = 3.14159265358979;
@@ -60,6 +61,7 @@ uniform vec3 u_camera_world;
 uniform mat3 u_sl_R;             // world -> projector
 uniform vec3 u_sl_pos;
 uniform vec4 u_sl_shape;         // pitch, sigma, tan(half fov), peak intensity
+uniform vec4 u_sl_extra;         // zero-order peak intensity, speckle cell, speckle contrast, -
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_camera;
@@ -252,7 +254,12 @@ void main() {
     if (abs(t.x) <= u_sl_shape.z && abs(t.y) <= u_sl_shape.z) {
       vec3 to_light = u_sl_pos - v_world;
       float d2 = dot(to_light, to_light);
-      radiance += shade(s, view, to_light * inversesqrt(d2), u_sl_shape.w * projectorPattern(t) / d2);
+      float sigma = u_sl_shape.y;
+      float laser = u_sl_shape.w * projectorPattern(t) + u_sl_extra.x * exp(-dot(t, t) / (2.0 * sigma * sigma));
+#if LASER_SPECKLE  // coherent light on a rough surface: a grain fixed to the surface
+      laser *= max(0.0, 1.0 + u_sl_extra.z / NOISE_STD * valueNoise(v_surface / u_sl_extra.y, SPECKLE_LAYER).x);
+#endif
+      radiance += shade(s, view, to_light * inversesqrt(d2), laser / d2);
     }
   }
 #endif

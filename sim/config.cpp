@@ -226,6 +226,12 @@ void bind(Binder& b, StructuredLightOptions& s) {
            {{"dot_grid", render::PatternKind::DotGrid}, {"speckle", render::PatternKind::Speckle},
             {"lines", render::PatternKind::Lines}});
   b.field("power_mw", s.power_mw, Bounds::atLeast(0));
+  b.field("wavelength_nm", s.wavelength_nm, Bounds::between(350, 1100));
+  b.field("doe_efficiency", s.doe_efficiency, Bounds::between(0, 1));
+  b.field("zero_order_fraction", s.zero_order_fraction, Bounds::between(0, 1));
+  b.field("filter_transmission", s.filter_transmission, Bounds::between(0, 1));
+  b.field("quantum_efficiency", s.quantum_efficiency, Bounds::between(0, 1));
+  b.field("laser_speckle", s.laser_speckle);
   b.field("pitch_deg", s.pitch_deg, Bounds::positive());
   b.field("spot_deg", s.spot_deg, Bounds::positive());
   b.field("fov_deg", s.fov_deg, Bounds::between(0.1, 150));

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "render/motion_blur.hpp"
+#include "render/noise.hpp"
 #include "sim/px4flow_i2c.hpp"
 #include "sim/random.hpp"
 
@@ -58,6 +59,7 @@ Scenario::Scenario(ScenarioConfig config)
                                     t.start_x_m, end_x, scene_.length()));
   }
   renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics());
+  if (config_.module.structured_light.laser_speckle) speckle_ = laserSpeckle();
 }
 
 Scenario::~Scenario() = default;
@@ -130,9 +132,38 @@ void Scenario::lighting(const Eigen::Isometry3d& T_world_camera, render::Lightin
     p.pitch_rad = sl.pitch_deg * deg;
     p.sigma_rad = sl.spot_deg * deg;
     p.half_fov_rad = 0.5 * sl.fov_deg * deg;
-    p.power_w = sl.power_mw * 1e-3;
+    const double seen = cameraEquivalentLaserShare();
+    p.power_w = sl.power_mw * 1e-3 * sl.doe_efficiency * seen;
+    p.zero_order_w = sl.power_mw * 1e-3 * sl.zero_order_fraction * seen;
+    if (sl.laser_speckle) std::tie(p.speckle_contrast, p.speckle_cell_m) = speckle_;
     light.projector = p;
   }
+}
+
+double Scenario::cameraEquivalentLaserShare() const {
+  const StructuredLightOptions& sl = config_.module.structured_light;
+  const CameraOptions& c = config_.module.camera;
+  // The camera model counts every watt as light of its effective wavelength through its lens
+  // transmission and QE; a laser watt carries λ_laser/λ_camera as many photons, and passes the
+  // IR-block filter and the silicon at the laser's own wavelength.
+  return sl.filter_transmission / c.lens_transmission * sl.quantum_efficiency / c.quantum_efficiency *
+         sl.wavelength_nm / c.wavelength_nm;
+}
+
+std::pair<double, double> Scenario::laserSpeckle() const {
+  const StructuredLightOptions& sl = config_.module.structured_light;
+  const CameraOptions& c = config_.module.camera;
+  // Subjective speckle: a grain of 2.44·λ·F# at the sensor. A binned pixel of side p sums
+  // N = (p / grain)² independent grains, so its contrast is 1/√N = grain/p (at most 1).
+  const double grain_m = 2.44 * sl.wavelength_nm * 1e-9 * c.f_number;
+  const double binned_m = c.pixel_pitch_um * 1e-6 * c.binning;
+  const double binned_contrast = std::min(1.0, grain_m / binned_m);
+  // Rendered as a one-octave field fixed to the surface, one cell per render sample at the
+  // nominal standoff, with the amplitude that leaves `binned_contrast` after binning.
+  const int k = c.render_samples_per_binned_px;
+  const double sample_on_surface_m = binned_m / k * config_.trajectory.standoff() / (c.focal_length_mm * 1e-3);
+  const double amplitude = binned_contrast / render::binnedNoiseStdRatio(k, render::kSpeckleLayer);
+  return {amplitude, sample_on_surface_m};
 }
 
 int Scenario::blurSamples(double t_s) const {

@@ -36,7 +36,13 @@ struct LedOptions {
 struct StructuredLightOptions {
   bool enabled = false;                        ///< switched on (unless module.lighting says otherwise)
   render::PatternKind pattern = render::PatternKind::DotGrid;  ///< dot_grid, speckle or lines
-  double power_mw = 5.0;                       ///< optical power (a class 3R visible laser)
+  double power_mw = 5.0;                       ///< the laser diode's optical power (class 3R: ≤ 5 mW)
+  double wavelength_nm = 650.0;                ///< red laser diode
+  double doe_efficiency = 0.75;                ///< share of the power the diffractive element puts in the pattern
+  double zero_order_fraction = 0.01;           ///< share left undiffracted, in one spot on the axis
+  double filter_transmission = 0.5;            ///< the lens's IR-block filter at the laser's wavelength
+  double quantum_efficiency = 0.35;            ///< MT9V034 at the laser's wavelength
+  bool laser_speckle = true;                   ///< coherent light's grain, fixed to the surface
   double pitch_deg = 0.5;                      ///< angular spacing of dots or lines
   double spot_deg = 0.05;                      ///< 1σ angular size of a dot or line (divergence)
   double fov_deg = 40.0;                       ///< full angle the pattern covers
@@ -176,6 +182,11 @@ class Scenario {
   void exposeByImageBlur(double t_s);
   /// Sub-frame renders needed for the image motion during the exposure ending at t.
   int blurSamples(double t_s) const;
+  /// What reaches the sensor of a laser watt, as a share of a watt of the camera's own
+  /// effective wavelength (filter, QE and photons per joule at each wavelength).
+  double cameraEquivalentLaserShare() const;
+  /// Laser speckle at the render samples: (contrast, surface cell), from λ, F# and the pixel.
+  std::pair<double, double> laserSpeckle() const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
 
   ScenarioConfig config_;
@@ -185,6 +196,7 @@ class Scenario {
   std::unique_ptr<render::Renderer> renderer_;
   render::RenderedView exposed_, sub_exposure_;  ///< kept between frames: no per-frame allocation
   render::Lighting lighting_;
+  std::pair<double, double> speckle_;            ///< laserSpeckle(), worked out once
 };
 
 }  // namespace tunnelsim::sim

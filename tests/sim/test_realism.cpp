@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "sim/contact_sheet.hpp"
 #include "sim/px4flow.hpp"
@@ -87,13 +88,65 @@ TEST(Realism, GlazeHighlightLandsAtTheMirrorPointAndSaturatesUpClose) {
 
 /// The module beside a wall of albedo contrast `contrast`, lit by its structured light only,
 /// at a fixed exposure.
-Scenario structuredLightOnWall(double contrast) {
+ScenarioConfig structuredLightOnWallConfig(double contrast, bool speckle) {
   render::Material wall;
   wall.contrast = contrast;
   ScenarioConfig c = plainTunnel(wall, Facing::LeftWall);
   c.module.lighting = LightingPreset::StructuredLight;
   c.module.camera.auto_exposure.aec = false;
-  return Scenario(c);
+  c.module.structured_light.laser_speckle = speckle;
+  return c;
+}
+Scenario structuredLightOnWall(double contrast, bool speckle = false) {
+  return Scenario(structuredLightOnWallConfig(contrast, speckle));
+}
+
+/// The laser's own light in a view: radiance with speckle over radiance without, per binned
+/// pixel (dots of the pattern widened until they overlap, so every pixel is lit).
+cv::Mat binnedSpeckle(double t_s, Scenario& with, Scenario& without) {
+  const Eigen::Isometry3d T = with.trajectory().T_world_camera(t_s);
+  const cv::Mat a = with.renderer().render(T, with.lighting(T)).radiance;
+  const cv::Mat b = without.renderer().render(T, without.lighting(T)).radiance;
+  cv::Mat binned_a, binned_b;
+  cv::resize(a, binned_a, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+  cv::resize(b, binned_b, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+  return binned_a / binned_b;
+}
+
+ScenarioConfig evenlyLitWall(bool speckle) {
+  ScenarioConfig c = structuredLightOnWallConfig(0.0, speckle);
+  c.module.structured_light.spot_deg = c.module.structured_light.pitch_deg;
+  return c;
+}
+
+TEST(Realism, LaserSpeckleContrastIsTheGrainsPerBinnedPixel) {
+  Scenario with(evenlyLitWall(true)), without(evenlyLitWall(false));
+  const cv::Mat ratio = binnedSpeckle(1.0, with, without);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(ratio, mean, sd);
+  // Grain 2.44·λ·F# = 2.44 · 650 nm · 1.4 = 2.22 µm at the sensor; a 24 µm binned pixel sums
+  // (24 / 2.22)² = 117 grains: contrast 1/√117 = 0.092.
+  const CameraOptions& cam = with.config().module.camera;
+  const double grain = 2.44 * with.config().module.structured_light.wavelength_nm * 1e-9 * cam.f_number;
+  const double predicted = grain / (cam.pixel_pitch_um * 1e-6 * cam.binning);
+  EXPECT_NEAR(predicted, 0.0925, 0.001);
+  EXPECT_NEAR(mean[0], 1.0, 0.03);
+  EXPECT_NEAR(sd[0] / mean[0], predicted, 0.2 * predicted);
+}
+
+TEST(Realism, LaserSpeckleMovesWithTheSurfaceAndItsEnvelopeStaysWithTheModule) {
+  Scenario with(evenlyLitWall(true)), without(evenlyLitWall(false));
+  const double dt = 0.01;  // 5 mm along the wall at 0.5 m/s: 3.3 binned pixels at 1 m
+  const cv::Mat a = binnedSpeckle(1.0, with, without), b = binnedSpeckle(1.0 + dt, with, without);
+  const cv::Point2d shift = cv::phaseCorrelate(a, b);
+  const double moved_m = with.trajectory().alongTrack(1.0 + dt) - with.trajectory().alongTrack(1.0);
+  const double expected_px = moved_m / 1.0 * 16e-3 / 24e-6;
+  EXPECT_NEAR(std::hypot(shift.x, shift.y), expected_px, 0.25) << shift;
+  // The envelope (the pattern without speckle) has not moved.
+  const Eigen::Isometry3d Ta = without.trajectory().T_world_camera(1.0), Tb = without.trajectory().T_world_camera(1.0 + dt);
+  const cv::Mat ea = without.renderer().render(Ta, without.lighting(Ta)).radiance;
+  const cv::Mat eb = without.renderer().render(Tb, without.lighting(Tb)).radiance;
+  EXPECT_LT(cv::norm(ea, eb, cv::NORM_L2) / cv::norm(ea, cv::NORM_L2), 0.01);
 }
 
 TEST(Realism, StructuredLightOnAFlatWallStandsStillInTheImage) {
