@@ -85,11 +85,14 @@ struct DrawRange {
   GLsizei count;
 };
 
-/// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off).
+constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                               GL_COLOR_ATTACHMENT3};
+
+/// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off), speckle.
 using ProgramKey = std::array<int, 7>;
 
 struct Renderer::Gl {
-  GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, depth = 0;
+  GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, laser_irradiance = 0, laser_response = 0, depth = 0;
   std::vector<DrawRange> ranges;
   std::vector<Material> materials;
   LampOptions lamps;
@@ -235,12 +238,13 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
   target(gl_->radiance, GL_COLOR_ATTACHMENT0);
   target(gl_->depth_out, GL_COLOR_ATTACHMENT1);
+  target(gl_->laser_irradiance, GL_COLOR_ATTACHMENT2);
+  target(gl_->laser_response, GL_COLOR_ATTACHMENT3);
   gl.GenRenderbuffers(1, &gl_->depth);
   gl.BindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
   gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, intrinsics.width, intrinsics.height);
   gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
-  const GLenum outputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  gl.DrawBuffers(2, outputs);
+  gl.DrawBuffers(4, kOutputs);
   if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw GlError("Renderer: float framebuffer is incomplete");
   }
@@ -257,6 +261,8 @@ Renderer::~Renderer() {
   gl.DeleteRenderbuffers(1, &gl_->depth);
   gl.DeleteTextures(1, &gl_->radiance);
   gl.DeleteTextures(1, &gl_->depth_out);
+  gl.DeleteTextures(1, &gl_->laser_irradiance);
+  gl.DeleteTextures(1, &gl_->laser_response);
   gl.DeleteBuffers(1, &gl_->vbo);
   gl.DeleteVertexArrays(1, &gl_->vao);
 }
@@ -272,7 +278,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
   }
-  beginFrame();
+  beginFrame(lighting.projector.has_value());
   gl.BindVertexArray(gl_->vao);
 
   const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
@@ -341,33 +347,46 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     gl.DrawArrays(GL_TRIANGLES, range.first, range.count);
   }
 
-  readTargets(into);
+  readTargets(into, lighting.projector.has_value());
 }
 
 void Renderer::clearAndRead(RenderedView& into) {
-  beginFrame();
-  readTargets(into);
+  beginFrame(false);
+  readTargets(into, false);
 }
 
-void Renderer::beginFrame() {
+void Renderer::beginFrame(bool laser_targets) {
   const GlApi& gl = context_->api();
   context_->makeCurrent();
   gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  gl.DrawBuffers(laser_targets ? 4 : 2, kOutputs);  // the laser's own targets only when it is on
   gl.Viewport(0, 0, intrinsics_.width, intrinsics_.height);
-  const float clear_radiance[] = {0.f}, clear_depth[] = {float(far_m_)};
-  gl.ClearBufferfv(GL_COLOR, 0, clear_radiance);
+  const float zero[] = {0.f}, clear_depth[] = {float(far_m_)};
+  gl.ClearBufferfv(GL_COLOR, 0, zero);
   gl.ClearBufferfv(GL_COLOR, 1, clear_depth);
+  if (laser_targets) {
+    gl.ClearBufferfv(GL_COLOR, 2, zero);
+    gl.ClearBufferfv(GL_COLOR, 3, zero);
+  }
   gl.Clear(GL_DEPTH_BUFFER_BIT);
 }
 
-void Renderer::readTargets(RenderedView& into) {
+void Renderer::readTargets(RenderedView& into, bool laser_targets) {
   const GlApi& gl = context_->api();
-  into.radiance.create(intrinsics_.height, intrinsics_.width, CV_32F);
-  into.depth_m.create(intrinsics_.height, intrinsics_.width, CV_32F);
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl.ReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.radiance.data);
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
-  gl.ReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, into.depth_m.data);
+  auto read = [&](GLenum attachment, cv::Mat& m) {
+    m.create(intrinsics_.height, intrinsics_.width, CV_32F);
+    gl.ReadBuffer(attachment);
+    gl.ReadPixels(0, 0, intrinsics_.width, intrinsics_.height, GL_RED, GL_FLOAT, m.data);
+  };
+  read(GL_COLOR_ATTACHMENT0, into.radiance);
+  read(GL_COLOR_ATTACHMENT1, into.depth_m);
+  if (laser_targets) {
+    read(GL_COLOR_ATTACHMENT2, into.laser_irradiance);
+    read(GL_COLOR_ATTACHMENT3, into.laser_response);
+  } else {
+    into.laser_irradiance.release();
+    into.laser_response.release();
+  }
 }
 
 }  // namespace tunnelsim::render

@@ -65,6 +65,11 @@ struct Lighting {
 struct RenderedView {
   cv::Mat radiance;  ///< CV_32F, W·m⁻²·sr⁻¹ leaving the surface towards the camera
   cv::Mat depth_m;   ///< CV_32F, z in the camera frame; `far` where nothing was hit
+  /// With the projector on (else empty): the laser's share of `radiance` as the product of
+  /// what moves with the module (its irradiance, W/m² on the surface's normal) and what moves
+  /// with the surface (the radiance per unit irradiance: BRDF × cos, speckle). Motion blur
+  /// must blur only the second.
+  cv::Mat laser_irradiance, laser_response;
 };
 
 /// Draws each material with a shader program specialised to it and to the lights that are on
@@ -97,8 +102,8 @@ class Renderer {
   struct Program;
   Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far);
   /// Binds the context and targets and clears them.
-  void beginFrame();
-  void readTargets(RenderedView& into);
+  void beginFrame(bool laser_targets);
+  void readTargets(RenderedView& into, bool laser_targets);
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<Gl> gl_;
   Intrinsics intrinsics_;

@@ -69,6 +69,10 @@ in vec2 v_surface;
 in vec3 v_tangent;
 layout(location = 0) out float o_radiance;
 layout(location = 1) out float o_depth;
+#if PROJECTOR >= 0
+layout(location = 2) out float o_laser_irradiance;  // moves with the module
+layout(location = 3) out float o_laser_response;    // moves with the surface
+#endif
 
 uint hash(uvec3 q) {
   uint h = q.x * 0x8da6b343u ^ q.y * 0xd8163841u ^ q.z * 0xcb1ab31fu;
@@ -248,6 +252,8 @@ void main() {
   radiance += s.rho / PI * u_lamp_intensity * max(dot(s.n, far), 0.0);
 #endif
 #if PROJECTOR >= 0
+  o_laser_irradiance = 0.0;
+  o_laser_response = 0.0;
   vec3 q = u_sl_R * (v_world - u_sl_pos);
   if (q.z > 0.0) {
     vec2 t = q.xy / q.z;
@@ -256,10 +262,13 @@ void main() {
       float d2 = dot(to_light, to_light);
       float sigma = u_sl_shape.y;
       float laser = u_sl_shape.w * projectorPattern(t) + u_sl_extra.x * exp(-dot(t, t) / (2.0 * sigma * sigma));
+      float response = shade(s, view, to_light * inversesqrt(d2), 1.0);
 #if LASER_SPECKLE  // coherent light on a rough surface: a grain fixed to the surface
-      laser *= max(0.0, 1.0 + u_sl_extra.z / NOISE_STD * valueNoise(v_surface / u_sl_extra.y, SPECKLE_LAYER).x);
+      response *= max(0.0, 1.0 + u_sl_extra.z / NOISE_STD * valueNoise(v_surface / u_sl_extra.y, SPECKLE_LAYER).x);
 #endif
-      radiance += shade(s, view, to_light * inversesqrt(d2), laser / d2);
+      o_laser_irradiance = laser / d2;
+      o_laser_response = response;
+      radiance += o_laser_irradiance * o_laser_response;
     }
   }
 #endif

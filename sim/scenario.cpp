@@ -223,7 +223,19 @@ void Scenario::exposeByImageBlur(double t_s) {
     return Eigen::Vector2d(k.fx * p.x() / p.z(), k.fy * p.y() / p.z());
   };
   const Eigen::Vector2d motion = pixel(t_s) - pixel(t_s - exposure);
-  render::blurAlongMotion(sub_exposure_.radiance, motion, exposed_.radiance);
+  if (sub_exposure_.laser_irradiance.empty()) {
+    render::blurAlongMotion(sub_exposure_.radiance, motion, exposed_.radiance);
+  } else {
+    // The laser pattern moves with the module, its speckle and the surface under it do not:
+    // blur the rest of the light and the laser's surface response, not its irradiance.
+    const cv::Mat& irradiance = sub_exposure_.laser_irradiance;
+    cv::multiply(irradiance, sub_exposure_.laser_response, laser_share_);
+    cv::subtract(sub_exposure_.radiance, laser_share_, sub_exposure_.radiance);
+    render::blurAlongMotion(sub_exposure_.radiance, motion, exposed_.radiance);
+    render::blurAlongMotion(sub_exposure_.laser_response, motion, blurred_laser_);
+    cv::multiply(irradiance, blurred_laser_, laser_share_);
+    cv::add(exposed_.radiance, laser_share_, exposed_.radiance);
+  }
   sub_exposure_.depth_m.copyTo(exposed_.depth_m);
 }
 

@@ -197,6 +197,7 @@ class Scenario {
   render::RenderedView exposed_, sub_exposure_;  ///< kept between frames: no per-frame allocation
   render::Lighting lighting_;
   std::pair<double, double> speckle_;            ///< laserSpeckle(), worked out once
+  cv::Mat blurred_laser_, laser_share_;          ///< image blur's laser buffers, kept between frames
 };
 
 }  // namespace tunnelsim::sim

@@ -253,9 +253,11 @@ namespace {
 
 /// The dark floor of the field test (lamps only, exposure at its 9.5 ms cap): the radiance over
 /// one exposure by the given motion-blur method, and with no blur at all.
-cv::Mat darkFloorExposure(MotionBlurMethod method, int max_samples = 16) {
+cv::Mat darkFloorExposure(MotionBlurMethod method, int max_samples = 16,
+                          LightingPreset lighting = LightingPreset::NoLeds) {
   ScenarioConfig c = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
-  c.module.lighting = LightingPreset::NoLeds;
+  c.module.lighting = lighting;
+  c.module.structured_light.power_mw = 5.0;
   c.trajectory.distance_m = 3.0;
   c.module.camera.motion_blur = method;
   c.module.camera.motion_blur_px_per_sample = 1.0;  // the reference: a render per native pixel of motion
@@ -280,6 +282,20 @@ TEST(Realism, ImageSpaceMotionBlurStaysCloseToTheSubExposureRenders) {
   RecordProperty("no_blur_error", std::to_string(no_blur_error));
   EXPECT_LT(blur_error, 0.01);
   EXPECT_GT(no_blur_error, 5 * blur_error);  // the blur is there, and it is the right one
+}
+
+TEST(Realism, ImageSpaceMotionBlurLeavesTheLaserPatternSharpAndBlursItsSpeckle) {
+  // The dots stay with the module (sharp in every sub-exposure), their speckle and the floor
+  // under them move. Blurring the whole image would smear the dots.
+  constexpr LightingPreset kLaser = LightingPreset::StructuredLight;
+  const cv::Mat reference = darkFloorExposure(MotionBlurMethod::Renders, 16, kLaser);
+  const cv::Mat image = darkFloorExposure(MotionBlurMethod::Image, 16, kLaser);
+  const cv::Mat sharp = darkFloorExposure(MotionBlurMethod::Image, 1, kLaser);
+  const double blur_error = relativeRms(image, reference), no_blur_error = relativeRms(sharp, reference);
+  RecordProperty("blur_error", std::to_string(blur_error));
+  RecordProperty("no_blur_error", std::to_string(no_blur_error));
+  EXPECT_LT(blur_error, 0.02);
+  EXPECT_GT(no_blur_error, 3 * blur_error);
 }
 
 }  // namespace
