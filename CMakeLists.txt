@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(TUNNELSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TUNNELSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tools/test --sanitize)" OFF)
 
 # Every dependency comes from Debian's packages (tools/bootstrap installs them).
 find_package(PkgConfig REQUIRED)
@@ -25,6 +26,12 @@ find_package(fmt REQUIRED)
 find_package(benchmark REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(TUNNELSIM_SANITIZE)
+  # Any undefined behaviour is an error, not a warning that scrolls by.
+  set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${sanitizers})
+  add_link_options(${sanitizers})
+endif()
 
 add_subdirectory(estimator)
 add_subdirectory(render)

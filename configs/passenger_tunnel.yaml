@@ -20,7 +20,8 @@ trajectory:
 module:
   lighting: leds
   structured_light:
-    power_mw: 0.0500111
+    power_mw: 8.0
+    pitch_deg: 0.7
   camera:
     # Batch speed: one rendered sample per 2×2 native pixels (4× less shading than native;
     # one per binned pixel loses fine texture the dark floor depends on: README, "Speed"),

@@ -13,13 +13,16 @@ surfaces:
 materials:
   textured_concrete:
     albedo: 0.30
-    contrast: 0.3788
+    contrast: 0.39
     grain_m: 0.0015
     octaves: 7
     relief_m: 0.0003
     relief_scale_m: 0.004
     specular: 0.02
     roughness: 0.6
+    worn_fraction: 0.12
+    worn_scale_m: 0.3
+    worn_texture: 0.0
   white_tiles:
     albedo: 0.80
     contrast: 0.02165
