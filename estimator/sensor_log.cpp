@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <istream>
 #include <map>
@@ -27,6 +28,41 @@ double parseNumber(const std::string& text, const std::string& where, const std:
   auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (ec != std::errc() || ptr != end) {
     throw LogError(fmt::format("{}: column '{}': expected a number, got '{}'", where, column, text));
+  }
+  return value;
+}
+
+/// What the module can write in a column: the I2C field's integer type scaled to SI, or the
+/// logger's own clock.
+struct ColumnDomain {
+  const char* column;
+  double min, max;
+  bool integer;
+};
+constexpr double kInt16Rad = 1e-4;  // int16 rad × 10⁴
+constexpr ColumnDomain kDomains[] = {
+    {"t_us", 0, 9.007199254740992e15, true},  // exact in a double
+    {"frame_count_since_last_readout", 0, 65535, true},
+    {"pixel_flow_x_integral_rad", -32768 * kInt16Rad, 32767 * kInt16Rad, false},
+    {"pixel_flow_y_integral_rad", -32768 * kInt16Rad, 32767 * kInt16Rad, false},
+    {"gyro_x_rate_integral_rad", -32768 * kInt16Rad, 32767 * kInt16Rad, false},
+    {"gyro_y_rate_integral_rad", -32768 * kInt16Rad, 32767 * kInt16Rad, false},
+    {"gyro_z_rate_integral_rad", -32768 * kInt16Rad, 32767 * kInt16Rad, false},
+    {"integration_timespan_us", 0, 4294967295.0, true},
+    {"sonar_timestamp_us", 0, 4294967295.0, true},
+    {"ground_distance_m", 0, 65.535, false},       // uint16 mm
+    {"gyro_temperature_degc", -327.68, 327.67, false},  // int16 °C × 100
+    {"qual", 0, 255, true},
+    {"range_raw_cm", 0, 65535, true},              // Lidar Lite's 16-bit register
+};
+
+/// The cell as a number the column can hold, else a LogError naming what was expected.
+double parseCell(const std::string& text, const std::string& where, const ColumnDomain& d) {
+  const double value = parseNumber(text, where, d.column);
+  const bool in_range = std::isfinite(value) && value >= d.min && value <= d.max;
+  if (!in_range || (d.integer && value != std::floor(value))) {
+    throw LogError(fmt::format("{}: column '{}': expected {} in {} .. {}, got '{}'", where, d.column,
+                               d.integer ? "an integer" : "a number", d.min, d.max, text));
   }
   return value;
 }
@@ -64,7 +100,35 @@ void writeLog(std::ostream& out, const SensorLog& log) {
   }
 }
 
-SensorLog readLog(std::istream& in, const std::string& source) {
+namespace {
+
+Readout parseRow(const std::vector<std::string>& cells, std::map<std::string, size_t>& index, const std::string& where,
+                 const Readout* previous) {
+  std::map<std::string, double> v;
+  for (const ColumnDomain& d : kDomains) v[d.column] = parseCell(cells[index[d.column]], where, d);
+  Readout r;
+  r.t_us = static_cast<int64_t>(v["t_us"]);
+  r.frame_count_since_last_readout = static_cast<uint16_t>(v["frame_count_since_last_readout"]);
+  r.pixel_flow_x_integral_rad = v["pixel_flow_x_integral_rad"];
+  r.pixel_flow_y_integral_rad = v["pixel_flow_y_integral_rad"];
+  r.gyro_x_rate_integral_rad = v["gyro_x_rate_integral_rad"];
+  r.gyro_y_rate_integral_rad = v["gyro_y_rate_integral_rad"];
+  r.gyro_z_rate_integral_rad = v["gyro_z_rate_integral_rad"];
+  r.integration_timespan_us = static_cast<uint32_t>(v["integration_timespan_us"]);
+  r.sonar_timestamp_us = static_cast<uint32_t>(v["sonar_timestamp_us"]);
+  r.ground_distance_m = v["ground_distance_m"];
+  r.gyro_temperature_degc = v["gyro_temperature_degc"];
+  r.quality = static_cast<int>(v["qual"]);
+  r.range_raw_cm = static_cast<int>(v["range_raw_cm"]);
+  if (previous && r.t_us <= previous->t_us) {
+    throw LogError(fmt::format("{}: column 't_us': must increase (got {} after {})", where, r.t_us, previous->t_us));
+  }
+  return r;
+}
+
+}  // namespace
+
+SensorLog readLog(std::istream& in, const std::string& source, LogReadOptions options, LogReadReport* report) {
   std::string line;
   if (!std::getline(in, line)) throw LogError(fmt::format("{}:1: empty log, expected a header", source));
   const std::vector<std::string> header = splitCsv(line);
@@ -82,37 +146,25 @@ SensorLog readLog(std::istream& in, const std::string& source) {
     if (line.empty()) continue;
     const std::vector<std::string> cells = splitCsv(line);
     const std::string where = fmt::format("{}:{}", source, line_number);
-    if (cells.size() != header.size()) {
-      throw LogError(fmt::format("{}: expected {} cells, got {}", where, header.size(), cells.size()));
+    try {
+      if (cells.size() != header.size()) {
+        throw LogError(fmt::format("{}: expected {} cells, got {}", where, header.size(), cells.size()));
+      }
+      log.push_back(parseRow(cells, index, where, log.empty() ? nullptr : &log.back()));
+    } catch (const LogError& e) {
+      if (!options.skip_bad_rows) throw;
+      if (report) {
+        if (report->skipped_rows++ == 0) report->first_skipped = e.what();
+      }
     }
-    auto get = [&](const char* column) { return parseNumber(cells[index[column]], where, column); };
-    Readout r;
-    r.t_us = static_cast<int64_t>(get("t_us"));
-    r.frame_count_since_last_readout = static_cast<uint16_t>(get("frame_count_since_last_readout"));
-    r.pixel_flow_x_integral_rad = get("pixel_flow_x_integral_rad");
-    r.pixel_flow_y_integral_rad = get("pixel_flow_y_integral_rad");
-    r.gyro_x_rate_integral_rad = get("gyro_x_rate_integral_rad");
-    r.gyro_y_rate_integral_rad = get("gyro_y_rate_integral_rad");
-    r.gyro_z_rate_integral_rad = get("gyro_z_rate_integral_rad");
-    r.integration_timespan_us = static_cast<uint32_t>(get("integration_timespan_us"));
-    r.sonar_timestamp_us = static_cast<uint32_t>(get("sonar_timestamp_us"));
-    r.ground_distance_m = get("ground_distance_m");
-    r.gyro_temperature_degc = get("gyro_temperature_degc");
-    r.quality = static_cast<int>(get("qual"));
-    r.range_raw_cm = static_cast<int>(get("range_raw_cm"));
-    if (!log.empty() && r.t_us <= log.back().t_us) {
-      throw LogError(fmt::format("{}: t_us must increase (got {} after {})", where, r.t_us,
-                                 log.back().t_us));
-    }
-    log.push_back(r);
   }
   return log;
 }
 
-SensorLog readLogFile(const std::string& path) {
+SensorLog readLogFile(const std::string& path, LogReadOptions options, LogReadReport* report) {
   std::ifstream in(path);
   if (!in) throw LogError(fmt::format("{}: cannot open log", path));
-  return readLog(in, path);
+  return readLog(in, path, options, report);
 }
 
 }  // namespace tunnelsim::estimator

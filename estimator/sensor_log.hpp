@@ -38,10 +38,20 @@ class LogError : public std::runtime_error {
 /// The CSV header, in column order.
 const std::vector<std::string>& logColumns();
 
+struct LogReadOptions {
+  bool skip_bad_rows = false;  ///< drop a row the module could not have written, instead of failing
+};
+struct LogReadReport {
+  int skipped_rows = 0;
+  std::string first_skipped;   ///< the first skipped row's error
+};
+
 void writeLog(std::ostream& out, const SensorLog& log);
-/// Reads a log by column name (any order, extra columns ignored). `source` names the
-/// stream in error messages.
-SensorLog readLog(std::istream& in, const std::string& source);
-SensorLog readLogFile(const std::string& path);
+/// Reads a log by column name (any order, extra columns ignored). Every value must be one the
+/// module can write (finite, within its I2C field's integer type, times increasing), else a
+/// LogError "source:line: column 'name': expected ..., got ...". `source` names the stream.
+SensorLog readLog(std::istream& in, const std::string& source, LogReadOptions options = {},
+                  LogReadReport* report = nullptr);
+SensorLog readLogFile(const std::string& path, LogReadOptions options = {}, LogReadReport* report = nullptr);
 
 }  // namespace tunnelsim::estimator

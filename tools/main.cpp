@@ -48,7 +48,7 @@ void printSummary(const sim::RunResult& r, double wall_s) {
              r.truth_distance_m, r.log.size(), r.times.frames, r.flow.mean_quality,
              100 * r.flow.valid_readout_fraction);
   for (const auto& [name, s] : r.scores) {
-    fmt::print("  {:<10} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %)  rmse {:.3f} m\n", name, s.distance_m,
+    fmt::print("  {:<31} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %)  rmse {:.3f} m\n", name, s.distance_m,
                s.error_m, s.error_pct, s.rmse_m);
   }
   const double f = std::max<int64_t>(r.times.frames, 1);
@@ -289,8 +289,14 @@ int cmdFit(const std::string& fit_path, const std::string& out, int jobs, const 
   return report.within_tolerance ? 0 : 1;
 }
 
-int cmdReplay(const std::string& log_path, const std::string& truth_path, const std::string& scenario_path) {
-  const estimator::SensorLog log = estimator::readLogFile(log_path);
+int cmdReplay(const std::string& log_path, const std::string& truth_path, const std::string& scenario_path,
+              bool skip_bad_rows) {
+  estimator::LogReadReport read;
+  const estimator::SensorLog log = estimator::readLogFile(log_path, {skip_bad_rows}, &read);
+  if (read.skipped_rows > 0) {
+    std::cerr << fmt::format("skipped {} row(s) the module could not have written; the first: {}\n",
+                             read.skipped_rows, read.first_skipped);
+  }
   sim::EstimatorsOptions options;
   if (!scenario_path.empty()) options = sim::loadScenario(scenario_path).estimators;
   const std::map<std::string, estimator::DistanceTrack> tracks = estimator::runEstimators(options, log);
@@ -314,10 +320,10 @@ int cmdReplay(const std::string& log_path, const std::string& truth_path, const 
   for (const auto& [name, track] : tracks) {
     if (reference) {
       const estimator::Score s = estimator::score(track, *reference);
-      fmt::print("  {:<10} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %)  rmse {:.3f} m\n", name, s.distance_m,
+      fmt::print("  {:<31} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %)  rmse {:.3f} m\n", name, s.distance_m,
                  s.error_m, s.error_pct, s.rmse_m);
     } else {
-      fmt::print("  {:<10} {:8.3f} m\n", name, track.distance_m.empty() ? 0.0 : track.distance_m.back());
+      fmt::print("  {:<31} {:8.3f} m\n", name, track.distance_m.empty() ? 0.0 : track.distance_m.back());
     }
   }
   return 0;
@@ -367,6 +373,9 @@ int main(int argc, char** argv) {
   replay->add_option("log", log_path, "log.csv")->required();
   replay->add_option("--truth", truth_path, "truth.csv to score against");
   replay->add_option("--config", scenario, "scenario YAML whose estimator options to use");
+  bool skip_bad_rows = false;
+  replay->add_flag("--skip-bad-rows", skip_bad_rows,
+                   "drop rows with values the module cannot write (counted on stderr) instead of failing");
 
   CLI::App* batch = app.add_subcommand("batch", "Run a batch of scenarios (a matrix of overrides) on all cores");
   std::string batch_path, shard;
@@ -430,7 +439,7 @@ int main(int argc, char** argv) {
       std::cout << sim::dumpScenario(load(scenario, seed));
       return 0;
     }
-    if (*replay) return cmdReplay(log_path, truth_path, scenario);
+    if (*replay) return cmdReplay(log_path, truth_path, scenario, skip_bad_rows);
     auto defaultOut = [&](const std::string& file) {
       return out.empty() ? (fs::path("out") / fs::path(file).stem()).string() : out;
     };

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "estimator/sensor_log.hpp"
@@ -17,7 +18,7 @@ TEST(SensorLog, RejectsNonIncreasingTimeWithLine) {
     readLog(csv, "log.csv");
     FAIL() << "expected LogError";
   } catch (const LogError& e) {
-    EXPECT_STREQ(e.what(), "log.csv:3: t_us must increase (got 100 after 200)");
+    EXPECT_STREQ(e.what(), "log.csv:3: column 't_us': must increase (got 100 after 200)");
   }
 }
 
@@ -64,6 +65,55 @@ TEST(SensorLog, ReportsMissingColumnAndBadCell) {
   } catch (const LogError& e) {
     EXPECT_STREQ(e.what(), "b.csv:2: column 'range_raw_cm': expected a number, got 'x'");
   }
+}
+
+/// A two-row log whose second row has `value` in `column`.
+std::string logWith(const std::string& column, const std::string& value) {
+  Readout a, b;
+  a.t_us = 100000;
+  b.t_us = 200000;
+  std::stringstream csv;
+  writeLog(csv, {a, b});
+  std::string text = csv.str();
+  const std::vector<std::string>& columns = logColumns();
+  const size_t k = std::find(columns.begin(), columns.end(), column) - columns.begin();
+  size_t row = text.find('\n', text.find('\n') + 1) + 1;  // start of the second data row
+  for (size_t i = 0; i < k; ++i) row = text.find(',', row) + 1;
+  const size_t end = text.find_first_of(",\n", row);
+  return text.replace(row, end - row, value);
+}
+
+TEST(SensorLog, RejectsValuesTheModuleCannotWrite) {
+  const std::pair<const char*, const char*> impossible[] = {
+      {"pixel_flow_x_integral_rad", "nan"}, {"pixel_flow_y_integral_rad", "inf"},
+      {"pixel_flow_y_integral_rad", "99"},  // int16 rad·10⁴ ends at ±3.2767
+      {"gyro_z_rate_integral_rad", "-3.2769"}, {"qual", "999"}, {"qual", "12.5"},
+      {"range_raw_cm", "-5"}, {"frame_count_since_last_readout", "70000"},
+      {"integration_timespan_us", "-1"}, {"t_us", "1e300"}, {"ground_distance_m", "-0.1"}};
+  for (const auto& [column, value] : impossible) {
+    std::stringstream in(logWith(column, value));
+    try {
+      readLog(in, "f.csv");
+      ADD_FAILURE() << column << " = " << value << " was accepted";
+    } catch (const LogError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.rfind(std::string("f.csv:3: column '") + column + "': expected ", 0), 0u) << message;
+      EXPECT_NE(message.find(std::string("got '") + value + "'"), std::string::npos) << message;
+    }
+  }
+  std::stringstream edge(logWith("pixel_flow_x_integral_rad", "-3.2768"));  // int16's own minimum
+  EXPECT_EQ(readLog(edge, "f.csv").size(), 2u);
+}
+
+TEST(SensorLog, SkipsBadRowsOnlyWhenAskedAndCountsThem) {
+  std::stringstream strict(logWith("qual", "999"));
+  EXPECT_THROW(readLog(strict, "f.csv"), LogError);
+  std::stringstream lenient(logWith("qual", "999"));
+  LogReadReport report;
+  const SensorLog log = readLog(lenient, "f.csv", {true}, &report);
+  EXPECT_EQ(log.size(), 1u);
+  EXPECT_EQ(report.skipped_rows, 1);
+  EXPECT_NE(report.first_skipped.find("f.csv:3: column 'qual'"), std::string::npos);
 }
 
 }  // namespace
