@@ -11,6 +11,7 @@ endif()
 
 option(TUNNELSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TUNNELSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tools/test --sanitize)" OFF)
+option(TUNNELSIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; tools/fuzz)" OFF)
 
 # Every dependency comes from Debian's packages (tools/bootstrap installs them).
 find_package(PkgConfig REQUIRED)
@@ -32,11 +33,20 @@ if(TUNNELSIM_SANITIZE)
   add_compile_options(${sanitizers})
   add_link_options(${sanitizers})
 endif()
+if(TUNNELSIM_FUZZ)
+  # Every library instrumented for coverage and memory errors; the targets add libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(estimator)
 add_subdirectory(render)
 add_subdirectory(sim)
 add_subdirectory(tools)
+
+if(TUNNELSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(TUNNELSIM_BUILD_TESTS)
   enable_testing()

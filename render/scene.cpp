@@ -6,7 +6,11 @@
 #include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace tunnelsim::render {
 namespace {
@@ -168,11 +172,48 @@ Scene makeProceduralTunnel(const SceneOptions& options) {
   return Scene(std::move(vertices), std::move(materials), std::move(names), axis, t.length_m, options.lamps);
 }
 
+}  // namespace tunnelsim::render
+
+// Set when a sanitizer runtime is linked (the fuzz and sanitizer builds), else null: its death
+// callback (libFuzzer's crash report) must not run for the child's expected failures.
+extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
+
+namespace tunnelsim::render {
+namespace {
+
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices;
+
+/// Imports the file once in a child process first: assimp (Debian's build keeps its
+/// assertions) aborts or crashes on some malformed files, and a crash inside it is still ours.
+/// A file that kills the child is rejected here instead of taking the caller down.
+void rejectFilesThatCrashTheImporter(const std::string& file) {
+  const pid_t child = ::fork();
+  if (child < 0) throw SceneError(fmt::format("{}: cannot check mesh: fork: {}", file, std::strerror(errno)));
+  if (child == 0) {
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);  // die, do not report
+    if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
+    Assimp::Importer importer;
+    importer.ReadFile(file, kImportFlags);
+    ::_exit(0);  // whatever it made of the file, it survived
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  // Killed, or stopped by a memory-error checker's own report: the file is not one to trust.
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw SceneError(fmt::format("{}: cannot load mesh: the importer crashed on it ({} {}): a malformed file", file,
+                                 WIFSIGNALED(status) ? "signal" : "exit status",
+                                 WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status)));
+  }
+}
+
+}  // namespace
+
 Scene loadMeshScene(const SceneOptions& options) {
   const MeshOptions& mesh = options.mesh;
+  rejectFilesThatCrashTheImporter(mesh.file);
   Assimp::Importer importer;
-  const aiScene* ai = importer.ReadFile(
-      mesh.file, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices);
+  const aiScene* ai = importer.ReadFile(mesh.file, kImportFlags);
   if (!ai || !ai->mRootNode) {
     throw SceneError(fmt::format("{}: cannot load mesh: {}", mesh.file, importer.GetErrorString()));
   }

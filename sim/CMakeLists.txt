@@ -20,5 +20,5 @@ add_library(tunnelsim::sim ALIAS tunnelsim_sim)
 target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunnelsim_sim
   PUBLIC tunnelsim::estimator tunnelsim::render Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-         opencv_core opencv_imgproc opencv_video opencv_features2d
+         opencv_core opencv_imgproc opencv_imgcodecs opencv_video opencv_features2d
   PRIVATE fmt::fmt)

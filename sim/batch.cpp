@@ -111,7 +111,7 @@ std::string slug(const std::string& label) {
 
 }  // namespace
 
-BatchSpec loadBatch(const std::string& path) {
+static BatchSpec loadBatchUnchecked(const std::string& path) {
   IssueList p{path, {}};
   const YAML::Node root = loadYamlFile(path, "batch file");
   BatchSpec spec;
@@ -599,6 +599,10 @@ BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohma
                               spec.reference->ground_truth_m, spec.reference->ground_truth_m);
   }
   return t;
+}
+
+BatchSpec loadBatch(const std::string& path) {
+  return reportingYamlShape(path, [&] { return loadBatchUnchecked(path); });
 }
 
 }  // namespace tunnelsim::sim

@@ -28,7 +28,7 @@ bool isReferenceMetric(const std::string& metric) {
 }
 }  // namespace
 
-CheckSuite loadCheckSuite(const std::string& path) {
+static CheckSuite loadCheckSuiteUnchecked(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "check suite");
   std::vector<ConfigIssue> issues;
   auto issue = [&](const YAML::Node& at, const std::string& key, const std::string& message) {
@@ -215,6 +215,10 @@ std::string junitXml(const CheckSuite& suite, const std::vector<CheckOutcome>& o
   }
   xml += "</testsuite>\n";
   return xml;
+}
+
+CheckSuite loadCheckSuite(const std::string& path) {
+  return reportingYamlShape(path, [&] { return loadCheckSuiteUnchecked(path); });
 }
 
 }  // namespace tunnelsim::sim

@@ -360,7 +360,7 @@ void bind(Binder& b, ScenarioConfig& c) {
   b.section("estimators", c.estimators);
 }
 
-ScenarioConfig loadScenarioText(const std::string& text, const std::string& source, const std::string& base_dir) {
+static ScenarioConfig loadScenarioTextUnchecked(const std::string& text, const std::string& source, const std::string& base_dir) {
   const YAML::Node root = parse(text, source);
   if (!root.IsMap()) throw ConfigError({{source, 1, "", "expected a map of scenario keys"}});
   std::vector<ConfigIssue> issues;
@@ -378,7 +378,7 @@ ScenarioConfig loadScenarioText(const std::string& text, const std::string& sour
   return c;
 }
 
-render::SceneOptions loadSceneOptions(const std::string& path) {
+static render::SceneOptions loadSceneOptionsUnchecked(const std::string& path) {
   std::vector<ConfigIssue> issues;
   render::SceneOptions scene;
   if (!fs::is_regular_file(path)) throw ConfigError({{path, 0, "", "cannot read scene file"}});
@@ -404,6 +404,14 @@ std::string dumpScenario(const ScenarioConfig& config) {
   YAML::Emitter out;
   out << root;
   return std::string(out.c_str()) + "\n";
+}
+
+ScenarioConfig loadScenarioText(const std::string& text, const std::string& source, const std::string& base_dir) {
+  return reportingYamlShape(source, [&] { return loadScenarioTextUnchecked(text, source, base_dir); });
+}
+
+render::SceneOptions loadSceneOptions(const std::string& path) {
+  return reportingYamlShape(path, [&] { return loadSceneOptionsUnchecked(path); });
 }
 
 }  // namespace tunnelsim::sim

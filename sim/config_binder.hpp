@@ -183,6 +183,18 @@ struct IssueList {
 /// `what` names the file's role in the message ("batch file", "check suite").
 YAML::Node loadYamlFile(const std::string& path, const std::string& what);
 
+/// Runs a loader; a yaml-cpp exception escaping it (a node of another shape than the loader
+/// expects: a list where a name belongs, a key that is itself a map, a scalar document) becomes
+/// a ConfigError at that node's line, so bad input only ever ends as a ConfigError.
+template <typename F>
+auto reportingYamlShape(const std::string& path, F&& load) -> decltype(load()) {
+  try {
+    return load();
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({{path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "unexpected YAML here: " + e.msg}});
+  }
+}
+
 /// Levenshtein distance, for "did you mean" hints.
 int editDistance(const std::string& a, const std::string& b);
 

@@ -193,7 +193,7 @@ std::string describe(const FitSpec& spec, const FitPoint& p) {
 
 }  // namespace
 
-FitSpec loadFit(const std::string& path) {
+static FitSpec loadFitUnchecked(const std::string& path) {
   IssueList p{path, {}};
   const YAML::Node root = loadYamlFile(path, "fit file");
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of fit keys"}});
@@ -420,6 +420,10 @@ std::string fitOverridesYaml(const FitSpec& spec, const FitReport& r) {
   for (size_t k = 0; k < spec.parameters.size() && k < r.best.values.size(); ++k)
     y += fmt::format("{}: {}\n", spec.parameters[k].key, valueText(r.best.values[k]));
   return y;
+}
+
+FitSpec loadFit(const std::string& path) {
+  return reportingYamlShape(path, [&] { return loadFitUnchecked(path); });
 }
 
 }  // namespace tunnelsim::sim

@@ -1,0 +1,30 @@
+# The field test's venue (scenes/passenger_tunnel.yaml): 50 m at 0.5 m/s by a walking carrier,
+# 1 m from the surface. Change trajectory.facing (floor, left_wall, ceiling) and
+# module.lighting (no_leds, leds, structured_light, leds_and_structured_light) for the 12
+# conditions of the field test.
+seed: 1
+scene: ../scenes/passenger_tunnel.yaml
+trajectory:
+  facing: floor
+  standoff_m: 1.0
+  standoff_by_facing_m: {floor: 1.45, ceiling: 1.19}
+  start_x_m: 2.0
+  distance_m: 50.0
+  speed_mps: 0.445256
+  surge_fraction: 0.15
+  surge_frequency_hz: 1.8
+  heave_amplitude_m: 0.005
+  heave_frequency_hz: 1.8
+  nod_amplitude_deg: 0.5
+  nod_frequency_hz: 1.8
+module:
+  lighting: leds
+  structured_light:
+    power_mw: 8.0
+    pitch_deg: 0.7
+  camera:
+    # Batch speed: one rendered sample per 2×2 native pixels (4× less shading than native;
+    # one per binned pixel loses fine texture the dark floor depends on: README, "Speed"),
+    # motion blur in image space (the default).
+    render_samples_per_binned_px: 2
+    motion_blur_px_per_sample: 4
