@@ -34,3 +34,9 @@ add_dependencies(cli_tests tunnelsim)
 add_test(NAME SlurmBatch.QuickAsJobArrayMergesToTheUnshardedBatch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_batch_test)
 set_tests_properties(SlurmBatch.QuickAsJobArrayMergesToTheUnshardedBatch PROPERTIES LABELS "long;slurm" TIMEOUT 1200)
+
+# Every command the README shows, run on the shipped configs cut to 0.3 m runs.
+add_test(NAME ReadmeCommands
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test
+          --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(ReadmeCommands PROPERTIES TIMEOUT 900)

@@ -81,6 +81,9 @@ int cmdRender(const std::string& scenario_path, double time_s, const std::string
   // The exposure a run has at T: AEC/AGC settled on what the camera sees there (its loop closes
   // 1/4 of the error a frame, so a run's exposure at T is the settled one at T's pose).
   const sim::Scenario::SensorView view = scenario.view(time_s, kSettleFrames);
+  for (const std::string& file : {out, raw}) {
+    if (!file.empty() && fs::path(file).has_parent_path()) fs::create_directories(fs::path(file).parent_path());
+  }
   if (!out.empty()) {
     if (!cv::imwrite(out, view.frame)) throw std::runtime_error(fmt::format("{}: cannot write PNG", out));
     fmt::print("wrote {} ({}x{} 8-bit, what the PX4Flow sees at t = {} s)\n", out, view.frame.cols,
