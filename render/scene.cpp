@@ -231,7 +231,8 @@ Scene loadMeshScene(const SceneOptions& options) {
   for (unsigned mi = 0; mi < ai->mNumMeshes; ++mi) {
     const aiMesh* m = ai->mMeshes[mi];
     const std::string mesh_name = m->mName.C_Str();
-    const std::string material_name = ai->mMaterials[m->mMaterialIndex]->GetName().C_Str();
+    const std::string material_name =
+        m->mMaterialIndex < ai->mNumMaterials ? ai->mMaterials[m->mMaterialIndex]->GetName().C_Str() : "";
     std::string ours = mesh.default_material;
     if (auto it = mesh.materials.find(mesh_name); it != mesh.materials.end()) ours = it->second;
     else if (auto it2 = mesh.materials.find(material_name); it2 != mesh.materials.end()) ours = it2->second;
@@ -241,9 +242,16 @@ Scene loadMeshScene(const SceneOptions& options) {
                                    mesh.file, mesh_name, material_name));
     }
     const int index = materialIndex(ours, options, materials, names);
+    if (!m->mNormals) throw SceneError(fmt::format("{}: mesh '{}' has no normals", mesh.file, mesh_name));
     for (unsigned f = 0; f < m->mNumFaces; ++f) {
       const aiFace& face = m->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= m->mNumVertices) {  // a malformed file the importer let through
+          throw SceneError(fmt::format("{}: mesh '{}': face {} names vertex {} of {}", mesh.file, mesh_name, f,
+                                       face.mIndices[k], m->mNumVertices));
+        }
+      }
       Eigen::Vector3f corner[3];
       for (unsigned k = 0; k < 3; ++k) {
         const aiVector3D& p = m->mVertices[face.mIndices[k]];

@@ -332,7 +332,7 @@ void bindScene(Binder& b, ScenarioConfig& c, const std::string& base_dir, std::v
     }
     const fs::path file = file_node.as<std::string>();
     const std::string path = (file.is_absolute() ? file : fs::path(base_dir) / file).lexically_normal().string();
-    if (!fs::is_regular_file(path)) {
+    if (std::error_code ec; !fs::is_regular_file(path, ec)) {  // ec: a path the OS refuses is just unreadable
       b.issue(file_node, scene.IsScalar() ? "scene" : "scene.file", fmt::format("cannot read scene file '{}'", path));
       return;
     }
@@ -381,7 +381,7 @@ static ScenarioConfig loadScenarioTextUnchecked(const std::string& text, const s
 static render::SceneOptions loadSceneOptionsUnchecked(const std::string& path) {
   std::vector<ConfigIssue> issues;
   render::SceneOptions scene;
-  if (!fs::is_regular_file(path)) throw ConfigError({{path, 0, "", "cannot read scene file"}});
+  if (std::error_code ec; !fs::is_regular_file(path, ec)) throw ConfigError({{path, 0, "", "cannot read scene file"}});
   loadSceneFile(path, scene, &issues);
   if (!issues.empty()) throw ConfigError(issues);
   return scene;
