@@ -33,8 +33,6 @@ double Projector::peakIntensity() const {
 
 namespace {
 
-
-
 GLuint compile(const GlApi& gl, GLenum kind, const char* source) {
   const GLuint shader = gl.CreateShader(kind);
   gl.ShaderSource(shader, 1, &source, nullptr);
@@ -108,13 +106,19 @@ bool cosineBeams(const Lighting& lighting) {
                      [](const SpotLight& s) { return s.cos_exponent == 1.0; });
 }
 
+/// The projector is on and its light speckles.
+bool laserSpeckle(const Lighting& lighting) { return lighting.projector && lighting.projector->speckle_contrast > 0; }
+
+/// The projector's pattern, -1 when it is off.
+int projectorPattern(const Lighting& lighting) {
+  return lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
+}
+
 /// The specialisation of the fragment shader for one material under one set of lights.
 std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far) {
   const bool lamps = lamps_near + lamps_far > 0;
   const bool wet = m.wet_fraction > 0;
   const bool worn = m.worn_fraction > 0;
-  const int pattern = lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
-  const bool speckle = lighting.projector && lighting.projector->speckle_contrast > 0;
   return fmt::format(
       "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define WORN {}\n"
       "#define SPECULAR {}\n#define WET_LAYER {}u\n#define WORN_LAYER {}u\n"
@@ -122,7 +126,8 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
       "#define PROJECTOR {}\n#define LASER_SPECKLE {}\n#define SPECKLE_LAYER {}u\n",
       m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
       int(worn), int(m.specular > 0 || wet), kWetLayer, kWornLayer, lighting.spots.size(),
-      int(cosineBeams(lighting)), int(lamps), lamps_near, lamps_far, pattern, int(speckle), kSpeckleLayer);
+      int(cosineBeams(lighting)), int(lamps), lamps_near, lamps_far, projectorPattern(lighting),
+      int(laserSpeckle(lighting)), kSpeckleLayer);
 }
 
 }  // namespace
@@ -137,8 +142,8 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
                        int(cosineBeams(lighting)),
                        lamps_near,
                        lamps_far,
-                       lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1,
-                       int(lighting.projector && lighting.projector->speckle_contrast > 0)};
+                       projectorPattern(lighting),
+                       int(laserSpeckle(lighting))};
   auto it = gl_->programs.find(key);
   if (it != gl_->programs.end()) return it->second;
   const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far);

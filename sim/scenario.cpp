@@ -59,7 +59,8 @@ Scenario::Scenario(ScenarioConfig config)
                                     t.start_x_m, end_x, scene_.length()));
   }
   renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics());
-  if (config_.module.structured_light.laser_speckle) speckle_ = laserSpeckle();
+  // Its statistics cost a few million noise samples: only for runs whose laser is on.
+  if (config_.module.structured_light.laser_speckle && lightsOn().structured_light) speckle_ = laserSpeckle();
 }
 
 Scenario::~Scenario() = default;
