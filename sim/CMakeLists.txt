@@ -1,20 +1,23 @@
 add_library(tunnelsim_sim
   random.cpp
-  trajectory.cpp
-  camera_sensor.cpp
-  px4flow.cpp
-  px4flow_avx2.cpp
-  px4flow_i2c.cpp
-  klt_flow.cpp
-  lidar.cpp
-  config_binder.cpp
-  config.cpp
-  scenario.cpp
-  run_output.cpp
-  contact_sheet.cpp
-  batch.cpp
-  check.cpp
-  fit.cpp
+  # the world it moves through
+  world/trajectory.cpp
+  # what the module carries
+  module/camera_sensor.cpp
+  module/px4flow.cpp
+  module/px4flow_avx2.cpp
+  module/px4flow_i2c.cpp
+  module/klt_flow.cpp
+  module/lidar.cpp
+  # the harness that runs and judges it
+  harness/config_binder.cpp
+  harness/config.cpp
+  harness/scenario.cpp
+  harness/run_output.cpp
+  harness/contact_sheet.cpp
+  harness/batch.cpp
+  harness/check.cpp
+  harness/fit.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
 target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})

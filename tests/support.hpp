@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "sim/config.hpp"
+#include "sim/harness/config.hpp"
 
 namespace tunnelsim::test {
 

@@ -8,9 +8,9 @@
 #include <numeric>
 
 #include "estimator/estimators.hpp"
-#include "sim/config.hpp"
-#include "sim/px4flow.hpp"
-#include "sim/px4flow_i2c.hpp"
+#include "sim/harness/config.hpp"
+#include "sim/module/px4flow.hpp"
+#include "sim/module/px4flow_i2c.hpp"
 #include "sim/random.hpp"
 
 namespace tunnelsim::tools {

@@ -17,12 +17,12 @@
 #include "estimator/score.hpp"
 #include "render/gl_context.hpp"
 #include "render/scene_export.hpp"
-#include "sim/batch.hpp"
-#include "sim/check.hpp"
-#include "sim/config.hpp"
-#include "sim/contact_sheet.hpp"
-#include "sim/fit.hpp"
-#include "sim/run_output.hpp"
+#include "sim/harness/batch.hpp"
+#include "sim/harness/check.hpp"
+#include "sim/harness/config.hpp"
+#include "sim/harness/contact_sheet.hpp"
+#include "sim/harness/fit.hpp"
+#include "sim/harness/run_output.hpp"
 #include "tools/bench.hpp"
 
 namespace {

@@ -1,8 +1,8 @@
 // Batch, check-suite and fit YAML: one target, the first byte picks the loader.
 #include "fuzz_support.hpp"
-#include "sim/batch.hpp"
-#include "sim/check.hpp"
-#include "sim/fit.hpp"
+#include "sim/harness/batch.hpp"
+#include "sim/harness/check.hpp"
+#include "sim/harness/fit.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tunnelsim;

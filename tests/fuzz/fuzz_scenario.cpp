@@ -1,6 +1,6 @@
 // Scenario YAML (configs/*.yaml) through the loader a `run` uses.
 #include "fuzz_support.hpp"
-#include "sim/config.hpp"
+#include "sim/harness/config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tunnelsim;

@@ -6,7 +6,7 @@
 
 #include "render/renderer.hpp"
 #include "render/scene_export.hpp"
-#include "sim/trajectory.hpp"
+#include "sim/world/trajectory.hpp"
 
 namespace tunnelsim::render {
 namespace {

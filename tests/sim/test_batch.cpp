@@ -5,10 +5,10 @@
 #include <sstream>
 
 #include "render/gl_context.hpp"
-#include "sim/batch.hpp"
-#include "sim/check.hpp"
-#include "sim/config_binder.hpp"
-#include "sim/fit.hpp"
+#include "sim/harness/batch.hpp"
+#include "sim/harness/check.hpp"
+#include "sim/harness/config_binder.hpp"
+#include "sim/harness/fit.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/config.hpp"
+#include "sim/harness/config.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

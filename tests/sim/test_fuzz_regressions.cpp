@@ -8,10 +8,10 @@
 
 #include "estimator/sensor_log.hpp"
 #include "render/scene.hpp"
-#include "sim/batch.hpp"
-#include "sim/check.hpp"
-#include "sim/config.hpp"
-#include "sim/fit.hpp"
+#include "sim/harness/batch.hpp"
+#include "sim/harness/check.hpp"
+#include "sim/harness/config.hpp"
+#include "sim/harness/fit.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

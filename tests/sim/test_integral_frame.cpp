@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim/px4flow_i2c.hpp"
+#include "sim/module/px4flow_i2c.hpp"
 
 namespace tunnelsim::sim {
 namespace {

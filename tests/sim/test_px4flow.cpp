@@ -3,7 +3,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "sim/px4flow.hpp"
+#include "sim/module/px4flow.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

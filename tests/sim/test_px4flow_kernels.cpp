@@ -5,9 +5,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "sim/config.hpp"
-#include "sim/px4flow.hpp"
-#include "sim/scenario.hpp"
+#include "sim/harness/config.hpp"
+#include "sim/module/px4flow.hpp"
+#include "sim/harness/scenario.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "sim/contact_sheet.hpp"
-#include "sim/px4flow.hpp"
-#include "sim/scenario.hpp"
+#include "sim/harness/contact_sheet.hpp"
+#include "sim/module/px4flow.hpp"
+#include "sim/harness/scenario.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "sim/camera_sensor.hpp"
-#include "sim/lidar.hpp"
+#include "sim/module/camera_sensor.hpp"
+#include "sim/module/lidar.hpp"
 #include "sim/random.hpp"
 
 namespace tunnelsim::sim {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim/trajectory.hpp"
+#include "sim/world/trajectory.hpp"
 
 namespace tunnelsim::sim {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/batch.hpp"
+#include "sim/harness/batch.hpp"
 
 namespace tunnelsim::sim {
 

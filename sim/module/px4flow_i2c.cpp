@@ -1,4 +1,4 @@
-#include "sim/px4flow_i2c.hpp"
+#include "sim/module/px4flow_i2c.hpp"
 
 #include <cmath>
 #include <limits>

@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "estimator/sensor_log.hpp"
-#include "sim/flow_method.hpp"
+#include "sim/module/flow_method.hpp"
 
 namespace tunnelsim::sim {
 

@@ -1,4 +1,4 @@
-#include "sim/scenario.hpp"
+#include "sim/harness/scenario.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 
 #include "render/motion_blur.hpp"
 #include "render/noise.hpp"
-#include "sim/px4flow_i2c.hpp"
+#include "sim/module/px4flow_i2c.hpp"
 #include "sim/random.hpp"
 
 namespace tunnelsim::sim {

@@ -1,4 +1,4 @@
-#include "sim/config_binder.hpp"
+#include "sim/harness/config_binder.hpp"
 
 #include <fmt/format.h>
 

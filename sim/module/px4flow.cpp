@@ -1,6 +1,6 @@
-#include "sim/px4flow.hpp"
+#include "sim/module/px4flow.hpp"
 
-#include "sim/px4flow_kernels.hpp"
+#include "sim/module/px4flow_kernels.hpp"
 
 #include <cmath>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-#include "sim/trajectory.hpp"
+#include "sim/world/trajectory.hpp"
 
 #include <algorithm>
 #include <cmath>

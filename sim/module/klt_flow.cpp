@@ -1,4 +1,4 @@
-#include "sim/klt_flow.hpp"
+#include "sim/module/klt_flow.hpp"
 
 #include <cmath>
 #include <opencv2/features2d.hpp>

@@ -1,4 +1,4 @@
-#include "sim/run_output.hpp"
+#include "sim/harness/run_output.hpp"
 
 #include <fmt/format.h>
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 
-#include "sim/flow_method.hpp"
+#include "sim/module/flow_method.hpp"
 
 namespace tunnelsim::sim {
 

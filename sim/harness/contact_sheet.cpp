@@ -1,10 +1,10 @@
-#include "sim/contact_sheet.hpp"
+#include "sim/harness/contact_sheet.hpp"
 
 #include <fmt/format.h>
 
 #include <opencv2/imgproc.hpp>
 
-#include "sim/px4flow.hpp"
+#include "sim/module/px4flow.hpp"
 
 namespace tunnelsim::sim {
 namespace {

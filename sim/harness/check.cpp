@@ -1,4 +1,4 @@
-#include "sim/check.hpp"
+#include "sim/harness/check.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fmt/format.h>
 
-#include "sim/config_binder.hpp"
-#include "sim/fit.hpp"
+#include "sim/harness/config_binder.hpp"
+#include "sim/harness/fit.hpp"
 
 namespace tunnelsim::sim {
 

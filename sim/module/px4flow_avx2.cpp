@@ -2,7 +2,7 @@
 // functions carry their own target attribute, so nothing else in the program needs AVX2).
 // Same sums as the scalar kernel, exactly: sums of absolute byte differences are integers.
 
-#include "sim/px4flow_kernels.hpp"
+#include "sim/module/px4flow_kernels.hpp"
 
 #include <cstring>
 

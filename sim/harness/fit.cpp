@@ -1,4 +1,4 @@
-#include "sim/fit.hpp"
+#include "sim/harness/fit.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <set>
 
-#include "sim/config_binder.hpp"
+#include "sim/harness/config_binder.hpp"
 #include "sim/random.hpp"
-#include "sim/scenario.hpp"
+#include "sim/harness/scenario.hpp"
 
 namespace tunnelsim::sim {
 

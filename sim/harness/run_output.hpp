@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim/scenario.hpp"
+#include "sim/harness/scenario.hpp"
 
 namespace tunnelsim::sim {
 

@@ -12,11 +12,11 @@
 #include "estimator/estimators.hpp"
 #include "estimator/score.hpp"
 #include "render/renderer.hpp"
-#include "sim/camera_sensor.hpp"
-#include "sim/klt_flow.hpp"
-#include "sim/lidar.hpp"
-#include "sim/px4flow.hpp"
-#include "sim/trajectory.hpp"
+#include "sim/module/camera_sensor.hpp"
+#include "sim/module/klt_flow.hpp"
+#include "sim/module/lidar.hpp"
+#include "sim/module/px4flow.hpp"
+#include "sim/world/trajectory.hpp"
 
 namespace tunnelsim::sim {
 

@@ -1,4 +1,4 @@
-#include "sim/camera_sensor.hpp"
+#include "sim/module/camera_sensor.hpp"
 
 #include <algorithm>
 #include <cmath>

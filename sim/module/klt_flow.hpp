@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "sim/flow_method.hpp"
+#include "sim/module/flow_method.hpp"
 
 namespace tunnelsim::sim {
 

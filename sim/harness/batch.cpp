@@ -1,4 +1,4 @@
-#include "sim/batch.hpp"
+#include "sim/harness/batch.hpp"
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -20,9 +20,9 @@
 #include <thread>
 
 #include "render/gl_context.hpp"
-#include "sim/config.hpp"
+#include "sim/harness/config.hpp"
 #include "sim/random.hpp"
-#include "sim/run_output.hpp"
+#include "sim/harness/run_output.hpp"
 
 namespace tunnelsim::sim {
 

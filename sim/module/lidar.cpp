@@ -1,4 +1,4 @@
-#include "sim/lidar.hpp"
+#include "sim/module/lidar.hpp"
 
 #include <cmath>
 

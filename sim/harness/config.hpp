@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "sim/config_binder.hpp"
-#include "sim/scenario.hpp"
+#include "sim/harness/config_binder.hpp"
+#include "sim/harness/scenario.hpp"
 
 namespace tunnelsim::sim {
 
