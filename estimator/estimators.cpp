@@ -23,9 +23,10 @@ double Measurement::angleRad(const Readout& r) const {
 }
 
 double Measurement::updateRange(const Readout& r) {
-  if (r.range_raw_cm > 0) {
-    range_m_ = (options_.range_scale * r.range_raw_cm + options_.range_offset_cm) / 100.0;
-  }
+  // 0 is the Lidar Lite's "no return"; a raw value the calibration maps to no range at all
+  // (below 93 cm raw) can only be a fault. Either way the last good range stands.
+  const double range_m = (options_.range_scale * r.range_raw_cm + options_.range_offset_cm) / 100.0;
+  if (r.range_raw_cm > 0 && range_m > 0) range_m_ = range_m;
   return range_m_;
 }
 

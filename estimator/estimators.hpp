@@ -30,7 +30,8 @@ class Measurement {
  public:
   explicit Measurement(MeasurementOptions options = {}) : options_(options) {}
   double angleRad(const Readout& r) const;
-  /// Range in metres from this readout's lidar value; a zero (no return) keeps the last one.
+  /// Range in metres from this readout's lidar value; a zero (no return) or a value that
+  /// calibrates to no positive range keeps the last one.
   double updateRange(const Readout& r);
   const MeasurementOptions& options() const { return options_; }
 

@@ -9,6 +9,10 @@ add_library(tunnelsim_sim
   module/px4flow_i2c.cpp
   module/klt_flow.cpp
   module/lidar.cpp
+  module/gyro.cpp
+  module/faults.cpp
+  module/px4flow_board.cpp
+  module/read_schedule.cpp
   # the harness that runs and judges it
   harness/config_binder.cpp
   harness/config.cpp

@@ -252,6 +252,10 @@ void bind(Binder& b, GyroOptions& g) {
   b.field("noise_rad_s", g.noise_rad_s, Bounds::atLeast(0));
   b.field("bias_rad_s", g.bias_rad_s);
   b.field("temperature_degc", g.temperature_degc, Bounds::between(-40, 85));
+  b.field("range_dps", g.range_dps);
+  if (b.reading() && g.range_dps != 250 && g.range_dps != 500 && g.range_dps != 2000) {
+    b.issue(b.raw("range_dps"), "range_dps", "expected 250, 500 or 2000 (the firmware's GYRO_SENS_DPS settings)");
+  }
 }
 
 void bind(Binder& b, ModuleOptions& m) {
@@ -268,6 +272,56 @@ void bind(Binder& b, ModuleOptions& m) {
   b.section("gyro", m.gyro);
   b.field("readout_rate_hz", m.readout_rate_hz, Bounds::between(0.1, 1000));
   b.field("i2c_read_bytes", m.i2c_read_bytes, Bounds::between(1, 255));
+  b.field("i2c_clock_hz", m.i2c_clock_hz, Bounds::between(1000, 1e6));
+  b.field("logger_clock_ppm", m.logger_clock_ppm, Bounds::between(-1000, 1000));
+}
+
+void bind(Binder& b, LidarFaults& f) {
+  b.field("dropout_rate_hz", f.dropout_rate_hz, Bounds::atLeast(0));
+  b.field("dropout_s", f.dropout_s, Bounds::atLeast(0));
+  b.field("spike_probability", f.spike_probability, Bounds::between(0, 1));
+  b.field("spike_extra_m", f.spike_extra_m, Bounds::atLeast(0));
+  b.field("stuck_at_s", f.stuck_at_s);
+  b.field("stuck_for_s", f.stuck_for_s, Bounds::atLeast(0));
+  b.field("bias_drift_m_per_s", f.bias_drift_m_per_s, Bounds::between(-1, 1));
+}
+
+void bind(Binder& b, I2cFaults& f) {
+  b.field("missed_read_probability", f.missed_read_probability, Bounds::between(0, 1));
+  b.field("late_read_probability", f.late_read_probability, Bounds::between(0, 1));
+  b.field("late_read_s", f.late_read_s, Bounds::between(0, 3600));
+  b.field("read_jitter_s", f.read_jitter_s, Bounds::between(0, 3600));
+}
+
+void bind(Binder& b, Px4FlowFaults& f) {
+  b.field("boot_time_s", f.boot_time_s, Bounds::between(0, 1e7));
+  b.field("reboot_at_s", f.reboot_at_s);
+  b.field("reboot_s", f.reboot_s, Bounds::between(0, 3600));
+}
+
+void bind(Binder& b, CameraFaults& f) {
+  b.field("flash_rate_hz", f.flash_rate_hz, Bounds::atLeast(0));
+  b.field("flash_s", f.flash_s, Bounds::atLeast(0));
+  b.field("flash_gain", f.flash_gain, Bounds::between(0, 1e6));
+  b.field("fog_start_s", f.fog_start_s);
+  b.field("fog_per_s", f.fog_per_s, Bounds::atLeast(0));
+  b.field("fog_max", f.fog_max, Bounds::between(0, 1));
+  b.field("drop_probability", f.drop_probability, Bounds::between(0, 1));
+}
+
+void bind(Binder& b, GyroFaults& f) {
+  b.field("stuck_at_s", f.stuck_at_s);
+  b.field("stuck_for_s", f.stuck_for_s, Bounds::atLeast(0));
+  b.field("bias_step_at_s", f.bias_step_at_s);
+  b.field("bias_step_rad_s", f.bias_step_rad_s);
+}
+
+void bind(Binder& b, FaultOptions& f) {
+  b.section("lidar", f.lidar);
+  b.section("i2c", f.i2c);
+  b.section("px4flow", f.px4flow);
+  b.section("camera", f.camera);
+  b.section("gyro", f.gyro);
 }
 
 void bind(Binder& b, EstimatorsOptions& e) {
@@ -358,6 +412,7 @@ void bind(Binder& b, ScenarioConfig& c) {
   b.section("trajectory", c.trajectory);
   b.section("module", c.module);
   b.section("estimators", c.estimators);
+  b.section("faults", c.faults);
 }
 
 static ScenarioConfig loadScenarioTextUnchecked(const std::string& text, const std::string& source, const std::string& base_dir) {

@@ -9,6 +9,7 @@
 #include "render/motion_blur.hpp"
 #include "render/noise.hpp"
 #include "sim/module/px4flow_i2c.hpp"
+#include "sim/module/read_schedule.hpp"
 #include "sim/random.hpp"
 
 namespace tunnelsim::sim {
@@ -17,14 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& o) {
-  switch (o.method) {
-    case FlowMethodKind::Klt: return std::make_unique<KltFlow>(o.klt);
-    case FlowMethodKind::Px4Flow: break;
-  }
-  return std::make_unique<Px4Flow>(o.px4flow);
 }
 
 int64_t periodUs(double rate_hz) { return static_cast<int64_t>(std::llround(1e6 / rate_hz)); }
@@ -256,22 +249,38 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
   return v;
 }
 
+namespace {
+
+/// The view as the faulted camera receives it: a flash adds a saturating lamp, a fogged lens
+/// scatters a share of the image into a uniform veil. Returns `radiance` itself when healthy.
+const cv::Mat& faultedRadiance(const cv::Mat& radiance, double flash_gain, double fog_share, cv::Mat& scratch) {
+  if (flash_gain == 0 && fog_share == 0) return radiance;
+  const double veil = fog_share > 0 ? cv::mean(radiance)[0] : 0.0;
+  radiance.convertTo(scratch, -1, (1 + flash_gain) * (1 - fog_share), (1 + flash_gain) * fog_share * veil);
+  return scratch;
+}
+
+}  // namespace
+
 RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {
   const ModuleOptions& m = config_.module;
-  const int64_t readout_us = periodUs(m.readout_rate_hz);
+  const FaultOptions& faults = config_.faults;
+  const uint64_t seed = config_.seed;
   const int64_t lidar_us = periodUs(m.lidar.rate_hz);
   const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
+  const int64_t transfer_us = transferDuration_us(m.i2c_read_bytes, m.i2c_clock_hz);
 
-  cv::RNG camera_rng(streamSeed(config_.seed, "camera_noise"));
-  std::mt19937_64 gyro_rng(streamSeed(config_.seed, "gyro"));
-  std::normal_distribution<double> gyro_noise(0.0, m.gyro.noise_rad_s);
-  LidarLite lidar(m.lidar, streamSeed(config_.seed, "lidar"));
-  std::unique_ptr<FlowMethod> flow = makeFlowMethod(m.flow);
-  IntegralAccumulator integral(m.flow.px4flow.focal_length_mm);
-  integral.setGyroTemperature(static_cast<int16_t>(std::lround(m.gyro.temperature_degc * 100)));
+  cv::RNG camera_rng(streamSeed(seed, "camera_noise"));
+  Gyro gyro(m.gyro, faults.gyro, streamSeed(seed, "gyro"));
+  LidarLite lidar(m.lidar, streamSeed(seed, "lidar"), faults.lidar, streamSeed(seed, "faults/lidar"));
+  Px4FlowBoard board(m.flow, static_cast<int16_t>(std::lround(m.gyro.temperature_degc * 100)), faults.px4flow);
+  ReadSchedule reads(m.readout_rate_hz, m.logger_clock_ppm, faults.i2c, streamSeed(seed, "faults/i2c"));
+  BurstProcess flashes(faults.camera.flash_rate_hz, faults.camera.flash_s, streamSeed(seed, "faults/flash"));
+  std::mt19937_64 drop_rng(streamSeed(seed, "faults/frame_drop"));
+  std::bernoulli_distribution dropped(faults.camera.drop_probability);
 
   RunResult result;
-  int64_t next_readout_us = readout_us, next_lidar_us = 0;
+  int64_t next_lidar_us = 0, read_ends_us = -1;  // -1: the bus is idle
   int range_raw_cm = 0;
   int64_t valid_frames = 0;
   int64_t frame_us = camera_.framePeriod_us();
@@ -280,41 +289,56 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
     if (cancel && cancel->load()) throw ScenarioCancelled();
     if (frames_done) frames_done->fetch_add(1, std::memory_order_relaxed);
     const double t = t_us * 1e-6;
+    if (read_ends_us >= 0 && read_ends_us <= t_us) {
+      board.endRead(m.i2c_read_bytes);
+      read_ends_us = -1;
+    }
+    if (board.rebootedBy(t_us)) camera_ = CameraSensor(config_.module.camera);
     const auto t0 = Clock::now();
-    const render::RenderedView& view = exposeAt(t);
-    const auto t1 = Clock::now();
-    camera_.capture(view.radiance, camera_rng, frame);
-    const auto t2 = Clock::now();
-    const int64_t dt_us = frame_us;  // since the previous frame
+    const bool board_up = board.up(t_us);
+    if (board_up) {
+      const render::RenderedView& view = exposeAt(t);
+      const auto t1 = Clock::now();
+      const double flash = flashes.active(t) ? faults.camera.flash_gain : 0.0;
+      camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), camera_rng, frame);
+      const auto t2 = Clock::now();
+      const GyroRates rates = gyro.read(t, trajectory_->omega_camera(t));
+      if (!dropped(drop_rng)) valid_frames += board.onFrame(t_us, frame, rates).quality > 0;
+      const auto t3 = Clock::now();
+      result.times.render_s += seconds(t0, t1);
+      result.times.camera_s += seconds(t1, t2);
+      result.times.flow_s += seconds(t2, t3);
+    }
     frame_us = camera_.framePeriod_us();  // AEC has set the next exposure
-    const Eigen::Vector3d omega = trajectory_->omega_camera(t) + m.gyro.bias_rad_s;
-    const GyroRates gyro{float(omega.x() + gyro_noise(gyro_rng)), float(omega.y() + gyro_noise(gyro_rng)),
-                         float(omega.z() + gyro_noise(gyro_rng))};
-    const FlowOutput out = flow->process(frame, gyro, static_cast<uint32_t>(dt_us));
-    integral.onFrame(static_cast<uint32_t>(t_us), out, gyro);
-    valid_frames += out.quality > 0;
     const auto t3 = Clock::now();
 
     // Every read before the next frame sees the state this frame left.
-    while (next_readout_us < t_us + frame_us && next_readout_us <= end_us) {
-      for (; next_lidar_us <= next_readout_us; next_lidar_us += lidar_us) {
-        range_raw_cm = lidar.measure(rangeAlong(trajectory_->T_world_camera(next_lidar_us * 1e-6), m.lidar_offset_m));
+    while (reads.next().t_us < t_us + frame_us && reads.next().t_us <= end_us) {
+      const ReadSchedule::Read read = reads.next();
+      reads.advance();
+      for (; next_lidar_us <= read.t_us; next_lidar_us += lidar_us) {
+        range_raw_cm = lidar.measure(next_lidar_us * 1e-6,
+                                     rangeAlong(trajectory_->T_world_camera(next_lidar_us * 1e-6), m.lidar_offset_m));
       }
-      result.log.push_back(toReadout(integral.read(m.i2c_read_bytes), next_readout_us, range_raw_cm));
-      const double tr = next_readout_us * 1e-6;
+      if (read.missed || !board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
+      if (read_ends_us >= 0) board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
+      result.log.push_back(toReadout(board.beginRead(), read.t_us, range_raw_cm));
+      read_ends_us = read.t_us + transfer_us;
+      const double tr = read.t_us * 1e-6;
       const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
-      result.truth.push_back({next_readout_us, Tr.translation(), trajectory_->alongTrack(tr),
-                              trajectory_->speed(tr), rangeAlong(Tr, Eigen::Vector3d::Zero())});
-      next_readout_us += readout_us;
+      result.truth.push_back({read.t_us, Tr.translation(), trajectory_->alongTrack(tr), trajectory_->speed(tr),
+                              rangeAlong(Tr, Eigen::Vector3d::Zero())});
     }
-    const auto t4 = Clock::now();
-    result.times.render_s += seconds(t0, t1);
-    result.times.camera_s += seconds(t1, t2);
-    result.times.flow_s += seconds(t2, t3);
-    result.times.other_s += seconds(t3, t4);
+    result.times.other_s += seconds(t3, Clock::now());
     ++result.times.frames;
   }
+  summariseFlow(result, valid_frames);
+  result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
+  score(result);
+  return result;
+}
 
+void Scenario::summariseFlow(RunResult& result, int64_t valid_frames) {
   double quality_sum = 0;
   int valid_readouts = 0;
   for (const estimator::Readout& r : result.log) {
@@ -326,9 +350,6 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
     result.flow.valid_readout_fraction = double(valid_readouts) / result.log.size();
   }
   if (result.times.frames > 0) result.flow.valid_frame_fraction = double(valid_frames) / result.times.frames;
-  result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
-  score(result);
-  return result;
 }
 
 void Scenario::score(RunResult& result) const {

@@ -13,6 +13,9 @@
 #include "estimator/score.hpp"
 #include "render/renderer.hpp"
 #include "sim/module/camera_sensor.hpp"
+#include "sim/module/faults.hpp"
+#include "sim/module/gyro.hpp"
+#include "sim/module/px4flow_board.hpp"
 #include "sim/module/klt_flow.hpp"
 #include "sim/module/lidar.hpp"
 #include "sim/module/px4flow.hpp"
@@ -53,20 +56,6 @@ struct StructuredLightOptions {
 /// Which of the module's lights are on. `custom` leaves it to each light's `enabled`.
 enum class LightingPreset { Custom, NoLeds, Leds, StructuredLight, LedsAndStructuredLight };
 
-enum class FlowMethodKind { Px4Flow, Klt };
-
-struct FlowOptions {
-  FlowMethodKind method = FlowMethodKind::Px4Flow;  ///< px4flow (firmware) or klt (PX4 Gazebo)
-  Px4FlowOptions px4flow;                           ///< firmware parameters
-  KltOptions klt;                                   ///< OpenCV tracker parameters
-};
-
-struct GyroOptions {
-  double noise_rad_s = 0.002;                   ///< white noise σ per frame sample
-  Eigen::Vector3d bias_rad_s{0.0, 0.0, 0.0};    ///< constant bias, camera frame
-  double temperature_degc = 25.0;               ///< reported gyro temperature
-};
-
 struct ModuleOptions {
   CameraOptions camera;            ///< MT9V034 and lens
   FlowOptions flow;                ///< flow computation
@@ -80,6 +69,13 @@ struct ModuleOptions {
   /// Bytes the Teensy clocks out of register 0x16 per read: the whole padded frame (28) resets
   /// the sensor's accumulation, fewer leave it running (see IntegralAccumulator::read).
   int i2c_read_bytes = 28;
+  /// SCL of the Teensy's bus: a read of n bytes lasts (3 + n)·9 bits (address, register,
+  /// address again, the data, each with its ACK). 400 kHz is the PX4Flow's own setting; the
+  /// Teensy's Wire library starts at 100 kHz, where a 28-byte read outlasts a 2.5 ms frame.
+  double i2c_clock_hz = 400000.0;
+  /// How much faster the Teensy's crystal runs than the PX4Flow's (each within ±30 ppm): the
+  /// reads slide through the frames' phase instead of meeting every frame at the same instant.
+  double logger_clock_ppm = 30.0;
 };
 
 using EstimatorsOptions = estimator::EstimatorsOptions;
@@ -91,6 +87,7 @@ struct ScenarioConfig {
   TrajectoryOptions trajectory;       ///< ground-truth motion
   ModuleOptions module;               ///< the measuring module
   EstimatorsOptions estimators;       ///< algorithms run on the log
+  FaultOptions faults;                ///< sensor and bus faults (none by default)
 };
 
 /// Ground truth at one readout time.
@@ -188,6 +185,7 @@ class Scenario {
   /// Laser speckle at the render samples: (contrast, surface cell), from λ, F# and the pixel.
   std::pair<double, double> laserSpeckle() const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
+  static void summariseFlow(RunResult& result, int64_t valid_frames);
 
   ScenarioConfig config_;
   render::Scene scene_;
@@ -198,6 +196,7 @@ class Scenario {
   render::Lighting lighting_;
   std::pair<double, double> speckle_;            ///< laserSpeckle(), worked out once
   cv::Mat blurred_laser_, laser_share_;          ///< image blur's laser buffers, kept between frames
+  cv::Mat faulted_;                              ///< the view under a camera fault, kept between frames
 };
 
 }  // namespace tunnelsim::sim

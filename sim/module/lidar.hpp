@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <random>
 
+#include "sim/module/faults.hpp"
+
 namespace tunnelsim::sim {
 
 struct LidarOptions {
@@ -18,15 +20,21 @@ struct LidarOptions {
 
 class LidarLite {
  public:
-  LidarLite(LidarOptions options, uint64_t seed) : o_(options), rng_(seed) {}
-  /// The raw reading (integer cm) for a true range; 0 when there is no return.
-  int measure(double true_range_m);
+  /// `seed` drives the range noise, `fault_seed` the faults (their own stream).
+  LidarLite(LidarOptions options, uint64_t seed, LidarFaults faults = {}, uint64_t fault_seed = 0);
+  /// The raw reading (integer cm) at time t for a true range; 0 when there is no return.
+  /// Calls come in time order.
+  int measure(double t_s, double true_range_m);
   const LidarOptions& options() const { return o_; }
 
  private:
+  int healthy(double true_range_m);
   LidarOptions o_;
-  std::mt19937_64 rng_;
+  LidarFaults faults_;
+  std::mt19937_64 rng_, fault_rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  BurstProcess dropouts_;
+  int last_raw_cm_ = 0;
 };
 
 }  // namespace tunnelsim::sim

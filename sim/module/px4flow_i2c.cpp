@@ -41,25 +41,43 @@ void IntegralAccumulator::onFrame(uint32_t now_us, const FlowOutput& flow, const
   }
   last_time_ = now_us;
 
-  latest_.frame_count_since_last_readout = accumulated_framecount_;
-  latest_.gyro_x_rate_integral = armFloatToInt16(accumulated_gyro_x_ * 10.0f);  // mrad × 10
-  latest_.gyro_y_rate_integral = armFloatToInt16(accumulated_gyro_y_ * 10.0f);
-  latest_.gyro_z_rate_integral = armFloatToInt16(accumulated_gyro_z_ * 10.0f);
-  latest_.pixel_flow_x_integral = armFloatToInt16(accumulated_flow_x_ * 10.0f);
-  latest_.pixel_flow_y_integral = armFloatToInt16(accumulated_flow_y_ * 10.0f);
-  latest_.integration_timespan = integration_timespan_;
-  latest_.ground_distance = 0;       // no sonar on this module
-  latest_.sonar_timestamp = now_us;  // no sonar reading ever: time since boot
+  I2cIntegralFrame latest;
+  latest.frame_count_since_last_readout = accumulated_framecount_;
+  latest.gyro_x_rate_integral = armFloatToInt16(accumulated_gyro_x_ * 10.0f);  // mrad × 10
+  latest.gyro_y_rate_integral = armFloatToInt16(accumulated_gyro_y_ * 10.0f);
+  latest.gyro_z_rate_integral = armFloatToInt16(accumulated_gyro_z_ * 10.0f);
+  latest.pixel_flow_x_integral = armFloatToInt16(accumulated_flow_x_ * 10.0f);
+  latest.pixel_flow_y_integral = armFloatToInt16(accumulated_flow_y_ * 10.0f);
+  latest.integration_timespan = integration_timespan_;
+  latest.ground_distance = 0;       // no sonar on this module
+  latest.sonar_timestamp = now_us;  // no sonar reading ever: time since boot
   // The firmware divides by a count that can be 0 here; we define that case as quality 0.
-  latest_.qual = accumulated_framecount_ == 0
+  latest.qual = accumulated_framecount_ == 0
                      ? 0
                      : static_cast<uint8_t>(accumulated_quality_ / accumulated_framecount_);
-  latest_.gyro_temperature = gyro_temperature_;
+  latest.gyro_temperature = gyro_temperature_;
+  if (readout_done_) published_ = latest;
+}
+
+I2cIntegralFrame IntegralAccumulator::beginRead() {
+  readout_done_ = false;
+  return published_;
+}
+
+void IntegralAccumulator::endRead(int bytes) {
+  if (bytes >= kFrameEndingReadBytes) readout_done_ = stop_accumulation_ = true;
 }
 
 I2cIntegralFrame IntegralAccumulator::read(int bytes) {
-  if (bytes >= kIntegralFrameBytes) stop_accumulation_ = true;
-  return latest_;
+  const I2cIntegralFrame frame = beginRead();
+  endRead(bytes);
+  return frame;
+}
+
+void IntegralAccumulator::reboot() {
+  const int16_t temperature = gyro_temperature_;
+  *this = IntegralAccumulator(focal_length_mm_);
+  gyro_temperature_ = temperature;
 }
 
 estimator::Readout toReadout(const I2cIntegralFrame& f, int64_t t_us, int range_raw_cm) {

@@ -10,9 +10,14 @@
 
 namespace tunnelsim::sim {
 
-/// sizeof(i2c_integral_frame) on the Cortex-M4: 25 payload bytes padded to 28. The firmware's
-/// I2C handler sets `stop_accumulation` when its transmit index reaches 27 (sizeof − 1).
+/// sizeof(i2c_integral_frame) on the Cortex-M4: 25 payload bytes padded to 28.
 inline constexpr int kIntegralFrameBytes = 28;
+/// The shortest read that ends the frame for the firmware. Its I2C handler sets
+/// `readout_done_frame2` and `stop_accumulation` once its transmit index reaches 27
+/// (sizeof − 1); the index counts bytes loaded into the data register, and an STM32 slave
+/// transmitter loads one byte ahead of the one on the wire (TxE rises as a byte starts to
+/// shift out), so a read of N bytes loads N + 1: N ≥ 26. The 25 payload bytes alone fall short.
+inline constexpr int kFrameEndingReadBytes = 26;
 
 /// The 25-byte payload exactly as it goes over the bus.
 struct I2cIntegralFrame {
@@ -39,13 +44,23 @@ class IntegralAccumulator {
 
   /// Called once per camera frame, after compute_flow, with the boot time of that frame.
   void onFrame(uint32_t boot_time_us, const FlowOutput& flow, const GyroRates& gyro);
-  /// An I2C read of `bytes` bytes from register 0x16: the frame as of the last camera frame.
-  /// A read of the whole padded frame clears the accumulators when the next camera frame
-  /// arrives (the firmware's stop_accumulation flag); a shorter read (e.g. the 25 payload bytes
-  /// only) leaves them running, so the next read carries this one's sums too.
+  /// An I2C read of `bytes` bytes from register 0x16 with no camera frame during it.
   I2cIntegralFrame read(int bytes = kIntegralFrameBytes);
+  /// The same as a transfer with a duration: the register write starts it and the published
+  /// buffer goes out; a camera frame before endRead() is written to the other buffer but not
+  /// published (the firmware swaps only while the bus is idle), and the frame-ending read then
+  /// clears its sums too: that frame's flow never reaches the logger. A read shorter than
+  /// kFrameEndingReadBytes never ends: the buffers stop swapping and every later read returns
+  /// this same frame, until a read long enough ends it.
+  I2cIntegralFrame beginRead();
+  void endRead(int bytes);
+  /// A board reset: every accumulator, flag and buffer as at power-up.
+  void reboot();
 
   void setGyroTemperature(int16_t centi_degc) { gyro_temperature_ = centi_degc; }
+  /// Boot time of the previous frame (0 at power-up: the first valid frame's span then counts
+  /// from boot); for a board that was running before the simulation starts.
+  void setLastFrameTime(uint32_t boot_time_us) { last_time_ = boot_time_us; }
 
  private:
   float focal_length_mm_;
@@ -57,7 +72,8 @@ class IntegralAccumulator {
   uint32_t integration_timespan_ = 0;
   uint32_t last_time_ = 0;            // 0 at boot: the first valid frame's span starts at boot
   int16_t gyro_temperature_ = 2500;
-  I2cIntegralFrame latest_;
+  bool readout_done_ = true;     // the bus is idle: each frame publishes its buffer
+  I2cIntegralFrame published_;   // the buffer a read transmits
 };
 
 /// The logger's view of one read: SI units, stamped with the logger's time and lidar reading.

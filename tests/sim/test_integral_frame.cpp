@@ -61,20 +61,6 @@ TEST(IntegralFrame, GyroIntegralFusesTheMultiplyAddAsTheFirmwareBuildDoes) {
   GTEST_SKIP() << "no rate in the sweep separates fused from unfused";
 }
 
-TEST(IntegralFrame, OnlyAReadOfTheWholePaddedFrameResetsTheAccumulation) {
-  // A reader that clocks out the 25 payload bytes (sizeof of a packed struct) never gets the
-  // handler's index to 27: every later read carries all earlier frames.
-  for (int bytes : {25, 27, 28}) {
-    IntegralAccumulator acc;
-    acc.onFrame(2500, {0.0f, 1.0f, 255}, {});
-    acc.read(bytes);
-    acc.onFrame(5000, {0.0f, 1.0f, 255}, {});
-    const I2cIntegralFrame f = acc.read(bytes);
-    EXPECT_EQ(f.frame_count_since_last_readout, bytes >= 28 ? 1 : 2) << bytes << " bytes";
-    EXPECT_EQ(f.integration_timespan, bytes >= 28 ? 2500u : 5000u) << bytes << " bytes";
-  }
-}
-
 TEST(IntegralFrame, ArmConversionWrapsPastInt16) {
   EXPECT_EQ(armFloatToInt16(1.9f), 1);
   EXPECT_EQ(armFloatToInt16(-1.9f), -1);

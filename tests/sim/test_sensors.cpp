@@ -14,7 +14,7 @@ TEST(LidarLite, CalibrationOfTheModuleRecoversTheRange) {
   o.noise_m = 0.0;
   LidarLite lidar(o, 1);
   for (double r : {0.3, 1.0, 1.87, 3.55, 12.0}) {
-    const int raw = lidar.measure(r);
+    const int raw = lidar.measure(0.0, r);
     // r = 1.07·raw − 100 (cm), within the 1 cm resolution times the scale.
     EXPECT_NEAR((1.07 * raw - 100) / 100.0, r, 0.0107 / 2 + 1e-9) << r;
   }
@@ -22,9 +22,9 @@ TEST(LidarLite, CalibrationOfTheModuleRecoversTheRange) {
 
 TEST(LidarLite, NoReturnOutsideItsRange) {
   LidarLite lidar({}, 1);
-  EXPECT_EQ(lidar.measure(0.01), 0);
-  EXPECT_EQ(lidar.measure(45.0), 0);
-  EXPECT_EQ(lidar.measure(std::numeric_limits<double>::infinity()), 0);
+  EXPECT_EQ(lidar.measure(0.0, 0.01), 0);
+  EXPECT_EQ(lidar.measure(0.0, 45.0), 0);
+  EXPECT_EQ(lidar.measure(0.0, std::numeric_limits<double>::infinity()), 0);
 }
 
 TEST(LidarLite, NoiseHasTheConfiguredSpread) {
@@ -34,7 +34,7 @@ TEST(LidarLite, NoiseHasTheConfiguredSpread) {
   double sum = 0, sum_sq = 0;
   const int n = 4000;
   for (int i = 0; i < n; ++i) {
-    const double r = (1.07 * lidar.measure(2.0) - 100) / 100.0;
+    const double r = (1.07 * lidar.measure(0.0, 2.0) - 100) / 100.0;
     sum += r;
     sum_sq += r * r;
   }

@@ -1,0 +1,53 @@
+#pragma once
+// The PX4Flow board as its logger sees it: the flow firmware, the integral frame behind its I2C
+// register, its uint32 microsecond boot clock, and resets.
+
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "sim/module/faults.hpp"
+#include "sim/module/klt_flow.hpp"
+#include "sim/module/px4flow.hpp"
+#include "sim/module/px4flow_i2c.hpp"
+
+namespace tunnelsim::sim {
+
+enum class FlowMethodKind { Px4Flow, Klt };
+
+struct FlowOptions {
+  FlowMethodKind method = FlowMethodKind::Px4Flow;  ///< px4flow (firmware) or klt (PX4 Gazebo)
+  Px4FlowOptions px4flow;                           ///< firmware parameters
+  KltOptions klt;                                   ///< OpenCV tracker parameters
+};
+
+std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& options);
+
+class Px4FlowBoard {
+ public:
+  Px4FlowBoard(FlowOptions flow, int16_t gyro_temperature_centi_degc, Px4FlowFaults faults);
+
+  /// Whether the board runs at t: false from a reset until it has booted again.
+  bool up(int64_t t_us) const;
+  /// True once, for the first time asked at or after a reset's end: the camera restarts then.
+  bool rebootedBy(int64_t t_us);
+  /// One camera frame at run time t: compute_flow against the previous frame it received, then
+  /// update_TX_buffer stamped with the board's clock.
+  FlowOutput onFrame(int64_t t_us, const cv::Mat& frame, const GyroRates& gyro);
+  /// A read of register 0x16 (see IntegralAccumulator::beginRead).
+  I2cIntegralFrame beginRead() { return integral_.beginRead(); }
+  void endRead(int bytes) { integral_.endRead(bytes); }
+  /// The board's boot clock at run time t: µs since power-up, as uint32 (it wraps).
+  uint32_t clock_us(int64_t t_us) const;
+
+ private:
+  FlowOptions flow_options_;
+  Px4FlowFaults faults_;
+  std::unique_ptr<FlowMethod> flow_;
+  IntegralAccumulator integral_;
+  int64_t power_up_us_;           ///< run time of the last power-up (negative: before the run)
+  int64_t last_frame_us_ = 0;     ///< run time of the last frame the firmware received
+  bool rebooted_ = false;
+};
+
+}  // namespace tunnelsim::sim
