@@ -7,7 +7,7 @@ scene: ../scenes/passenger_tunnel.yaml
 trajectory:
   facing: floor
   standoff_m: 1.0
-  standoff_by_facing_m: {floor: 1.45, ceiling: 1.19}
+  standoff_by_facing_m: {floor: 1.45, ceiling: 1.215}
   start_x_m: 2.0
   distance_m: 50.0
   speed_mps: 0.445256

@@ -23,10 +23,10 @@ parameters:
     step: 0.05
     affects: {surface: [floor]}
   - key: trajectory.standoff_by_facing_m.ceiling
-    start: 1.19
+    start: 1.215
     min: 0.5
     max: 1.45
-    step: 0.05
+    step: 0.025
     affects: {surface: [ceiling]}
   - key: scene.materials.white_ceiling.relief_m   # roughness of the painted render
     start: 0.000308665

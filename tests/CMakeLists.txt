@@ -36,6 +36,12 @@ add_test(NAME SlurmBatch.QuickAsJobArrayMergesToTheUnshardedBatch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_batch_test)
 set_tests_properties(SlurmBatch.QuickAsJobArrayMergesToTheUnshardedBatch PROPERTIES LABELS "long;slurm" TIMEOUT 1200)
 
+# kill -9 at 20 instants, a full disk and a read-only folder (needs root for its tmpfs mounts):
+# labelled; run it with TUNNELSIM_LONG=1 tools/test -L crash.
+add_test(NAME CrashResume.KilledFullAndReadOnlyBatchesResumeByteIdentical
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/crash_resume_test)
+set_tests_properties(CrashResume.KilledFullAndReadOnlyBatchesResumeByteIdentical PROPERTIES LABELS "long;crash" TIMEOUT 1800)
+
 # Every command the README shows, run on the shipped configs cut to 0.3 m runs.
 add_test(NAME ReadmeCommands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test

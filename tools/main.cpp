@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -143,7 +144,11 @@ std::pair<int, int> parseShard(const std::string& text) {
 void plotBatch(const std::string& dir) {
   const fs::path script = fs::path(TUNNELSIM_SOURCE_DIR) / "tools" / "plot_batch";
   const std::string cmd = fmt::format("'{}' '{}'", script.string(), dir);
-  if (std::system(cmd.c_str()) != 0) {
+  const int status = std::system(cmd.c_str());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
+    throw sim::OutputError(fmt::format("{}/plots: cannot write the plots (tools/plot_batch said why)", dir));
+  }
+  if (status != 0) {
     std::cerr << "warning: plots skipped (tools/plot_batch needs /usr/bin/python3 with python3-matplotlib)\n";
   }
 }
@@ -173,7 +178,7 @@ void summarise(const sim::BatchSpec& spec, const std::string& dir) {
     // One column per value of the table's column axis, when the batch has one.
     const sim::BatchAxis* table_columns = sim::findAxis(spec, spec.table_columns);
     const int columns = table_columns ? int(table_columns->values.size()) : 4;
-    cv::imwrite((fs::path(dir) / "contact_sheet.png").string(), sim::composeFrameGrid(frames, columns));
+    sim::writeImageAtomic((fs::path(dir) / "contact_sheet.png").string(), sim::composeFrameGrid(frames, columns));
   }
   plotBatch(dir);
 }
@@ -203,7 +208,7 @@ int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bo
                              terminal ? "   " : "\n")
               << std::flush;
   };
-  fs::create_directories(out);
+  sim::createFolder(out);
   sim::writeFileAtomic((fs::path(out) / "batch.json").string(),
                        nlohmann::json{{"batch_file", fs::absolute(batch_path).lexically_normal().string()}}.dump(2) + "\n");
   const sim::BatchSummary s = sim::runBatch(spec, o);

@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <chrono>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <functional>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -150,6 +152,10 @@ static BatchSpec loadBatchUnchecked(const std::string& path) {
   if (const YAML::Node table = root["table"]) {
     spec.table_rows = table["rows"] ? table["rows"].as<std::string>() : "";
     spec.table_columns = table["columns"] ? table["columns"].as<std::string>() : "";
+    if (table["value"]) spec.table_value = table["value"].as<std::string>();
+    if (spec.table_value != "distance_m" && spec.table_value != "error_m") {
+      p.add(table["value"], "table.value", fmt::format("expected distance_m or error_m, got '{}'", spec.table_value));
+    }
     for (const std::string& axis : {spec.table_rows, spec.table_columns}) {
       if (!names.count(axis)) p.add(table, "table", fmt::format("'{}' is not the name of a matrix axis", axis));
     }
@@ -257,6 +263,12 @@ namespace {
 struct Tally {
   std::atomic<size_t> next{0}, done{0}, failed{0};
   std::atomic<int64_t> frames_done{0}, frames_total{0};
+  std::atomic<bool> stopped{false};  ///< an output error: no worker starts another run
+  char stop_reason[1024] = {};       ///< the first such error, written once by whoever set stopped
+  void stop(const char* reason) {
+    bool expected = false;
+    if (stopped.compare_exchange_strong(expected, true)) std::strncpy(stop_reason, reason, sizeof(stop_reason) - 1);
+  }
 };
 static_assert(std::atomic<size_t>::is_always_lock_free && std::atomic<int64_t>::is_always_lock_free);
 
@@ -309,14 +321,14 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
     tally.frames_total += result.times.frames - nominal;  // the real count, now that it is known
     record["result"] = resultJson(config, result);
     if (o.write_runs) {
-      const std::string dir = (fs::path(o.out_dir) / "runs" / run.id).string();
-      writeRunOutputs(dir, config, result);
       const cv::Mat frame = scenario.view(0.5 * scenario.duration_s()).frame;
-      cv::imwrite((fs::path(dir) / "frame.png").string(), frame);
+      writeRunOutputs((fs::path(o.out_dir) / "runs" / run.id).string(), config, result, frame);
     }
     record["status"] = "ok";
   } catch (const ScenarioCancelled&) {
     throw;
+  } catch (const OutputError&) {
+    throw;  // the output folder's fault, not the run's: the batch stops, the run stays to do
   } catch (const std::exception& e) {
     record["status"] = "failed";
     record["error"] = e.what();
@@ -324,24 +336,27 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
   return record;
 }
 
-/// Appends whole lines to runs.jsonl with single O_APPEND writes.
+/// Appends whole lines to runs.jsonl with single O_APPEND writes: a kill cannot tear one; a
+/// full disk can, and the torn line is dropped by the next --resume (readRuns ignores it).
 class RunsLog {
  public:
-  explicit RunsLog(const std::string& dir) {
-    fs::create_directories(dir);
-    fd_ = ::open((fs::path(dir) / "runs.jsonl").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd_ < 0) throw std::runtime_error(fmt::format("{}/runs.jsonl: cannot open", dir));
+  explicit RunsLog(const std::string& dir) : path_((fs::path(dir) / "runs.jsonl").string()) {
+    createFolder(dir);
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputError(fmt::format("{}: cannot write: {}", path_, std::strerror(errno)));
   }
   ~RunsLog() { ::close(fd_); }
   void append(const nlohmann::json& record) {
     const std::string line = record.dump() + "\n";
     std::lock_guard<std::mutex> lock(mutex_);
-    if (::write(fd_, line.data(), line.size()) != ssize_t(line.size())) {
-      throw std::runtime_error("runs.jsonl: short write");
+    const ssize_t n = ::write(fd_, line.data(), line.size());
+    if (n != ssize_t(line.size())) {
+      throw OutputError(fmt::format("{}: cannot write: {}", path_, n < 0 ? std::strerror(errno) : "disk full"));
     }
   }
 
  private:
+  std::string path_;
   int fd_;
   std::mutex mutex_;
 };
@@ -446,17 +461,19 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   Tally& tally = *shared;
   for (const BatchRun* run : todo) tally.frames_total += nominalFrames(spec, *run);
   auto worker = [&] {
-    for (size_t i; (i = tally.next++) < todo.size();) {
+    for (size_t i; !tally.stopped && (i = tally.next++) < todo.size();) {
       if (o.cancel && o.cancel->load()) return;
-      nlohmann::json record;
       try {
-        record = runOne(spec, *todo[i], o, tally);
+        const nlohmann::json record = runOne(spec, *todo[i], o, tally);
+        log.append(record);
+        if (record["status"] != "ok") ++tally.failed;
+        ++tally.done;
       } catch (const ScenarioCancelled&) {
         return;
+      } catch (const std::exception& e) {  // the output folder failed us: stop, keep what is recorded
+        tally.stop(e.what());
+        return;
       }
-      log.append(record);
-      if (record["status"] != "ok") ++tally.failed;
-      ++tally.done;
     }
   };
   auto report = [&] {
@@ -490,6 +507,10 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   report();
   summary.done = tally.done;
   summary.failed = tally.failed;
+  if (tally.stopped) {
+    throw OutputError(fmt::format("{}; the {} runs recorded in {}/runs.jsonl are kept, --resume goes on",
+                                  tally.stop_reason, readRuns(o.out_dir).size(), o.out_dir));
+  }
   if (!died.empty() && !(o.cancel && o.cancel->load())) {
     throw std::runtime_error(fmt::format("{}: {}; the runs it had under way are not recorded (--resume goes on)",
                                          o.out_dir, died));
@@ -503,22 +524,23 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
 
 double CellValues::mean() const {
   double sum = 0;
-  for (double v : distances_m) sum += v;
-  return distances_m.empty() ? 0.0 : sum / distances_m.size();
+  for (double v : values_m) sum += v;
+  return values_m.empty() ? 0.0 : sum / values_m.size();
 }
 
 double CellValues::spread() const {
-  if (distances_m.size() < 2) return 0.0;
+  if (values_m.size() < 2) return 0.0;
   const double m = mean();
   double ss = 0;
-  for (double v : distances_m) ss += (v - m) * (v - m);
-  return std::sqrt(ss / (distances_m.size() - 1));
+  for (double v : values_m) ss += (v - m) * (v - m);
+  return std::sqrt(ss / (values_m.size() - 1));
 }
 
 CellValues cellValues(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs,
-                      const std::map<std::string, std::string>& labels, const std::string& estimator) {
+                      const std::map<std::string, std::string>& labels, const std::string& estimator,
+                      const std::string& metric) {
   CellValues out;
-  const double ground_truth = spec.reference ? spec.reference->ground_truth_m : 0.0;
+  const double ground_truth = spec.reference && metric == "distance_m" ? spec.reference->ground_truth_m : 0.0;
   for (const auto& [id, j] : runs) {
     const auto run_labels = j.value("labels", nlohmann::json::object());
     const bool matches = std::all_of(labels.begin(), labels.end(), [&](const auto& kv) {
@@ -530,9 +552,9 @@ CellValues cellValues(const BatchSpec& spec, const std::map<std::string, nlohman
       continue;
     }
     const nlohmann::json& result = j["result"];
-    double d = result["estimators"][estimator]["distance_m"].get<double>();
+    double d = result["estimators"][estimator][metric].get<double>();
     if (ground_truth > 0) d *= ground_truth / result["truth_distance_m"].get<double>();
-    out.distances_m.push_back(d);
+    out.values_m.push_back(d);
   }
   return out;
 }
@@ -568,8 +590,9 @@ BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohma
         t.markdown += fmt::format("| {} | {} |", row_name, est);
         for (const std::string& col : cols->labels) {
           const CellValues cell_values =
-              cellValues(spec, runs, {{rows->name, row}, {cols->name, col}, {"variant", variant}}, est);
-          const std::vector<double>& values = cell_values.distances_m;
+              cellValues(spec, runs, {{rows->name, row}, {cols->name, col}, {"variant", variant}}, est,
+                         spec.table_value);
+          const std::vector<double>& values = cell_values.values_m;
           const int failed = cell_values.failed;
           const double mean = cell_values.mean(), spread = cell_values.spread();
           std::optional<double> ref;
@@ -592,7 +615,8 @@ BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohma
       }
     }
   }
-  t.markdown += "\nDistance in metres: the mean over a cell's runs, ± their sample standard deviation where "
+  t.markdown += spec.table_value == "error_m" ? "\nError in metres (the estimate − the run's own truth)" : "\nDistance in metres";
+  t.markdown += ": the mean over a cell's runs, ± their sample standard deviation where "
                 "there are several (seeds), and the field value with the difference where the batch has a reference.\n";
   if (spec.reference && spec.reference->ground_truth_m > 0) {
     t.markdown += fmt::format("Each run's distance is scaled to the reference's {} m (× {} m / the run's own truth).\n",

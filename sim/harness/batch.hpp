@@ -45,6 +45,9 @@ struct BatchSpec {
   std::vector<BatchAxis> axes;
   std::vector<BatchVariant> variants;  ///< empty: one unnamed variant
   std::string table_rows, table_columns;  ///< axis names laid out in the table
+  /// What a table cell shows of each run: the estimator's distance_m, or its error_m against
+  /// the run's own truth (for batches whose rows change the module, not the walk).
+  std::string table_value = "distance_m";
   std::optional<BatchReference> reference;
 };
 
@@ -106,17 +109,18 @@ std::map<std::string, nlohmann::json> readRuns(const std::string& dir);
 /// Writes records in matrix order (by "index"), atomically.
 void writeRuns(const std::string& dir, const std::map<std::string, nlohmann::json>& runs);
 
-/// The distances an estimator reported in the runs that carry all of `labels` (axis name ->
-/// label; "variant" -> variant name, "" for none), scaled to the reference's ground truth when
-/// the batch has one.
+/// What an estimator reported in the runs that carry all of `labels` (axis name -> label;
+/// "variant" -> variant name, "" for none): its `metric` (distance_m or error_m), a distance
+/// scaled to the reference's ground truth when the batch has one.
 struct CellValues {
-  std::vector<double> distances_m;
+  std::vector<double> values_m;
   int failed = 0;                    ///< matching runs that failed
   double mean() const;
   double spread() const;             ///< sample standard deviation (0 for fewer than two)
 };
 CellValues cellValues(const BatchSpec& spec, const std::map<std::string, nlohmann::json>& runs,
-                      const std::map<std::string, std::string>& labels, const std::string& estimator);
+                      const std::map<std::string, std::string>& labels, const std::string& estimator,
+                      const std::string& metric = "distance_m");
 
 /// table.md and table.csv: rows = table_rows × estimator, columns = table_columns; each cell the
 /// mean distance over the other axes (seeds), its spread, and the reference with the error.

@@ -103,8 +103,8 @@ std::vector<FitCell> referenceCells(const BatchSpec& b, const std::map<std::stri
       labels[b.table_rows] = row;
       labels[b.table_columns] = col;
       const CellValues v = cellValues(b, runs, labels, c.estimator);
-      if (v.distances_m.empty() && v.failed == 0) continue;  // not in this batch
-      cells.push_back({row, col, reference, v.mean(), v.spread(), v.distances_m.size(), v.failed});
+      if (v.values_m.empty() && v.failed == 0) continue;  // not in this batch
+      cells.push_back({row, col, reference, v.mean(), v.spread(), v.values_m.size(), v.failed});
     }
   }
   return cells;

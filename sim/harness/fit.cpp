@@ -157,7 +157,7 @@ class Evaluator {
           const CellValues v = cellValues(b, runs, {{rows->name, row}, {cols->name, col}}, b.reference->estimator);
           cell.simulated_m = v.mean();
           cell.spread_m = v.spread();
-          cell.runs = v.distances_m.size();
+          cell.runs = v.values_m.size();
           cell.failed = v.failed;
         }
         point.cells.push_back(cell);

@@ -2,7 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <vector>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -51,19 +58,44 @@ void writeEstimatesCsv(std::ostream& out, const RunResult& result) {
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
   const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("{}: cannot write", temporary));
-    out << content;
-    if (!out.flush()) throw std::runtime_error(fmt::format("{}: write failed", temporary));
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw OutputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+  const char* data = content.data();
+  size_t left = content.size();
+  int error = 0;
+  while (left > 0 && !error) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) error = errno;
+    else data += n, left -= size_t(n);
   }
-  fs::rename(temporary, path);
+  if (::close(fd) != 0 && !error) error = errno;  // a full disk may show only at close
+  if (!error && ::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
+  if (error) {
+    ::unlink(temporary.c_str());
+    throw OutputError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
+  }
 }
 
-void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result) {
-  fs::create_directories(dir);
+void writeImageAtomic(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> png;
+  cv::imencode(".png", image, png);
+  writeFileAtomic(path, std::string(png.begin(), png.end()));
+}
+
+void createFolder(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
+}
+
+void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
+                     const cv::Mat& frame) {
+  createFolder(dir);
   const fs::path base(dir);
-  fs::remove(base / "result.json");  // a stale result must not vouch for new files
+  std::error_code ec;
+  fs::remove(base / "result.json", ec);  // a stale result must not vouch for new files
+  if (ec) throw OutputError(fmt::format("{}: cannot remove: {}", (base / "result.json").string(), ec.message()));
   std::ostringstream log, truth, estimates;
   estimator::writeLog(log, result.log);
   writeTruthCsv(truth, result.truth);
@@ -71,6 +103,7 @@ void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const
   writeFileAtomic((base / "log.csv").string(), log.str());
   writeFileAtomic((base / "truth.csv").string(), truth.str());
   writeFileAtomic((base / "estimates.csv").string(), estimates.str());
+  if (!frame.empty()) writeImageAtomic((base / "frame.png").string(), frame);
   writeFileAtomic((base / "result.json").string(), resultJson(config, result).dump(2) + "\n");
 }
 

@@ -232,13 +232,13 @@ TEST_F(Batch, ReferenceChecksScaleToTheFieldDistanceAndJudgeEveryCell) {
   runBatch(suite.batch, options("r"));
   const auto runs = readRuns((dir_ / "r").string());
   const CellValues leds = cellValues(suite.batch, runs, {{"lighting", "leds"}, {"seed", "1"}}, "standard");
-  ASSERT_EQ(leds.distances_m.size(), 1u);
+  ASSERT_EQ(leds.values_m.size(), 1u);
   for (const auto& [id, j] : runs) {
     if (j["labels"]["lighting"] != "leds" || j["labels"]["seed"] != "1") continue;
     const nlohmann::json& r = j["result"];
     EXPECT_NEAR(r["truth_distance_m"].get<double>(), 0.15, 0.01);
     // A 0.15 m run compared with the 1.5 m field: its distance counts ten times over.
-    EXPECT_DOUBLE_EQ(leds.distances_m[0],
+    EXPECT_DOUBLE_EQ(leds.values_m[0],
                      r["estimators"]["standard"]["distance_m"].get<double>() * 1.5 / r["truth_distance_m"].get<double>());
   }
 
