@@ -22,6 +22,7 @@ add_library(tunnelsim_sim
   harness/batch.cpp
   harness/check.cpp
   harness/fit.cpp
+  harness/run_cost.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
 target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})

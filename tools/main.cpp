@@ -23,6 +23,7 @@
 #include "sim/harness/config.hpp"
 #include "sim/harness/contact_sheet.hpp"
 #include "sim/harness/fit.hpp"
+#include "sim/harness/run_cost.hpp"
 #include "sim/harness/run_output.hpp"
 #include "tools/bench.hpp"
 
@@ -58,8 +59,12 @@ void printSummary(const sim::RunResult& r, double wall_s) {
              1e3 * r.times.other_s / f, wall_s);
 }
 
-int cmdRun(const std::string& scenario_path, const std::string& out_dir, std::optional<uint64_t> seed) {
+int cmdRun(const std::string& scenario_path, const std::string& out_dir, std::optional<uint64_t> seed,
+           bool no_limits) {
   const sim::ScenarioConfig config = load(scenario_path, seed);
+  if (const std::string why = sim::exceedsLimits(sim::estimateRun(config), {}); !why.empty() && !no_limits) {
+    throw UsageError(fmt::format("{}: {}", scenario_path, why));
+  }
   const auto start = std::chrono::steady_clock::now();
   sim::Scenario scenario(config);
   const sim::RunResult result = scenario.run();
@@ -183,13 +188,20 @@ void summarise(const sim::BatchSpec& spec, const std::string& dir) {
   plotBatch(dir);
 }
 
-int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bool resume, const std::string& shard) {
+int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bool resume, const std::string& shard,
+             bool no_limits) {
   const sim::BatchSpec spec = sim::loadBatch(batch_path);
   sim::BatchOptions o;
   o.out_dir = out;
   // Workers are processes (sim::BatchWorkers): llvmpipe renders one context at a time per
   // process, so threads would take turns.
   o.jobs = workerCount(jobs);
+  const sim::BatchCost cost = sim::estimateBatch(spec, sim::expandBatch(spec), o.jobs);
+  if (const std::string why = sim::exceedsLimits(cost, {}); !why.empty() && !no_limits) {
+    throw UsageError(fmt::format("{}: {}", batch_path, why));
+  }
+  std::cerr << fmt::format("{}: {} runs, {} (estimated), ~{:.0f} min on {} workers\n", batch_path, cost.runs,
+                           sim::describe(cost.total), cost.seconds_on_jobs / 60, o.jobs);
   o.resume = resume;
   if (!shard.empty()) std::tie(o.shard, o.shards) = parseShard(shard);
   o.cancel = stopOnSignals();
@@ -249,9 +261,10 @@ int cmdMerge(const std::vector<std::string>& dirs, const std::string& out) {
   return 0;
 }
 
-int cmdCheck(const std::string& suite_path, const std::string& out, const std::string& junit, int jobs, bool resume) {
+int cmdCheck(const std::string& suite_path, const std::string& out, const std::string& junit, int jobs, bool resume,
+             bool no_limits) {
   const sim::CheckSuite suite = sim::loadCheckSuite(suite_path);
-  const int code = cmdBatch(suite.batch.file, out, jobs, resume, "");
+  const int code = cmdBatch(suite.batch.file, out, jobs, resume, "", no_limits);
   const auto outcomes = sim::evaluateChecks(suite, sim::readRuns(out));
   int failures = 0;
   for (const sim::CheckOutcome& o : outcomes) {
@@ -357,11 +370,13 @@ int main(int argc, char** argv) {
   std::string scenario, out, raw, log_path, truth_path, config_path = "configs/floor_leds.yaml";
   std::optional<uint64_t> seed;
   double time_s = 0;
+  bool no_limits = false;
 
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario, write log.csv, truth.csv, result.json");
   run->add_option("scenario", scenario, "scenario YAML")->required();
   run->add_option("--out", out, "output folder")->required();
   run->add_option("--seed", seed, "override the scenario seed");
+  run->add_flag("--no-limits", no_limits, "run even if the estimate exceeds a day or 8 GB");
 
   CLI::App* render = app.add_subcommand("render", "Write the 64x64 frame the PX4Flow sees at a time");
   render->add_option("scenario", scenario, "scenario YAML")->required();
@@ -393,6 +408,7 @@ int main(int argc, char** argv) {
   batch->add_option("--out", out, "output folder (default out/<batch name>)");
   batch->add_option("--jobs", jobs, "worker threads (default: all cores)");
   batch->add_flag("--resume", resume, "skip the runs already in OUT/runs.jsonl");
+  batch->add_flag("--no-limits", no_limits, "run even if the estimate exceeds a day, 8 GB a run or 100,000 runs");
   batch->add_option("--shard", shard, "run only shard K of N (K/N), for clusters");
 
   CLI::App* merge = app.add_subcommand("merge", "Merge the runs of shard folders and make the tables");
@@ -406,6 +422,7 @@ int main(int argc, char** argv) {
   check->add_option("--out", out, "output folder (default out/<suite name>)");
   check->add_option("--junit", junit, "write a JUnit XML report here");
   check->add_option("--jobs", jobs, "worker threads (default: all cores)");
+  check->add_flag("--no-limits", no_limits, "run even if the estimate exceeds a day, 8 GB a run or 100,000 runs");
   check->add_flag("--resume", resume, "keep the runs already recorded in --out (e.g. a finished batch)");
 
   CLI::App* fit = app.add_subcommand("fit", "Fit a batch's parameters to its reference table; print residuals and sensitivities");
@@ -437,7 +454,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmdRun(scenario, out, seed);
+    if (*run) return cmdRun(scenario, out, seed, no_limits);
     if (*render) {
       if (!sheet_dir.empty()) return cmdSheet(scenario, time_s, sheet_dir, seed);
       if (out.empty() && raw.empty()) throw UsageError("render: give --out, --raw or --sheet");
@@ -451,9 +468,9 @@ int main(int argc, char** argv) {
     auto defaultOut = [&](const std::string& file) {
       return out.empty() ? (fs::path("out") / fs::path(file).stem()).string() : out;
     };
-    if (*batch) return cmdBatch(batch_path, defaultOut(batch_path), jobs, resume, shard);
+    if (*batch) return cmdBatch(batch_path, defaultOut(batch_path), jobs, resume, shard, no_limits);
     if (*merge) return cmdMerge(merge_dirs, out);
-    if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs, resume);
+    if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs, resume, no_limits);
     if (*fit) return cmdFit(fit_path, out, jobs, scan_key, scan_steps);
     if (*scene_export) {
       render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);

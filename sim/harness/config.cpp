@@ -272,6 +272,12 @@ void bind(Binder& b, ModuleOptions& m) {
   b.section("gyro", m.gyro);
   b.field("readout_rate_hz", m.readout_rate_hz, Bounds::between(0.1, 1000));
   b.field("i2c_read_bytes", m.i2c_read_bytes, Bounds::between(1, 255));
+  const CameraOptions& c = m.camera;
+  if (b.reading() && m.flow.method == FlowMethodKind::Px4Flow && c.window_px != 64 * c.binning) {
+    b.issue(b.raw("camera"), "camera.window_px",
+            fmt::format("the PX4Flow firmware computes flow on a 64x64 frame: window_px / binning must be 64, got "
+                        "{} / {} (flow.method: klt takes other sizes)", c.window_px, c.binning));
+  }
   b.field("i2c_clock_hz", m.i2c_clock_hz, Bounds::between(1000, 1e6));
   b.field("logger_clock_ppm", m.logger_clock_ppm, Bounds::between(-1000, 1000));
 }

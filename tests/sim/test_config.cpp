@@ -44,6 +44,25 @@ TEST(Config, UnknownKeyGetsLineAndSuggestion) {
   EXPECT_EQ(issues[0], "s.yaml:3: trajectory.speed_mp: unknown key (did you mean 'speed_mps'?)");
 }
 
+TEST(Config, APx4FlowWindowMustBinTo64Pixels) {
+  const auto issues = issuesOf(kScene + "module:\n  camera: {window_px: 752}\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].rfind("s.yaml:3: module.camera.window_px: the PX4Flow firmware computes flow on a 64x64", 0), 0u)
+      << issues[0];
+  EXPECT_TRUE(issuesOf(kScene + "module:\n  camera: {window_px: 752}\n  flow: {method: klt}\n").empty());
+}
+
+TEST(Config, FaultsAreReadWithTheirBounds) {
+  const ScenarioConfig c = fromText(kScene + "faults:\n  lidar: {dropout_rate_hz: 0.5}\n  i2c: {read_jitter_s: 0.01}\n");
+  EXPECT_EQ(c.faults.lidar.dropout_rate_hz, 0.5);
+  EXPECT_EQ(c.faults.i2c.read_jitter_s, 0.01);
+  const auto issues = issuesOf(kScene + "faults:\n  camera: {drop_probability: 2}\n  gyro: {stuck_at: 1}\n");
+  ASSERT_EQ(issues.size(), 2u);
+  EXPECT_NE(issues[0].find("faults.camera.drop_probability"), std::string::npos) << issues[0];
+  EXPECT_NE(issues[1].find("faults.gyro.stuck_at: unknown key (did you mean 'stuck_at_s'?)"), std::string::npos) << issues[1];
+  EXPECT_FALSE(issuesOf(kScene + "module:\n  gyro: {range_dps: 300}\n").empty());
+}
+
 TEST(Config, EveryProblemIsReportedAtOnce) {
   const auto issues = issuesOf(kScene +
                                "trajectory:\n"
