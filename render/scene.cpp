@@ -182,19 +182,18 @@ namespace tunnelsim::render {
 namespace {
 
 constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices;
-constexpr unsigned kImportLimitS = 30;  // a tunnel mesh imports in seconds; some malformed files never finish
 
 /// Imports the file once in a child process first: assimp (Debian's build keeps its
 /// assertions) aborts or crashes on some malformed files, and a crash inside it is still ours.
-/// A file that kills the child, or keeps it busy past kImportLimitS, is rejected here instead of
+/// A file that kills the child, or keeps it busy past `limit_s`, is rejected here instead of
 /// taking the caller down.
-void rejectFilesThatCrashTheImporter(const std::string& file) {
+void rejectFilesThatCrashTheImporter(const std::string& file, unsigned limit_s) {
   const pid_t child = ::fork();
   if (child < 0) throw SceneError(fmt::format("{}: cannot check mesh: fork: {}", file, std::strerror(errno)));
   if (child == 0) {
     for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) std::signal(sig, SIG_DFL);  // die quietly
     if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
-    ::alarm(kImportLimitS);
+    ::alarm(limit_s);
     Assimp::Importer importer;
     importer.ReadFile(file, kImportFlags);
     ::_exit(0);  // whatever it made of the file, it survived
@@ -204,8 +203,8 @@ void rejectFilesThatCrashTheImporter(const std::string& file) {
   }
   // Killed, stopped by a memory-error checker's own report, or still at it after the limit.
   if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM) {
-    throw SceneError(fmt::format("{}: cannot load mesh: the importer did not finish in {} s: a malformed file", file,
-                                 kImportLimitS));
+    throw SceneError(fmt::format("{}: cannot load mesh: the importer did not finish in {} s (mesh.import_limit_s): "
+                                 "a malformed file", file, limit_s));
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw SceneError(fmt::format("{}: cannot load mesh: the importer crashed on it ({} {}): a malformed file", file,
@@ -218,7 +217,7 @@ void rejectFilesThatCrashTheImporter(const std::string& file) {
 
 Scene loadMeshScene(const SceneOptions& options) {
   const MeshOptions& mesh = options.mesh;
-  rejectFilesThatCrashTheImporter(mesh.file);
+  rejectFilesThatCrashTheImporter(mesh.file, mesh.import_limit_s);
   Assimp::Importer importer;
   const aiScene* ai = importer.ReadFile(mesh.file, kImportFlags);
   if (!ai || !ai->mRootNode) {

@@ -76,6 +76,8 @@ struct MeshOptions {
   std::map<std::string, std::string> materials;   ///< mesh or material name -> our material
   std::string default_material;                   ///< for names not listed (empty: error)
   double axis_height_m = 1.5;                     ///< height of the tunnel axis (module placement)
+  /// A tunnel mesh imports in seconds; an import that runs longer is a malformed file.
+  unsigned import_limit_s = 30;
 };
 
 struct SceneOptions {

@@ -97,6 +97,9 @@ void bind(sim::Binder& b, MeshOptions& m) {
   b.stringMap("materials", m.materials);
   b.field("default_material", m.default_material);
   b.field("axis_height_m", m.axis_height_m);
+  int limit = int(m.import_limit_s);
+  b.field("import_limit_s", limit, sim::Bounds::between(1, 3600));
+  m.import_limit_s = unsigned(std::clamp(limit, 1, 3600));
 }
 }  // namespace tunnelsim::render
 
