@@ -262,80 +262,99 @@ const cv::Mat& faultedRadiance(const cv::Mat& radiance, double flash_gain, doubl
 
 }  // namespace
 
-RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {
-  const ModuleOptions& m = config_.module;
-  const FaultOptions& faults = config_.faults;
-  const uint64_t seed = config_.seed;
-  const int64_t lidar_us = periodUs(m.lidar.rate_hz);
-  const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
-  const int64_t transfer_us = transferDuration_us(m.i2c_read_bytes, m.i2c_clock_hz);
-
-  cv::RNG camera_rng(streamSeed(seed, "camera_noise"));
-  Gyro gyro(m.gyro, faults.gyro, streamSeed(seed, "gyro"));
-  LidarLite lidar(m.lidar, streamSeed(seed, "lidar"), faults.lidar, streamSeed(seed, "faults/lidar"));
-  Px4FlowBoard board(m.flow, static_cast<int16_t>(std::lround(m.gyro.temperature_degc * 100)), faults.px4flow);
-  ReadSchedule reads(m.readout_rate_hz, m.logger_clock_ppm, faults.i2c, streamSeed(seed, "faults/i2c"));
-  BurstProcess flashes(faults.camera.flash_rate_hz, faults.camera.flash_s, streamSeed(seed, "faults/flash"));
-  std::mt19937_64 drop_rng(streamSeed(seed, "faults/frame_drop"));
-  std::bernoulli_distribution dropped(faults.camera.drop_probability);
-
-  RunResult result;
-  int64_t next_lidar_us = 0, read_ends_us = -1;  // -1: the bus is idle
+/// What the module carries through one run: its sensors, the board, the Teensy's reads, the
+/// faults' own streams, and the bus between them.
+struct Scenario::ModuleRun {
+  ModuleRun(const ScenarioConfig& c)
+      : camera_rng(streamSeed(c.seed, "camera_noise")),
+        gyro(c.module.gyro, c.faults.gyro, streamSeed(c.seed, "gyro")),
+        lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar")),
+        board(c.module.flow, static_cast<int16_t>(std::lround(c.module.gyro.temperature_degc * 100)), c.faults.px4flow),
+        reads(c.module.readout_rate_hz, c.module.logger_clock_ppm, c.faults.i2c, streamSeed(c.seed, "faults/i2c")),
+        flashes(c.faults.camera.flash_rate_hz, c.faults.camera.flash_s, streamSeed(c.seed, "faults/flash")),
+        drop_rng(streamSeed(c.seed, "faults/frame_drop")),
+        dropped(c.faults.camera.drop_probability),
+        transfer_us(transferDuration_us(c.module.i2c_read_bytes, c.module.i2c_clock_hz)),
+        lidar_us(periodUs(c.module.lidar.rate_hz)) {}
+  cv::RNG camera_rng;
+  Gyro gyro;
+  LidarLite lidar;
+  Px4FlowBoard board;
+  ReadSchedule reads;
+  BurstProcess flashes;
+  std::mt19937_64 drop_rng;
+  std::bernoulli_distribution dropped;
+  const int64_t transfer_us, lidar_us;
+  int64_t next_lidar_us = 0;
+  int64_t read_ends_us = -1;  ///< -1: the bus is idle
   int range_raw_cm = 0;
   int64_t valid_frames = 0;
-  int64_t frame_us = camera_.framePeriod_us();
   cv::Mat frame;
+};
+
+RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {
+  const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
+  ModuleRun module(config_);
+  RunResult result;
+  int64_t frame_us = camera_.framePeriod_us();
   for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
     if (cancel && cancel->load()) throw ScenarioCancelled();
     if (frames_done) frames_done->fetch_add(1, std::memory_order_relaxed);
-    const double t = t_us * 1e-6;
-    if (read_ends_us >= 0 && read_ends_us <= t_us) {
-      board.endRead(m.i2c_read_bytes);
-      read_ends_us = -1;
+    if (module.read_ends_us >= 0 && module.read_ends_us <= t_us) {
+      module.board.endRead(config_.module.i2c_read_bytes);
+      module.read_ends_us = -1;
     }
-    if (board.rebootedBy(t_us)) camera_ = CameraSensor(config_.module.camera);
-    const auto t0 = Clock::now();
-    const bool board_up = board.up(t_us);
-    if (board_up) {
-      const render::RenderedView& view = exposeAt(t);
-      const auto t1 = Clock::now();
-      const double flash = flashes.active(t) ? faults.camera.flash_gain : 0.0;
-      camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), camera_rng, frame);
-      const auto t2 = Clock::now();
-      const GyroRates rates = gyro.read(t, trajectory_->omega_camera(t));
-      if (!dropped(drop_rng)) valid_frames += board.onFrame(t_us, frame, rates).quality > 0;
-      const auto t3 = Clock::now();
-      result.times.render_s += seconds(t0, t1);
-      result.times.camera_s += seconds(t1, t2);
-      result.times.flow_s += seconds(t2, t3);
-    }
+    if (module.board.rebootedBy(t_us)) camera_ = CameraSensor(config_.module.camera);
+    if (module.board.up(t_us)) captureFrame(t_us, module, result.times);
     frame_us = camera_.framePeriod_us();  // AEC has set the next exposure
-    const auto t3 = Clock::now();
-
-    // Every read before the next frame sees the state this frame left.
-    while (reads.next().t_us < t_us + frame_us && reads.next().t_us <= end_us) {
-      const ReadSchedule::Read read = reads.next();
-      reads.advance();
-      for (; next_lidar_us <= read.t_us; next_lidar_us += lidar_us) {
-        range_raw_cm = lidar.measure(next_lidar_us * 1e-6,
-                                     rangeAlong(trajectory_->T_world_camera(next_lidar_us * 1e-6), m.lidar_offset_m));
-      }
-      if (read.missed || !board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
-      if (read_ends_us >= 0) board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
-      result.log.push_back(toReadout(board.beginRead(), read.t_us, range_raw_cm));
-      read_ends_us = read.t_us + transfer_us;
-      const double tr = read.t_us * 1e-6;
-      const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
-      result.truth.push_back({read.t_us, Tr.translation(), trajectory_->alongTrack(tr), trajectory_->speed(tr),
-                              rangeAlong(Tr, Eigen::Vector3d::Zero())});
-    }
-    result.times.other_s += seconds(t3, Clock::now());
+    const auto t0 = Clock::now();
+    logReads(std::min(t_us + frame_us, end_us + 1), module, result);
+    result.times.other_s += seconds(t0, Clock::now());
     ++result.times.frames;
   }
-  summariseFlow(result, valid_frames);
+  summariseFlow(result, module.valid_frames);
   result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
   score(result);
   return result;
+}
+
+void Scenario::captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times) {
+  const FaultOptions& faults = config_.faults;
+  const double t = t_us * 1e-6;
+  const auto t0 = Clock::now();
+  const render::RenderedView& view = exposeAt(t);
+  const auto t1 = Clock::now();
+  const double flash = module.flashes.active(t) ? faults.camera.flash_gain : 0.0;
+  camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), module.camera_rng,
+                  module.frame);
+  const auto t2 = Clock::now();
+  const GyroRates rates = module.gyro.read(t, trajectory_->omega_camera(t));
+  if (!module.dropped(module.drop_rng)) module.valid_frames += module.board.onFrame(t_us, module.frame, rates).quality > 0;
+  const auto t3 = Clock::now();
+  times.render_s += seconds(t0, t1);
+  times.camera_s += seconds(t1, t2);
+  times.flow_s += seconds(t2, t3);
+}
+
+void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result) const {
+  const ModuleOptions& m = config_.module;
+  // Every read before the next frame sees the state this frame left.
+  while (module.reads.next().t_us < before_us) {
+    const ReadSchedule::Read read = module.reads.next();
+    module.reads.advance();
+    for (; module.next_lidar_us <= read.t_us; module.next_lidar_us += module.lidar_us) {
+      const double tl = module.next_lidar_us * 1e-6;
+      module.range_raw_cm = module.lidar.measure(tl, rangeAlong(trajectory_->T_world_camera(tl), m.lidar_offset_m));
+    }
+    if (read.missed || !module.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
+    if (module.read_ends_us >= 0) module.board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
+    result.log.push_back(toReadout(module.board.beginRead(), read.t_us, module.range_raw_cm));
+    module.read_ends_us = read.t_us + module.transfer_us;
+    const double tr = read.t_us * 1e-6;
+    const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
+    result.truth.push_back({read.t_us, Tr.translation(), trajectory_->alongTrack(tr), trajectory_->speed(tr),
+                            rangeAlong(Tr, Eigen::Vector3d::Zero())});
+  }
 }
 
 void Scenario::summariseFlow(RunResult& result, int64_t valid_frames) {

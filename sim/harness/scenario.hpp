@@ -186,6 +186,11 @@ class Scenario {
   std::pair<double, double> laserSpeckle() const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
   static void summariseFlow(RunResult& result, int64_t valid_frames);
+  struct ModuleRun;
+  /// One camera frame through the camera, its faults, the gyro and the board.
+  void captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times);
+  /// The Teensy's reads before `before_us`: the lidar readings, the I2C transfers, log and truth rows.
+  void logReads(int64_t before_us, ModuleRun& module, RunResult& result) const;
 
   ScenarioConfig config_;
   render::Scene scene_;
