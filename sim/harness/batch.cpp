@@ -582,7 +582,7 @@ BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohma
   t.markdown += "\n|---|---|";
   for (size_t i = 0; i < cols->labels.size(); ++i) t.markdown += "---|";
   t.markdown += "\n";
-  t.csv = "variant,row,estimator,column,mean_m,spread_m,runs,failed,reference_m,error_m\n";
+  t.csv = "variant,row,estimator,column,mean_m,spread_m,runs,failed,reference_m,error_m,value\n";
   for (const std::string& variant : variants) {
     for (const std::string& row : rows->labels) {
       for (const std::string& est : estimators) {
@@ -605,11 +605,11 @@ BatchTables makeTables(const BatchSpec& spec, const std::map<std::string, nlohma
           if (ref && !values.empty()) cell += fmt::format(" (field {:.2f}, {:+.2f})", *ref, mean - *ref);
           if (failed) cell += fmt::format(" [{} failed]", failed);
           t.markdown += " " + cell + " |";
-          t.csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", variant, row, est, col,
+          t.csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", variant, row, est, col,
                                values.empty() ? "" : fmt::format("{:.4f}", mean),
                                values.empty() ? "" : fmt::format("{:.4f}", spread), values.size(), failed,
                                ref ? fmt::format("{:.4f}", *ref) : "",
-                               ref && !values.empty() ? fmt::format("{:.4f}", mean - *ref) : "");
+                               ref && !values.empty() ? fmt::format("{:.4f}", mean - *ref) : "", spec.table_value);
         }
         t.markdown += "\n";
       }
