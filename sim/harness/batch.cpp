@@ -228,6 +228,11 @@ std::string runScenarioText(const BatchSpec& spec, const BatchRun& run) {
   return e.c_str();
 }
 
+ScenarioConfig loadRunConfig(const BatchSpec& spec, const BatchRun& run) {
+  return loadScenarioText(runScenarioText(spec, run), fmt::format("{} (run {})", spec.file, run.id),
+                          fs::path(spec.base_file).parent_path().string());
+}
+
 std::map<std::string, nlohmann::json> readRuns(const std::string& dir) {
   std::map<std::string, nlohmann::json> runs;
   std::ifstream in(fs::path(dir) / "runs.jsonl");
@@ -252,7 +257,7 @@ void writeRuns(const std::string& dir, const std::map<std::string, nlohmann::jso
   });
   std::string text;
   for (const nlohmann::json* j : ordered) text += j->dump() + "\n";
-  fs::create_directories(dir);
+  createFolder(dir);
   writeFileAtomic((fs::path(dir) / "runs.jsonl").string(), text);
 }
 
@@ -289,11 +294,6 @@ class SharedTally {
   Tally* tally_;
 };
 
-/// One run's scenario: the base with its overrides, errors naming the run.
-ScenarioConfig loadRunConfig(const BatchSpec& spec, const BatchRun& run) {
-  return loadScenarioText(runScenarioText(spec, run), fmt::format("{} (run {})", spec.file, run.id),
-                          fs::path(spec.base_file).parent_path().string());
-}
 
 /// A run's camera frames at the nominal rate (0 for a run whose config does not load: it
 /// will be recorded as failed, having run no frame).

@@ -14,6 +14,8 @@
 
 namespace tunnelsim::sim {
 
+struct ScenarioConfig;
+
 /// One axis of the matrix: a config key path and its values, each with a label.
 struct BatchAxis {
   std::string name;                  ///< label of the axis (defaults to the key path)
@@ -68,6 +70,8 @@ BatchSpec loadBatch(const std::string& path);
 std::vector<BatchRun> expandBatch(const BatchSpec& spec);
 /// The scenario YAML of one run: the base with the run's overrides applied.
 std::string runScenarioText(const BatchSpec& spec, const BatchRun& run);
+/// That scenario loaded, its errors naming the run; throws ConfigError.
+ScenarioConfig loadRunConfig(const BatchSpec& spec, const BatchRun& run);
 
 /// Where a batch stands: runs, and camera frames over all workers (the total is the runs'
 /// nominal frame counts, corrected to the real count as each run ends).

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/harness/config.hpp"
 
 namespace tunnelsim::sim {
 namespace {
@@ -58,8 +57,7 @@ BatchCost estimateBatch(const BatchSpec& spec, const std::vector<BatchRun>& runs
   for (size_t k = 0; k < n; ++k) {
     const BatchRun& run = runs[k * runs.size() / n];
     try {
-      const RunCost r = estimateRun(loadScenarioText(runScenarioText(spec, run), spec.file,
-                                                     std::filesystem::path(spec.base_file).parent_path().string()));
+      const RunCost r = estimateRun(loadRunConfig(spec, run));
       sum.frames += r.frames;
       sum.readouts += r.readouts;
       sum.seconds += r.seconds;

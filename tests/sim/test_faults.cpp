@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "sim/harness/scenario.hpp"
 #include "sim/module/faults.hpp"
@@ -224,7 +225,7 @@ void expectSaneTracks(const RunResult& r, const std::string& fault) {
   }
 }
 
-RunResult runWith(void (*apply)(ScenarioConfig&)) {
+RunResult runWith(const std::function<void(ScenarioConfig&)>& apply) {
   ScenarioConfig c = faultRun();
   apply(c);
   Scenario s(c);
@@ -250,11 +251,11 @@ TEST(FaultRuns, EveryFaultKeepsEveryEstimatorFiniteAndNeverDecreasing) {
       {"gyro bias step", [](ScenarioConfig& c) { c.faults.gyro.bias_step_at_s = 0.5; }},
   };
   for (const FaultCase& fc : cases) {
-    ScenarioConfig c = faultRun();
-    fc.apply(c);
-    c.estimators.standard.gyro_compensation = true;  // so the gyro's faults reach an estimator
-    Scenario s(c);
-    expectSaneTracks(s.run(), fc.name);
+    expectSaneTracks(runWith([&](ScenarioConfig& c) {
+                       fc.apply(c);
+                       c.estimators.standard.gyro_compensation = true;  // so the gyro's faults reach an estimator
+                     }),
+                     fc.name);
   }
 }
 
