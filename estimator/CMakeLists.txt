@@ -1,5 +1,10 @@
 add_library(tunnelsim_estimator
   sensor_log.cpp
+  measurement.cpp
+  paper.cpp
+  hold_last.cpp
+  imu_prediction.cpp
+  kalman.cpp
   estimators.cpp
   score.cpp
 )

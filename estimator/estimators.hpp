@@ -1,126 +1,32 @@
 #pragma once
-// Distance estimators of the paper (standard, prediction). Each reads one readout at a time,
-// exactly as the Teensy on the module would, and never sees ground truth.
+// Every distance estimator a run and a replay score, by name. Each reads one readout at a time,
+// exactly as the Teensy on the module would, and never sees ground truth:
+//   standard, prediction          the paper's (estimator/paper.hpp)
+//   hold_last                     the baseline the paper leaves out (estimator/hold_last.hpp)
+//   imu_prediction                the paper's future work (estimator/imu_prediction.hpp)
+//   kalman                        flow, lidar and accelerometer fused (estimator/kalman.hpp)
 
-#include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "estimator/sensor_log.hpp"
+#include "estimator/hold_last.hpp"
+#include "estimator/imu_prediction.hpp"
+#include "estimator/kalman.hpp"
+#include "estimator/paper.hpp"
 
 namespace tunnelsim::estimator {
 
-/// Which flow component measures travel. `norm` is the path length in the image plane and does
-/// not depend on how the module is turned about its optical axis.
-enum class FlowAxis { Norm, X, Y };
-
-/// Options shared by every estimator: how the log's raw values become an angle and a range.
-struct MeasurementOptions {
-  FlowAxis axis = FlowAxis::Norm;     ///< flow component used for θ
-  double range_scale = 1.07;          ///< module calibration r = scale·raw + offset (cm)
-  double range_offset_cm = -100.0;    ///< module calibration offset (cm)
-  bool gyro_compensation = false;     ///< subtract the gyro integral from the flow integral
-};
-
-/// Turns one readout into the angle θ (rad) and tracks the last valid lidar range.
-class Measurement {
- public:
-  explicit Measurement(MeasurementOptions options = {}) : options_(options) {}
-  double angleRad(const Readout& r) const;
-  /// Range in metres from this readout's lidar value; a zero (no return) or a value that
-  /// calibrates to no positive range keeps the last one.
-  double updateRange(const Readout& r);
-  const MeasurementOptions& options() const { return options_; }
-
- private:
-  MeasurementOptions options_;
-  double range_m_ = 0.0;
-};
-
-class Estimator {
- public:
-  virtual ~Estimator() = default;
-  /// Consumes the next readout and returns the distance travelled so far (m).
-  virtual double update(const Readout& r) = 0;
-};
-
-/// s = Σ θ·r over every readout, whatever its quality.
-class StandardEstimator final : public Estimator {
- public:
-  explicit StandardEstimator(MeasurementOptions m = {}) : measure_(m) {}
-  double update(const Readout& r) override;
-
- private:
-  Measurement measure_;
-  double distance_m_ = 0.0;
-};
-
-/// How the per-sample predictions v_predicted[i] become one velocity.
-enum class PredictionCombine {
-  Mean,          ///< mean of v_predicted (the natural reading of the paper)
-  Median,        ///< median of v_predicted (robust to one bad sample)
-  LeastSquares,  ///< least-squares line through (t[i], v[i]), evaluated at t_p
-};
-
-/// What "the velocity received" is. Over a read interval Δt the good branch adds θ·r, the
-/// displacement of the whole interval (frames the sensor left out count as no motion), and the
-/// bad branch adds v·Δt; only v = θ·r/Δt makes the two measure the same thing. Dividing by the
-/// integration timespan instead gives the speed over the valid frames alone: a readout whose one
-/// valid frame matched noise (a timespan of one frame) then yields a speed 40 times too large
-/// for every bad readout it bridges.
-enum class PredictionVelocity {
-  ReadInterval,         ///< v = θ·r / Δt, Δt the time since the previous read (default)
-  IntegrationTimespan,  ///< v = θ·r / integration_timespan (the sensor's valid-frame time)
-};
-
-struct PredictionOptions {
-  MeasurementOptions measurement;      ///< how θ and r are read
-  int quality_threshold = 100;         ///< readouts with quality above it are measured
-  /// Good velocities remembered (j+1 in the paper). 10 at the module's 10 Hz readout is 1 s:
-  /// two strides of a walking carrier (1.8 Hz), so a prediction does not extrapolate the
-  /// surge of half a step.
-  int history = 10;
-  PredictionCombine combine = PredictionCombine::Mean;  ///< how predictions are combined
-  bool clamp_negative = true;          ///< a predicted speed below zero becomes zero
-  PredictionVelocity velocity = PredictionVelocity::ReadInterval;  ///< how v is read
-};
-
-/// The paper's prediction algorithm: while quality is above the threshold, distance grows by
-/// θ·r and v = θ·r/Δt is remembered (Δt per PredictionVelocity); below it, the velocity is
-/// extrapolated from the history (a[i] = (v[j]−v[i])/(t[j]−t[i]),
-/// v_pred[i] = v[i] + (t_p−t[i])·a[i]) and the readout's interval is bridged with it. Samples
-/// are stamped at their interval's midpoint and t_p is the midpoint of the bridged interval, so
-/// a linearly changing speed is bridged exactly.
-class PredictionEstimator final : public Estimator {
- public:
-  explicit PredictionEstimator(PredictionOptions options = {});
-  double update(const Readout& r) override;
-  /// Velocity predicted for time t_p (s) from the current history; 0 without history.
-  double predict(double t_p) const;
-
- private:
-  struct Sample {
-    double t_s;
-    double v_mps;
-  };
-  PredictionOptions options_;
-  Measurement measure_;
-  std::deque<Sample> history_;
-  double distance_m_ = 0.0;
-  int64_t last_t_us_ = 0;
-  bool started_ = false;
-};
-
-/// The estimators every run and replay scores, by name.
 struct EstimatorsOptions {
   MeasurementOptions standard;     ///< "standard": the paper's s = Σ θ·r
   PredictionOptions prediction;    ///< "prediction": the paper's prediction algorithm
   /// Also run "prediction_<other reading>": the prediction with the other velocity reading, so
   /// a table shows what the choice does.
   bool compare_velocity_readings = true;
+  HoldLastOptions hold_last;            ///< "hold_last"
+  ImuPredictionOptions imu_prediction;  ///< "imu_prediction"
+  KalmanOptions kalman;                 ///< "kalman"
 };
 
 struct NamedEstimator {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -55,6 +56,14 @@ constexpr ColumnDomain kDomains[] = {
     {"qual", 0, 255, true},
     {"range_raw_cm", 0, 65535, true},              // Lidar Lite's 16-bit register
 };
+/// The optional accelerometer columns: a count and the increments of a ±16 g part summed over
+/// at most 65535 samples at 1 kHz (any real module stays far inside).
+constexpr ColumnDomain kImuDomains[] = {
+    {"imu_samples", 0, 65535, true},
+    {"imu_dv_x_mps", -1e4, 1e4, false},
+    {"imu_dv_y_mps", -1e4, 1e4, false},
+    {"imu_dv_z_mps", -1e4, 1e4, false},
+};
 
 /// The cell as a number the column can hold, else a LogError naming what was expected.
 double parseCell(const std::string& text, const std::string& where, const ColumnDomain& d) {
@@ -83,7 +92,18 @@ const std::vector<std::string>& logColumns() {
       "ground_distance_m",
       "gyro_temperature_degc",
       "qual",
-      "range_raw_cm"};
+      "range_raw_cm",
+      "imu_samples",
+      "imu_dv_x_mps",
+      "imu_dv_y_mps",
+      "imu_dv_z_mps"};
+  return columns;
+}
+
+double loggedImuDv(double dv_mps) { return std::round(dv_mps * 1e7) / 1e7; }
+
+const std::vector<std::string>& imuColumns() {
+  static const std::vector<std::string> columns(logColumns().end() - 4, logColumns().end());
   return columns;
 }
 
@@ -91,12 +111,13 @@ void writeLog(std::ostream& out, const SensorLog& log) {
   out << fmt::format("{}\n", fmt::join(logColumns(), ","));
   for (const Readout& r : log) {
     // The integer I2C fields are exact in these decimal formats, so a log round-trips.
-    out << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{:.3f},{:.2f},{},{}\n",
+    out << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{:.3f},{:.2f},{},{},{},{:.7f},{:.7f},{:.7f}\n",
                        r.t_us, r.frame_count_since_last_readout, r.pixel_flow_x_integral_rad,
                        r.pixel_flow_y_integral_rad, r.gyro_x_rate_integral_rad,
                        r.gyro_y_rate_integral_rad, r.gyro_z_rate_integral_rad,
                        r.integration_timespan_us, r.sonar_timestamp_us, r.ground_distance_m,
-                       r.gyro_temperature_degc, r.quality, r.range_raw_cm);
+                       r.gyro_temperature_degc, r.quality, r.range_raw_cm, r.imu_samples,
+                       r.imu_dv_x_mps, r.imu_dv_y_mps, r.imu_dv_z_mps);
   }
 }
 
@@ -106,6 +127,9 @@ Readout parseRow(const std::vector<std::string>& cells, std::map<std::string, si
                  const Readout* previous) {
   std::map<std::string, double> v;
   for (const ColumnDomain& d : kDomains) v[d.column] = parseCell(cells[index[d.column]], where, d);
+  if (index.count("imu_samples")) {
+    for (const ColumnDomain& d : kImuDomains) v[d.column] = parseCell(cells[index[d.column]], where, d);
+  }
   Readout r;
   r.t_us = static_cast<int64_t>(v["t_us"]);
   r.frame_count_since_last_readout = static_cast<uint16_t>(v["frame_count_since_last_readout"]);
@@ -120,6 +144,10 @@ Readout parseRow(const std::vector<std::string>& cells, std::map<std::string, si
   r.gyro_temperature_degc = v["gyro_temperature_degc"];
   r.quality = static_cast<int>(v["qual"]);
   r.range_raw_cm = static_cast<int>(v["range_raw_cm"]);
+  r.imu_samples = static_cast<int>(v["imu_samples"]);
+  r.imu_dv_x_mps = v["imu_dv_x_mps"];
+  r.imu_dv_y_mps = v["imu_dv_y_mps"];
+  r.imu_dv_z_mps = v["imu_dv_z_mps"];
   if (previous && r.t_us <= previous->t_us) {
     throw LogError(fmt::format("{}: column 't_us': must increase (got {} after {})", where, r.t_us, previous->t_us));
   }
@@ -134,9 +162,15 @@ SensorLog readLog(std::istream& in, const std::string& source, LogReadOptions op
   const std::vector<std::string> header = splitCsv(line);
   std::map<std::string, size_t> index;
   for (size_t i = 0; i < header.size(); ++i) index[header[i]] = i;
+  const std::vector<std::string>& imu = imuColumns();
+  const bool has_imu = std::any_of(imu.begin(), imu.end(), [&](const std::string& c) { return index.count(c) > 0; });
   for (const std::string& column : logColumns()) {
-    if (!index.count(column)) {
-      throw LogError(fmt::format("{}:1: header lacks column '{}'", source, column));
+    const bool optional = !has_imu && std::find(imu.begin(), imu.end(), column) != imu.end();
+    if (!index.count(column) && !optional) {
+      throw LogError(fmt::format("{}:1: header lacks column '{}'{}", source, column,
+                                 std::count(imu.begin(), imu.end(), column)
+                                     ? " (the imu_* columns come all together or not at all)"
+                                     : ""));
     }
   }
   SensorLog log;

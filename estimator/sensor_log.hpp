@@ -1,6 +1,7 @@
 #pragma once
 // The sensor log: one row per I2C readout of the PX4Flow integral frame, plus the latest
-// Lidar Lite reading, exactly what the real module's logger writes. Estimators read only this.
+// Lidar Lite reading and the accelerometer's velocity increment since the previous row,
+// exactly what the real module's logger writes. Estimators read only this.
 
 #include <cstdint>
 #include <iosfwd>
@@ -25,6 +26,11 @@ struct Readout {
   double gyro_temperature_degc = 0;
   int quality = 0;                          ///< 0..255, mean over valid frames
   int range_raw_cm = 0;                     ///< Lidar Lite raw reading, 0 = no return
+  /// The Teensy's accelerometer: samples summed since the previous row (0: none, or a log
+  /// written without the imu_* columns), and their sum × sample period, i.e. the velocity
+  /// increment Σ f·Δt of the specific force f in the camera frame (m/s; gravity included).
+  int imu_samples = 0;
+  double imu_dv_x_mps = 0, imu_dv_y_mps = 0, imu_dv_z_mps = 0;
 };
 
 using SensorLog = std::vector<Readout>;
@@ -37,6 +43,11 @@ class LogError : public std::runtime_error {
 
 /// The CSV header, in column order.
 const std::vector<std::string>& logColumns();
+/// The accelerometer's columns: a log has all of them or none (a module without one).
+const std::vector<std::string>& imuColumns();
+/// A velocity increment as the logger writes it, with 7 decimals (m/s): k / 10⁷ is the double
+/// nearest the decimal it prints, so a log read back holds the very value the run scored.
+double loggedImuDv(double dv_mps);
 
 struct LogReadOptions {
   bool skip_bad_rows = false;  ///< drop a row the module could not have written, instead of failing

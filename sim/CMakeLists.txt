@@ -10,6 +10,7 @@ add_library(tunnelsim_sim
   module/klt_flow.cpp
   module/lidar.cpp
   module/gyro.cpp
+  module/imu.cpp
   module/faults.cpp
   module/px4flow_board.cpp
   module/read_schedule.cpp

@@ -11,6 +11,7 @@ endfunction()
 
 tunnelsim_test(estimator_tests
   estimator/test_estimators.cpp
+  estimator/test_estimators_beyond.cpp
   estimator/test_sensor_log.cpp)
 tunnelsim_test(render_tests
   render/test_renderer.cpp)

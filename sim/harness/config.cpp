@@ -42,6 +42,33 @@ void bind(sim::Binder& b, PredictionOptions& o) {
            {{"read_interval", PredictionVelocity::ReadInterval},
             {"integration_timespan", PredictionVelocity::IntegrationTimespan}});
 }
+
+void bind(sim::Binder& b, HoldLastOptions& o) {
+  bind(b, o.measurement);
+  b.field("quality_threshold", o.quality_threshold, sim::Bounds::between(0, 255));
+}
+
+void bind(sim::Binder& b, ImuPredictionOptions& o) {
+  bind(b, o.measurement);
+  b.field("quality_threshold", o.quality_threshold, sim::Bounds::between(0, 255));
+  b.field("bias_time_s", o.bias_time_s, sim::Bounds::between(0.01, 1e6));
+  b.field("clamp_negative", o.clamp_negative);
+}
+
+void bind(sim::Binder& b, KalmanOptions& o) {
+  bind(b, o.measurement);
+  b.field("quality_threshold", o.quality_threshold, sim::Bounds::between(0, 255));
+  b.field("flow_noise_mps", o.flow_noise_mps, sim::Bounds::between(1e-6, 1e3));
+  b.field("range_noise_m", o.range_noise_m, sim::Bounds::between(0, 10));
+  b.field("accel_noise_mps2_rt_hz", o.accel_noise_mps2_rt_hz, sim::Bounds::between(1e-6, 1e3));
+  b.field("motion_noise_mps2_rt_hz", o.motion_noise_mps2_rt_hz, sim::Bounds::between(1e-6, 1e3));
+  b.field("bias_walk_mps2_rt_s", o.bias_walk_mps2_rt_s, sim::Bounds::between(0, 1e3));
+  b.field("initial_speed_sigma_mps", o.initial_speed_sigma_mps, sim::Bounds::between(0, 1e3));
+  b.field("initial_bias_sigma_mps2", o.initial_bias_sigma_mps2, sim::Bounds::between(0, 1e3));
+  b.field("gate_sigma", o.gate_sigma, sim::Bounds::between(0.1, 1e3));
+  b.field("max_rejections", o.max_rejections, sim::Bounds::between(1, 100000));
+  b.field("clamp_negative", o.clamp_negative);
+}
 }  // namespace tunnelsim::estimator
 
 // ---- scene options -----------------------------------------------------------------------
@@ -261,6 +288,22 @@ void bind(Binder& b, GyroOptions& g) {
   }
 }
 
+void bind(Binder& b, ImuOptions& a) {
+  b.field("enabled", a.enabled);
+  b.field("rate_hz", a.rate_hz, Bounds::between(1, 10000));
+  b.field("noise_density_mps2_rt_hz", a.noise_density_mps2_rt_hz, Bounds::atLeast(0));
+  b.field("bandwidth_hz", a.bandwidth_hz, Bounds::between(1, 10000));
+  b.field("bias_sigma_mps2", a.bias_sigma_mps2, Bounds::between(0, 100));
+  b.field("bias_walk_mps2_rt_s", a.bias_walk_mps2_rt_s, Bounds::between(0, 100));
+  b.field("scale_error_sigma", a.scale_error_sigma, Bounds::between(0, 1));
+  b.field("vibration_mps2", a.vibration_mps2, Bounds::between(0, 1000));
+  b.field("vibration_hz", a.vibration_hz, Bounds::between(0, 10000));
+  b.field("range_g", a.range_g);
+  if (b.reading() && a.range_g != 2 && a.range_g != 4 && a.range_g != 8 && a.range_g != 16) {
+    b.issue(b.raw("range_g"), "range_g", "expected 2, 4, 8 or 16 (the accelerometer's full-scale settings)");
+  }
+}
+
 void bind(Binder& b, ModuleOptions& m) {
   b.section("camera", m.camera);
   b.section("flow", m.flow);
@@ -273,6 +316,7 @@ void bind(Binder& b, ModuleOptions& m) {
   b.section("lidar", m.lidar);
   b.field("lidar_offset_m", m.lidar_offset_m);
   b.section("gyro", m.gyro);
+  b.section("imu", m.imu);
   b.field("readout_rate_hz", m.readout_rate_hz, Bounds::between(0.1, 1000));
   b.field("i2c_read_bytes", m.i2c_read_bytes, Bounds::between(1, 255));
   const CameraOptions& c = m.camera;
@@ -337,6 +381,9 @@ void bind(Binder& b, EstimatorsOptions& e) {
   b.section("standard", e.standard);
   b.section("prediction", e.prediction);
   b.field("compare_velocity_readings", e.compare_velocity_readings);
+  b.section("hold_last", e.hold_last);
+  b.section("imu_prediction", e.imu_prediction);
+  b.section("kalman", e.kalman);
 }
 
 // ---- the scenario ------------------------------------------------------------------------

@@ -251,6 +251,14 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
 
 namespace {
 
+/// The row's accelerometer columns, at the resolution the logger writes them.
+void writeImuColumns(const ImuSum& sum, estimator::Readout& r) {
+  r.imu_samples = sum.samples;
+  r.imu_dv_x_mps = estimator::loggedImuDv(sum.dv_mps.x());
+  r.imu_dv_y_mps = estimator::loggedImuDv(sum.dv_mps.y());
+  r.imu_dv_z_mps = estimator::loggedImuDv(sum.dv_mps.z());
+}
+
 /// The view as the faulted camera receives it: a flash adds a saturating lamp, a fogged lens
 /// scatters a share of the image into a uniform veil. Returns `radiance` itself when healthy.
 const cv::Mat& faultedRadiance(const cv::Mat& radiance, double flash_gain, double fog_share, cv::Mat& scratch) {
@@ -275,7 +283,9 @@ struct Scenario::ModuleRun {
         drop_rng(streamSeed(c.seed, "faults/frame_drop")),
         dropped(c.faults.camera.drop_probability),
         transfer_us(transferDuration_us(c.module.i2c_read_bytes, c.module.i2c_clock_hz)),
-        lidar_us(periodUs(c.module.lidar.rate_hz)) {}
+        lidar_us(periodUs(c.module.lidar.rate_hz)),
+        accelerometer(c.module.imu, streamSeed(c.seed, "imu")),
+        imu_us(c.module.imu.enabled ? periodUs(c.module.imu.rate_hz) : 0) {}
   cv::RNG camera_rng;
   Gyro gyro;
   LidarLite lidar;
@@ -286,6 +296,10 @@ struct Scenario::ModuleRun {
   std::bernoulli_distribution dropped;
   const int64_t transfer_us, lidar_us;
   int64_t next_lidar_us = 0;
+  Accelerometer accelerometer;
+  const int64_t imu_us;       ///< 0: no accelerometer
+  int64_t next_imu_us = 0;
+  ImuSum imu_sum;             ///< what the Teensy has summed since its last row
   int64_t read_ends_us = -1;  ///< -1: the bus is idle
   int range_raw_cm = 0;
   int64_t valid_frames = 0;
@@ -346,14 +360,28 @@ void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result)
       const double tl = module.next_lidar_us * 1e-6;
       module.range_raw_cm = module.lidar.measure(tl, rangeAlong(trajectory_->T_world_camera(tl), m.lidar_offset_m));
     }
+    sumAccelerometer(read.t_us, module);
     if (read.missed || !module.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
     if (module.read_ends_us >= 0) module.board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
     result.log.push_back(toReadout(module.board.beginRead(), read.t_us, module.range_raw_cm));
+    writeImuColumns(module.imu_sum, result.log.back());
+    module.imu_sum = {};
     module.read_ends_us = read.t_us + module.transfer_us;
     const double tr = read.t_us * 1e-6;
     const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
     result.truth.push_back({read.t_us, Tr.translation(), trajectory_->alongTrack(tr), trajectory_->speed(tr),
                             rangeAlong(Tr, Eigen::Vector3d::Zero())});
+  }
+}
+
+void Scenario::sumAccelerometer(int64_t until_us, ModuleRun& module) const {
+  if (module.imu_us == 0) return;
+  if (module.next_imu_us == 0) module.next_imu_us = module.imu_us;
+  const double period_s = module.imu_us * 1e-6;
+  for (; module.next_imu_us <= until_us; module.next_imu_us += module.imu_us) {
+    const double t = module.next_imu_us * 1e-6;
+    module.imu_sum.dv_mps += module.accelerometer.sample(t, trajectory_->specificForce_camera(t)) * period_s;
+    ++module.imu_sum.samples;
   }
 }
 

@@ -15,6 +15,7 @@
 #include "sim/module/camera_sensor.hpp"
 #include "sim/module/faults.hpp"
 #include "sim/module/gyro.hpp"
+#include "sim/module/imu.hpp"
 #include "sim/module/px4flow_board.hpp"
 #include "sim/module/klt_flow.hpp"
 #include "sim/module/lidar.hpp"
@@ -65,6 +66,7 @@ struct ModuleOptions {
   LidarOptions lidar;              ///< rangefinder
   Eigen::Vector3d lidar_offset_m{-0.04, 0.0, 0.0};  ///< from the lens, camera frame, parallel axis
   GyroOptions gyro;                ///< PX4Flow's L3GD20
+  ImuOptions imu;                  ///< the Teensy's accelerometer
   double readout_rate_hz = 10.0;   ///< Teensy reads the integral frame this often
   /// Bytes the Teensy clocks out of register 0x16 per read: the whole padded frame (28) resets
   /// the sensor's accumulation, fewer leave it running (see IntegralAccumulator::read).
@@ -191,6 +193,8 @@ class Scenario {
   void captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times);
   /// The Teensy's reads before `before_us`: the lidar readings, the I2C transfers, log and truth rows.
   void logReads(int64_t before_us, ModuleRun& module, RunResult& result) const;
+  /// The Teensy's accelerometer samples up to `until_us`, summed.
+  void sumAccelerometer(int64_t until_us, ModuleRun& module) const;
 
   ScenarioConfig config_;
   render::Scene scene_;

@@ -125,4 +125,18 @@ Eigen::Vector3d Trajectory::omega_camera(double t) const {
   return roll_rate * Eigen::Vector3d(std::cos(nod), 0.0, std::sin(nod)) + nod_rate * Eigen::Vector3d::UnitY();
 }
 
+Eigen::Vector3d Trajectory::acceleration_world(double t) const {
+  constexpr double h = 5e-4;
+  // Inside the run, so the start and stop of a constant-speed walk are not read as a kick.
+  t = std::clamp(t, h, std::max(h, duration_s_ - h));
+  const Eigen::Vector3d p0 = T_world_camera(t - h).translation(), p1 = T_world_camera(t).translation(),
+                        p2 = T_world_camera(t + h).translation();
+  return (p2 - 2.0 * p1 + p0) / (h * h);
+}
+
+Eigen::Vector3d Trajectory::specificForce_camera(double t) const {
+  const Eigen::Vector3d gravity_world(0.0, 0.0, -kGravity_mps2);  // world z is up
+  return T_world_camera(t).linear().transpose() * (acceleration_world(t) - gravity_world);
+}
+
 }  // namespace tunnelsim::sim

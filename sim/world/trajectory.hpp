@@ -5,6 +5,8 @@
 
 namespace tunnelsim::sim {
 
+inline constexpr double kGravity_mps2 = 9.80665;  ///< standard gravity
+
 /// The surface the module's camera (and lidar, LED) point at.
 enum class Facing { Floor, LeftWall, RightWall, Ceiling };
 
@@ -56,6 +58,12 @@ class Trajectory {
   Eigen::Isometry3d T_world_camera(double t) const;
   /// Angular velocity of the camera in the camera frame (rad/s): what a gyro on it measures.
   Eigen::Vector3d omega_camera(double t) const;
+  /// Acceleration of the camera centre in the world frame (m/s²), by a central difference of
+  /// the pose over ±0.5 ms: exact for the quadratic pieces, 10⁻⁴ relative for a 2 Hz gait.
+  Eigen::Vector3d acceleration_world(double t) const;
+  /// What an accelerometer fixed to the camera measures: the specific force a − g in the
+  /// camera frame (m/s²); at rest it reads +9.81 m/s² upwards.
+  Eigen::Vector3d specificForce_camera(double t) const;
 
   /// Unit vector from the camera towards the faced surface at rest (world frame).
   static Eigen::Vector3d facingDirection(Facing facing);

@@ -108,5 +108,31 @@ TEST(EndToEnd, ModulePlacedAtItsStandoffFromTheFacedSurface) {
   EXPECT_THROW(Scenario{far}, ScenarioError);
 }
 
+
+TEST(EndToEnd, TheLoggedAccelerometerIncrementsSumToTheChangeOfSpeed) {
+  ScenarioConfig c = test::floorLeds(3.0);
+  c.trajectory.profile = SpeedProfile::Trapezoid;
+  c.trajectory.speed_mps = 0.8;
+  c.trajectory.accel_mps2 = 0.4;
+  c.module.imu.bias_sigma_mps2 = 0.0;  // so the sum is the trajectory's own
+  c.module.imu.bias_walk_mps2_rt_s = 0.0;
+  Scenario scenario(c);
+  const RunResult r = scenario.run();
+  double dv_x = 0, dv_z = 0;
+  int samples = 0;
+  size_t k = 0;
+  for (; k < r.log.size() && r.truth[k].t_us <= 2000000; ++k) {  // the 2 s of acceleration
+    dv_x += r.log[k].imu_dv_x_mps;
+    dv_z += r.log[k].imu_dv_z_mps;
+    samples += r.log[k].imu_samples;
+  }
+  const double t = samples / c.module.imu.rate_hz;
+  EXPECT_NEAR(t, r.truth[k - 1].t_us * 1e-6, 2.0 / c.module.imu.rate_hz);
+  // The speed gained (the gait's surge on top of 0.4 m/s² × 2 s) within the scale error (1 %σ),
+  // the nod's gravity leak and the noise.
+  EXPECT_NEAR(dv_x, r.truth[k - 1].speed_mps, 0.05);
+  EXPECT_NEAR(dv_z / t, -kGravity_mps2, 0.05 * kGravity_mps2);  // camera z points down at the floor
+}
+
 }  // namespace
 }  // namespace tunnelsim::sim

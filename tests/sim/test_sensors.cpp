@@ -3,8 +3,10 @@
 #include <cmath>
 
 #include "sim/module/camera_sensor.hpp"
+#include "sim/module/imu.hpp"
 #include "sim/module/lidar.hpp"
 #include "sim/random.hpp"
+#include "sim/world/trajectory.hpp"
 
 namespace tunnelsim::sim {
 namespace {
@@ -83,6 +85,66 @@ TEST(CameraSensor, SameGeneratorStateGivesTheSameFrame) {
   const cv::Mat fa = cam.capture(radiance, a), fb = cam.capture(radiance, b);
   EXPECT_EQ(cv::norm(fa, fb, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(fa, cam.capture(radiance, a), cv::NORM_INF), 0.0);  // the stream moves on
+}
+
+
+TEST(Accelerometer, ReadsTheSpecificForceWithItsBiasNoiseAndQuantisation) {
+  ImuOptions o;
+  o.vibration_mps2 = 0;
+  Accelerometer ideal = [&] {
+    ImuOptions clean = o;
+    clean.noise_density_mps2_rt_hz = clean.bias_sigma_mps2 = clean.bias_walk_mps2_rt_s = clean.scale_error_sigma = 0;
+    return Accelerometer(clean, 1);
+  }();
+  const Eigen::Vector3d f(0.3, -0.2, kGravity_mps2);
+  const Eigen::Vector3d read = ideal.sample(0.002, f);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(read[i], f[i], o.lsb_mps2() / 2 + 1e-12);
+    EXPECT_NEAR(std::remainder(read[i], o.lsb_mps2()), 0.0, 1e-12);  // a whole number of LSB
+  }
+  // The noisy part: the mean over 10,000 samples is f + its turn-on bias (σ 0.1 m/s²), the spread
+  // is the noise density over the filter's bandwidth.
+  Accelerometer real(o, 7);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
+  const int n = 10000;
+  for (int k = 1; k <= n; ++k) {
+    const Eigen::Vector3d s = real.sample(k * 0.002, f) - f;
+    sum += s;
+    sq += s.cwiseProduct(s);
+  }
+  const Eigen::Vector3d mean = sum / n;
+  const double sigma = o.noise_density_mps2_rt_hz * std::sqrt(o.bandwidth_hz);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(std::abs(mean[i]), 4 * o.bias_sigma_mps2 + 0.03 * std::abs(f[i]));
+    EXPECT_NEAR(std::sqrt(sq[i] / n - mean[i] * mean[i]), sigma, 0.2 * sigma);
+  }
+  EXPECT_NE(mean[0], mean[1]);  // each axis its own bias
+}
+
+TEST(Accelerometer, ClipsAtItsFullScale) {
+  ImuOptions o;
+  o.range_g = 2;
+  Accelerometer a(o, 1);
+  EXPECT_NEAR(a.sample(0.002, Eigen::Vector3d(100, -100, 0))[0], 32767 * o.lsb_mps2(), 1e-12);
+  EXPECT_NEAR(a.sample(0.004, Eigen::Vector3d(100, -100, 0))[1], -32768 * o.lsb_mps2(), 1e-12);
+}
+
+TEST(Accelerometer, TrajectorySpecificForceIsGravityAtRestAndTheAccelerationInMotion) {
+  TrajectoryOptions o;
+  o.profile = SpeedProfile::Trapezoid;
+  o.speed_mps = 1.0;
+  o.accel_mps2 = 0.5;
+  o.facing = Facing::Floor;
+  const Trajectory floor(o, Eigen::Vector3d::Zero());
+  // Accelerating along the tunnel (camera x); the floor-facing camera's z points down, so the
+  // upward specific force of gravity reads −g on z.
+  const Eigen::Vector3d f = floor.specificForce_camera(1.0);
+  EXPECT_NEAR(f.x(), 0.5, 1e-6);
+  EXPECT_NEAR(f.y(), 0.0, 1e-9);
+  EXPECT_NEAR(f.z(), -kGravity_mps2, 1e-6);
+  EXPECT_NEAR(floor.specificForce_camera(floor.duration_s() / 2).x(), 0.0, 1e-6);  // cruise
+  o.facing = Facing::Ceiling;
+  EXPECT_NEAR(Trajectory(o, Eigen::Vector3d::Zero()).specificForce_camera(1.0).z(), kGravity_mps2, 1e-6);
 }
 
 }  // namespace

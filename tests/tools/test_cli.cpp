@@ -64,7 +64,7 @@ TEST_F(Cli, RunWritesLogTruthAndResult) {
             "t_us,frame_count_since_last_readout,pixel_flow_x_integral_rad,pixel_flow_y_integral_rad,"
             "gyro_x_rate_integral_rad,gyro_y_rate_integral_rad,gyro_z_rate_integral_rad,"
             "integration_timespan_us,sonar_timestamp_us,ground_distance_m,gyro_temperature_degc,qual,"
-            "range_raw_cm");
+            "range_raw_cm,imu_samples,imu_dv_x_mps,imu_dv_y_mps,imu_dv_z_mps");
   EXPECT_TRUE(fs::exists(dir_ / "out/truth.csv"));
 
   // The same log replayed gives the same standard distance.

@@ -1,0 +1,97 @@
+#include "estimator/kalman.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tunnelsim::estimator {
+
+KalmanEstimator::KalmanEstimator(KalmanOptions options) : options_(options), measure_(options.measurement) {
+  P_[1][1] = options.initial_speed_sigma_mps * options.initial_speed_sigma_mps;
+  P_[2][2] = options.initial_bias_sigma_mps2 * options.initial_bias_sigma_mps2;
+}
+
+void KalmanEstimator::predict(double dt_s, double accel, bool has_accel) {
+  const double t = dt_s, k = has_accel ? 1.0 : 0.0;
+  const double F[3][3] = {{0, t, -0.5 * t * t * k}, {0, 1, -t * k}, {0, 0, 1}};
+  const double u = k * (accel - x_[2]);
+  const double x[3] = {x_[1] * t + 0.5 * u * t * t, x_[1] + u * t, x_[2]};
+  double FP[3][3] = {}, next[3][3] = {};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int m = 0; m < 3; ++m) FP[i][j] += F[i][m] * P_[m][j];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int m = 0; m < 3; ++m) next[i][j] += FP[i][m] * F[j][m];
+  const double noise = has_accel ? options_.accel_noise_mps2_rt_hz : options_.motion_noise_mps2_rt_hz;
+  const double q = noise * noise;
+  next[0][0] += q * t * t * t / 3;
+  next[0][1] += q * t * t / 2;
+  next[1][0] += q * t * t / 2;
+  next[1][1] += q * t;
+  if (has_accel) next[2][2] += options_.bias_walk_mps2_rt_s * options_.bias_walk_mps2_rt_s * t;
+  std::copy(x, x + 3, x_);
+  std::copy(&next[0][0], &next[0][0] + 9, &P_[0][0]);
+}
+
+bool KalmanEstimator::correct(double z_m, double share, double r_m2) {
+  const double innovation = z_m - share * x_[0];
+  const double S = share * share * P_[0][0] + r_m2;
+  if (innovation * innovation > options_.gate_sigma * options_.gate_sigma * S) return false;
+  double K[3];
+  for (int i = 0; i < 3; ++i) K[i] = share * P_[i][0] / S;
+  for (int i = 0; i < 3; ++i) x_[i] += K[i] * innovation;
+  double next[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) next[i][j] = P_[i][j] - K[i] * share * P_[0][j];
+  std::copy(&next[0][0], &next[0][0] + 9, &P_[0][0]);
+  return true;
+}
+
+void KalmanEstimator::anchor(double z_m, double share, double r_m2, double dt_s, double end_speed_offset) {
+  x_[0] = z_m / share;
+  x_[1] = x_[0] / dt_s + end_speed_offset;
+  for (int i = 0; i < 3; ++i) P_[0][i] = P_[i][0] = P_[1][i] = P_[i][1] = 0.0;
+  P_[0][0] = r_m2 / (share * share);
+  P_[1][1] = P_[0][0] / (dt_s * dt_s);
+  anchored_ = true;
+  rejections_ = 0;
+}
+
+double KalmanEstimator::update(const Readout& r) {
+  const double range_m = measure_.updateRange(r);
+  const double z_m = measure_.angleRad(r) * range_m;
+  const double dt_s = interval_.next_us(r) * 1e-6;
+  const bool measured = dt_s > 0 && range_m > 0 && goodFlow(r, options_.quality_threshold);
+  if (!anchored_ && !measured) {
+    distance_m_ += z_m;  // nothing to predict from yet: take what the sensor says
+    return distance_m_;
+  }
+  const bool has_accel = r.imu_samples > 0;
+  const double accel = meanForwardAccel_mps2(r, dt_s);
+  // The interval's mean speed lags its end speed by half the interval's change of speed.
+  const double end_speed_offset = has_accel ? 0.5 * (accel - x_[2]) * dt_s : 0.0;
+  double R = 0, share = 0;
+  if (measured) {
+    share = std::min(1.0, r.integration_timespan_us * 1e-6 / dt_s);
+    const double flow_sigma = dt_s * options_.flow_noise_mps * 255.0 / r.quality;
+    const double range_sigma = z_m * options_.range_noise_m / range_m;
+    R = flow_sigma * flow_sigma * share + range_sigma * range_sigma;
+  }
+  if (!anchored_) {
+    anchor(z_m, share, R, dt_s, end_speed_offset);
+  } else {
+    predict(dt_s, accel, has_accel);
+    if (measured) {
+      if (correct(z_m, share, R)) {
+        rejections_ = 0;
+      } else if (++rejections_ >= options_.max_rejections) {
+        anchor(z_m, share, R, dt_s, end_speed_offset);  // disagreed too long to all be spikes
+      }
+    }
+  }
+  if (options_.clamp_negative) x_[0] = std::max(x_[0], 0.0), x_[1] = std::max(x_[1], 0.0);
+  distance_m_ += x_[0];
+  return distance_m_;
+}
+
+}  // namespace tunnelsim::estimator

@@ -1,0 +1,31 @@
+#include "estimator/measurement.hpp"
+
+#include <cmath>
+
+namespace tunnelsim::estimator {
+
+double Measurement::angleRad(const Readout& r) const {
+  double x = r.pixel_flow_x_integral_rad;
+  double y = r.pixel_flow_y_integral_rad;
+  if (options_.gyro_compensation) {
+    // A pure rotation makes each flow integral equal the gyro integral about the same axis.
+    x -= r.gyro_x_rate_integral_rad;
+    y -= r.gyro_y_rate_integral_rad;
+  }
+  switch (options_.axis) {
+    case FlowAxis::X: return std::abs(x);
+    case FlowAxis::Y: return std::abs(y);
+    case FlowAxis::Norm: break;
+  }
+  return std::hypot(x, y);
+}
+
+double Measurement::updateRange(const Readout& r) {
+  // 0 is the Lidar Lite's "no return"; a raw value the calibration maps to no range at all
+  // (below 93 cm raw) can only be a fault. Either way the last good range stands.
+  const double range_m = (options_.range_scale * r.range_raw_cm + options_.range_offset_cm) / 100.0;
+  if (r.range_raw_cm > 0 && range_m > 0) range_m_ = range_m;
+  return range_m_;
+}
+
+}  // namespace tunnelsim::estimator

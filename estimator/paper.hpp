@@ -1,0 +1,76 @@
+#pragma once
+// The paper's two distance estimators: standard and prediction.
+
+#include <deque>
+
+#include "estimator/measurement.hpp"
+
+namespace tunnelsim::estimator {
+
+/// s = Σ θ·r over every readout, whatever its quality.
+class StandardEstimator final : public Estimator {
+ public:
+  explicit StandardEstimator(MeasurementOptions m = {}) : measure_(m) {}
+  double update(const Readout& r) override;
+
+ private:
+  Measurement measure_;
+  double distance_m_ = 0.0;
+};
+
+/// How the per-sample predictions v_predicted[i] become one velocity.
+enum class PredictionCombine {
+  Mean,          ///< mean of v_predicted (the natural reading of the paper)
+  Median,        ///< median of v_predicted (robust to one bad sample)
+  LeastSquares,  ///< least-squares line through (t[i], v[i]), evaluated at t_p
+};
+
+/// What "the velocity received" is. Over a read interval Δt the good branch adds θ·r, the
+/// displacement of the whole interval (frames the sensor left out count as no motion), and the
+/// bad branch adds v·Δt; only v = θ·r/Δt makes the two measure the same thing. Dividing by the
+/// integration timespan instead gives the speed over the valid frames alone: a readout whose one
+/// valid frame matched noise (a timespan of one frame) then yields a speed 40 times too large
+/// for every bad readout it bridges.
+enum class PredictionVelocity {
+  ReadInterval,         ///< v = θ·r / Δt, Δt the time since the previous read (default)
+  IntegrationTimespan,  ///< v = θ·r / integration_timespan (the sensor's valid-frame time)
+};
+
+struct PredictionOptions {
+  MeasurementOptions measurement;      ///< how θ and r are read
+  int quality_threshold = 100;         ///< readouts with quality above it are measured
+  /// Good velocities remembered (j+1 in the paper). 10 at the module's 10 Hz readout is 1 s:
+  /// two strides of a walking carrier (1.8 Hz), so a prediction does not extrapolate the
+  /// surge of half a step.
+  int history = 10;
+  PredictionCombine combine = PredictionCombine::Mean;  ///< how predictions are combined
+  bool clamp_negative = true;          ///< a predicted speed below zero becomes zero
+  PredictionVelocity velocity = PredictionVelocity::ReadInterval;  ///< how v is read
+};
+
+/// The paper's prediction algorithm: while quality is above the threshold, distance grows by
+/// θ·r and v = θ·r/Δt is remembered (Δt per PredictionVelocity); below it, the velocity is
+/// extrapolated from the history (a[i] = (v[j]−v[i])/(t[j]−t[i]),
+/// v_pred[i] = v[i] + (t_p−t[i])·a[i]) and the readout's interval is bridged with it. Samples
+/// are stamped at their interval's midpoint and t_p is the midpoint of the bridged interval, so
+/// a linearly changing speed is bridged exactly.
+class PredictionEstimator final : public Estimator {
+ public:
+  explicit PredictionEstimator(PredictionOptions options = {});
+  double update(const Readout& r) override;
+  /// Velocity predicted for time t_p (s) from the current history; 0 without history.
+  double predict(double t_p) const;
+
+ private:
+  struct Sample {
+    double t_s;
+    double v_mps;
+  };
+  PredictionOptions options_;
+  Measurement measure_;
+  std::deque<Sample> history_;
+  ReadInterval interval_;
+  double distance_m_ = 0.0;
+};
+
+}  // namespace tunnelsim::estimator
