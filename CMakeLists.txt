@@ -25,6 +25,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(NLopt REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(TUNNELSIM_SANITIZE)

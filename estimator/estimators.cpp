@@ -13,20 +13,32 @@ DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log) {
   return track;
 }
 
+const std::vector<std::string>& estimatorNames() {
+  static const std::vector<std::string> names = {"standard", "prediction", "hold_last", "imu_prediction", "kalman"};
+  return names;
+}
+
+std::unique_ptr<Estimator> makeEstimator(const std::string& name, const EstimatorsOptions& options) {
+  if (name == "standard") return std::make_unique<StandardEstimator>(options.standard);
+  if (name == "prediction") return std::make_unique<PredictionEstimator>(options.prediction);
+  if (name == "hold_last") return std::make_unique<HoldLastEstimator>(options.hold_last);
+  if (name == "imu_prediction") return std::make_unique<ImuPredictionEstimator>(options.imu_prediction);
+  if (name == "kalman") return std::make_unique<KalmanEstimator>(options.kalman);
+  return nullptr;
+}
+
 std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options) {
   std::vector<NamedEstimator> set;
-  set.push_back({"standard", std::make_unique<StandardEstimator>(options.standard)});
-  set.push_back({"prediction", std::make_unique<PredictionEstimator>(options.prediction)});
-  if (options.compare_velocity_readings) {
-    PredictionOptions other = options.prediction;
-    const bool read_interval = other.velocity == PredictionVelocity::ReadInterval;
-    other.velocity = read_interval ? PredictionVelocity::IntegrationTimespan : PredictionVelocity::ReadInterval;
-    set.push_back({read_interval ? "prediction_integration_timespan" : "prediction_read_interval",
-                   std::make_unique<PredictionEstimator>(other)});
+  for (const std::string& name : estimatorNames()) {
+    set.push_back({name, makeEstimator(name, options)});
+    if (name == "prediction" && options.compare_velocity_readings) {
+      PredictionOptions other = options.prediction;
+      const bool read_interval = other.velocity == PredictionVelocity::ReadInterval;
+      other.velocity = read_interval ? PredictionVelocity::IntegrationTimespan : PredictionVelocity::ReadInterval;
+      set.push_back({read_interval ? "prediction_integration_timespan" : "prediction_read_interval",
+                     std::make_unique<PredictionEstimator>(other)});
+    }
   }
-  set.push_back({"hold_last", std::make_unique<HoldLastEstimator>(options.hold_last)});
-  set.push_back({"imu_prediction", std::make_unique<ImuPredictionEstimator>(options.imu_prediction)});
-  set.push_back({"kalman", std::make_unique<KalmanEstimator>(options.kalman)});
   return set;
 }
 

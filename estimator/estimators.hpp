@@ -34,6 +34,11 @@ struct NamedEstimator {
   std::unique_ptr<Estimator> estimator;
 };
 
+/// The names makeEstimator knows, each the name of its options' section.
+const std::vector<std::string>& estimatorNames();
+/// A fresh instance of one estimator by name; null for a name it does not know.
+std::unique_ptr<Estimator> makeEstimator(const std::string& name, const EstimatorsOptions& options);
+
 /// One fresh instance of each estimator the options name, in table order.
 std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options);
 

@@ -21,4 +21,7 @@ struct Score {
 
 Score score(const DistanceTrack& estimate, const ReferenceTrack& reference);
 
+/// A truth.csv (columns t_us and distance_m, any others ignored); throws LogError "file:line: ...".
+ReferenceTrack readReferenceFile(const std::string& path);
+
 }  // namespace tunnelsim::estimator

@@ -23,6 +23,7 @@ add_library(tunnelsim_sim
   harness/batch.cpp
   harness/check.cpp
   harness/fit.cpp
+  harness/tune.cpp
   harness/run_cost.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
@@ -30,4 +31,4 @@ target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunnelsim_sim
   PUBLIC tunnelsim::estimator tunnelsim::render Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
          opencv_core opencv_imgproc opencv_imgcodecs opencv_video opencv_features2d
-  PRIVATE fmt::fmt)
+  PRIVATE fmt::fmt NLopt::nlopt)

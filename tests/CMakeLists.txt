@@ -24,6 +24,7 @@ tunnelsim_test(sim_tests
   sim/test_sensors.cpp
   sim/test_faults.cpp
   sim/test_run_cost.cpp
+  sim/test_tune.cpp
   sim/test_end_to_end.cpp
   sim/test_realism.cpp
   sim/test_batch.cpp

@@ -25,6 +25,7 @@
 #include "sim/harness/fit.hpp"
 #include "sim/harness/run_cost.hpp"
 #include "sim/harness/run_output.hpp"
+#include "sim/harness/tune.hpp"
 #include "tools/bench.hpp"
 
 namespace {
@@ -276,6 +277,32 @@ int cmdCheck(const std::string& suite_path, const std::string& out, const std::s
   return failures > 0 || code != 0 ? 1 : 0;
 }
 
+/// Runs tools/plot_tune on a tune folder; a warning if it cannot.
+void plotTune(const std::string& dir) {
+  const fs::path script = fs::path(TUNNELSIM_SOURCE_DIR) / "tools" / "plot_tune";
+  const int status = std::system(fmt::format("'{}' '{}'", script.string(), dir).c_str());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
+    throw sim::OutputError(fmt::format("{}/tune.png: cannot write the plot (tools/plot_tune said why)", dir));
+  }
+  if (status != 0) std::cerr << "warning: plot skipped (tools/plot_tune needs /usr/bin/python3 with python3-matplotlib)\n";
+}
+
+int cmdTune(const std::string& tune_path, const std::string& out) {
+  const sim::TuneSpec spec = sim::loadTune(tune_path);
+  const std::vector<sim::StoredRun> runs = sim::loadStoredRuns(spec.runs_dir);
+  sim::TuneOptions options;
+  options.log = [](const std::string& line) { std::cerr << line << "\n"; };
+  const sim::TuneReport report = sim::tune(spec, runs, options);
+  sim::createFolder(out);
+  const std::string md = sim::tuneMarkdown(spec, report, runs);
+  sim::writeFileAtomic((fs::path(out) / "evaluations.csv").string(), sim::evaluationsCsv(spec, report));
+  sim::writeFileAtomic((fs::path(out) / "best.yaml").string(), sim::bestYaml(spec, report));
+  sim::writeFileAtomic((fs::path(out) / "tune.md").string(), md);
+  plotTune(out);
+  fmt::print("{}\nwrote {}/{{tune.md,best.yaml,evaluations.csv,tune.png}}\n", md, out);
+  return 0;
+}
+
 int cmdFit(const std::string& fit_path, const std::string& out, int jobs, const std::string& scan_key, int scan_steps) {
   const sim::FitSpec spec = sim::loadFit(fit_path);
   sim::FitOptions o;
@@ -322,21 +349,7 @@ int cmdReplay(const std::string& log_path, const std::string& truth_path, const 
   if (!scenario_path.empty()) options = sim::loadScenario(scenario_path).estimators;
   const std::map<std::string, estimator::DistanceTrack> tracks = estimator::runEstimators(options, log);
   std::optional<estimator::ReferenceTrack> reference;
-  if (!truth_path.empty()) {
-    std::ifstream in(truth_path);
-    if (!in) throw UsageError(fmt::format("{}: cannot open truth", truth_path));
-    reference.emplace();
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      std::istringstream row(line);
-      std::string t, x, y, z, d;
-      std::getline(row, t, ','), std::getline(row, x, ','), std::getline(row, y, ','),
-          std::getline(row, z, ','), std::getline(row, d, ',');
-      reference->t_us.push_back(std::stoll(t));
-      reference->distance_m.push_back(std::stod(d));
-    }
-  }
+  if (!truth_path.empty()) reference = estimator::readReferenceFile(truth_path);
   fmt::print("{} readouts from {}\n", log.size(), log_path);
   for (const auto& [name, track] : tracks) {
     if (reference) {
@@ -435,6 +448,11 @@ int main(int argc, char** argv) {
   fit->add_option("--scan", scan_key, "instead of fitting, sweep this parameter (others at their start)");
   fit->add_option("--scan-steps", scan_steps, "steps each side of the start (default 3)");
 
+  CLI::App* tune = app.add_subcommand("tune", "Tune an estimator's options on a batch's stored logs (no rendering), with held-out scores");
+  std::string tune_path;
+  tune->add_option("tune", tune_path, "tune YAML (configs/tune_kalman.yaml)")->required();
+  tune->add_option("--out", out, "output folder: tune.md, best.yaml, evaluations.csv, tune.png")->required();
+
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene tools");
   CLI::App* scene_export = scene_cmd->add_subcommand("export", "Write a scene's geometry to OBJ/glTF/PLY/STL");
   std::string scene_path;
@@ -472,6 +490,7 @@ int main(int argc, char** argv) {
     if (*merge) return cmdMerge(merge_dirs, out);
     if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs, resume, no_limits);
     if (*fit) return cmdFit(fit_path, out, jobs, scan_key, scan_steps);
+    if (*tune) return cmdTune(tune_path, out);
     if (*scene_export) {
       render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);
       fmt::print("wrote {}\n", out);

@@ -503,6 +503,23 @@ ScenarioConfig loadScenario(const std::string& path) {
   return loadScenarioText(text, path, fs::path(path).parent_path().string());
 }
 
+void readEstimators(const YAML::Node& block, const std::string& source, EstimatorsOptions& options) {
+  std::vector<ConfigIssue> issues;
+  if (!block.IsMap()) throw ConfigError({{source, block.Mark().line + 1, "estimators", "expected a map of estimator sections"}});
+  Binder b = Binder::reader(block, source, "estimators", &issues);
+  bind(b, options);
+  b.finish();
+  if (!issues.empty()) throw ConfigError(issues);
+}
+
+YAML::Node estimatorsYaml(const EstimatorsOptions& options) {
+  EstimatorsOptions copy = options;
+  YAML::Node out(YAML::NodeType::Map);
+  Binder w = Binder::writer(out);
+  bind(w, copy);
+  return out;
+}
+
 std::string dumpScenario(const ScenarioConfig& config) {
   ScenarioConfig copy = config;
   YAML::Node root(YAML::NodeType::Map);

@@ -21,6 +21,12 @@ render::SceneOptions loadSceneOptions(const std::string& path);
 /// The resolved configuration, every default included, as YAML that loads back to the same.
 std::string dumpScenario(const ScenarioConfig& config);
 
+/// An `estimators:` block (as a scenario has it) read over `options`: the keys it names
+/// replace theirs, the rest stand. Throws ConfigError naming `source`, the line and the key.
+void readEstimators(const YAML::Node& block, const std::string& source, EstimatorsOptions& options);
+/// The options as an `estimators:` block, every default included.
+YAML::Node estimatorsYaml(const EstimatorsOptions& options);
+
 void bind(Binder& b, ScenarioConfig& c);
 void bind(Binder& b, render::SceneOptions& s);
 

@@ -1,0 +1,29 @@
+"""What the plot scripts share: Debian's matplotlib without a display, CSV rows, atomic saves."""
+import csv
+import os
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: F401  (the scripts take it from here)
+except ImportError:
+    sys.exit(f"{os.path.basename(sys.argv[0])}: python3-matplotlib is missing (tools/bootstrap installs it)")
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def save(fig, out, dpi):
+    """Writes the figure under a temporary name, then renames it: a kill leaves no torn PNG."""
+    temporary = out + ".tmp.png"
+    try:
+        fig.savefig(temporary, dpi=dpi)
+        os.replace(temporary, out)
+    except OSError as e:  # a full disk, a read-only folder: exit 3, which the CLI reports as such
+        if os.path.exists(temporary):
+            os.remove(temporary)
+        sys.stderr.write(f"{out}: cannot write: {e.strerror}\n")
+        sys.exit(3)
