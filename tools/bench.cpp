@@ -1,6 +1,8 @@
 #include "tools/bench.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 #include <fmt/format.h>
 
 #include <iostream>
@@ -8,6 +10,7 @@
 #include <numeric>
 
 #include "estimator/estimators.hpp"
+#include "estimator/score.hpp"
 #include "sim/harness/config.hpp"
 #include "sim/module/px4flow.hpp"
 #include "sim/module/px4flow_i2c.hpp"
@@ -134,6 +137,48 @@ void BM_PredictionEstimator(benchmark::State& state) {
   }
 }
 
+/// A 50 m walk's log at the module's 10 Hz: 1,000 readouts, one in five dark, with the
+/// accelerometer's columns; and its truth.
+struct WalkLog {
+  estimator::SensorLog log;
+  estimator::ReferenceTrack truth;
+  WalkLog() {
+    for (int k = 1; k <= 1000; ++k) {
+      estimator::Readout r;
+      r.t_us = k * 100000;
+      r.range_raw_cm = 187;
+      r.quality = k % 5 == 0 ? 30 : 200;
+      r.integration_timespan_us = k % 5 == 0 ? 10000 : 100000;
+      r.pixel_flow_y_integral_rad = 0.05 + 0.01 * std::sin(k * 0.3);
+      r.imu_samples = 50;
+      r.imu_dv_x_mps = 0.02 * std::cos(k * 0.3);
+      log.push_back(r);
+      truth.t_us.push_back(r.t_us);
+      truth.distance_m.push_back(0.05 * k);
+    }
+  }
+};
+
+/// One estimator's update, readout by readout.
+void BM_EstimatorUpdate(benchmark::State& state, const std::string& name) {
+  const WalkLog walk;
+  auto e = estimator::makeEstimator(name, {});
+  size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(e->update(walk.log[k++ % walk.log.size()]));
+  state.SetItemsProcessed(state.iterations());
+}
+
+/// What `tune` does per setting and run: a fresh estimator over a whole 1,000-readout log,
+/// scored against its truth. items/s is estimator evaluations a second.
+void BM_TuneEvaluation(benchmark::State& state, const std::string& name) {
+  const WalkLog walk;
+  for (auto _ : state) {
+    auto e = estimator::makeEstimator(name, {});
+    benchmark::DoNotOptimize(estimator::score(estimator::runEstimator(*e, walk.log), walk.truth));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 /// Console output as usual, and each run's time kept for the floor table.
 class Recorder : public benchmark::ConsoleReporter {
  public:
@@ -202,6 +247,13 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("sim/klt_flow_two_frames", BM_KltFlow)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/integral_accumulator", BM_IntegralAccumulator);
   RegisterBenchmark("estimator/prediction_update", BM_PredictionEstimator);
+  for (const char* name : {"hold_last", "imu_prediction", "kalman"}) {
+    RegisterBenchmark(fmt::format("estimator/{}_update", name).c_str(), BM_EstimatorUpdate, std::string(name));
+  }
+  for (const char* name : {"standard", "prediction", "kalman"}) {
+    RegisterBenchmark(fmt::format("tune/evaluation_{}_1000_readouts", name).c_str(), BM_TuneEvaluation, std::string(name))
+        ->Unit(benchmark::kMicrosecond);
+  }
   std::vector<char*> argv;
   static std::string name = "tunnelsim bench";
   argv.push_back(name.data());
