@@ -15,6 +15,7 @@
 #include "estimator/imu_prediction.hpp"
 #include "estimator/kalman.hpp"
 #include "estimator/paper.hpp"
+#include "estimator/sensor_log.hpp"
 
 namespace tunnelsim::estimator {
 

@@ -2,10 +2,10 @@
 
 namespace tunnelsim::estimator {
 
-double HoldLastEstimator::update(const Readout& r) {
-  const double range_m = measure_.updateRange(r);
-  const double step_m = measure_.angleRad(r) * range_m;
-  const double dt_s = interval_.next_us(r) * 1e-6;
+Real HoldLastEstimator::update(const Readout& r) {
+  const Real range_m = measure_.updateRange(r);
+  const Real step_m = measure_.angleRad(r) * range_m;
+  const Real dt_s = interval_.next_us(r) * Real(1e-6);
   if (goodFlow(r, options_.quality_threshold)) {
     distance_m_ += step_m;
     if (dt_s > 0) speed_mps_ = step_m / dt_s, has_speed_ = true;

@@ -19,14 +19,14 @@ struct HoldLastOptions {
 class HoldLastEstimator final : public Estimator {
  public:
   explicit HoldLastEstimator(HoldLastOptions options = {}) : options_(options), measure_(options.measurement) {}
-  double update(const Readout& r) override;
+  Real update(const Readout& r) override;
 
  private:
   HoldLastOptions options_;
   Measurement measure_;
   ReadInterval interval_;
-  double distance_m_ = 0.0;
-  double speed_mps_ = 0.0;
+  Real distance_m_ = 0.0;
+  Real speed_mps_ = 0.0;
   bool has_speed_ = false;
 };
 

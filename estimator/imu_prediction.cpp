@@ -4,12 +4,12 @@
 
 namespace tunnelsim::estimator {
 
-void ImuPredictionEstimator::learnBias(double mean_speed, double accel, double dt_s) {
+void ImuPredictionEstimator::learnBias(Real mean_speed, Real accel, Real dt_s) {
   if (previous_good_) {
-    const double span_s = 0.5 * (previous_dt_s_ + dt_s);
-    const double observed =
-        (0.5 * previous_accel_ * previous_dt_s_ + 0.5 * accel * dt_s - (mean_speed - previous_mean_speed_)) / span_s;
-    bias_mps2_ += std::min(1.0, span_s / options_.bias_time_s) * (observed - bias_mps2_);
+    const Real span_s = Real(0.5) * (previous_dt_s_ + dt_s);
+    const Real observed =
+        (Real(0.5) * previous_accel_ * previous_dt_s_ + Real(0.5) * accel * dt_s - (mean_speed - previous_mean_speed_)) / span_s;
+    bias_mps2_ += std::min(Real(1), span_s / options_.bias_time_s) * (observed - bias_mps2_);
   }
   previous_good_ = true;
   previous_mean_speed_ = mean_speed;
@@ -17,17 +17,17 @@ void ImuPredictionEstimator::learnBias(double mean_speed, double accel, double d
   previous_dt_s_ = dt_s;
 }
 
-double ImuPredictionEstimator::update(const Readout& r) {
-  const double range_m = measure_.updateRange(r);
-  const double step_m = measure_.angleRad(r) * range_m;
-  const double dt_s = interval_.next_us(r) * 1e-6;
+Real ImuPredictionEstimator::update(const Readout& r) {
+  const Real range_m = measure_.updateRange(r);
+  const Real step_m = measure_.angleRad(r) * range_m;
+  const Real dt_s = interval_.next_us(r) * Real(1e-6);
   const bool has_accel = r.imu_samples > 0 && dt_s > 0;
-  const double accel = meanForwardAccel_mps2(r, dt_s);
+  const Real accel = meanForwardAccel_mps2(r, dt_s);
   if (goodFlow(r, options_.quality_threshold)) {
     distance_m_ += step_m;
     if (dt_s > 0) {
-      const double mean_speed = step_m / dt_s;
-      speed_mps_ = mean_speed + (has_accel ? 0.5 * (accel - bias_mps2_) * dt_s : 0.0);
+      const Real mean_speed = step_m / dt_s;
+      speed_mps_ = mean_speed + (has_accel ? Real(0.5) * (accel - bias_mps2_) * dt_s : Real(0));
       has_speed_ = true;
       if (has_accel) learnBias(mean_speed, accel, dt_s);
       else previous_good_ = false;
@@ -39,9 +39,9 @@ double ImuPredictionEstimator::update(const Readout& r) {
     distance_m_ += step_m;  // nothing to bridge from yet: take what the sensor says
     return distance_m_;
   }
-  double next_speed = speed_mps_ + (has_accel ? (accel - bias_mps2_) * dt_s : 0.0);
-  if (options_.clamp_negative) next_speed = std::max(next_speed, 0.0);
-  distance_m_ += 0.5 * (speed_mps_ + next_speed) * dt_s;
+  Real next_speed = speed_mps_ + (has_accel ? (accel - bias_mps2_) * dt_s : Real(0));
+  if (options_.clamp_negative) next_speed = std::max(next_speed, Real(0));
+  distance_m_ += Real(0.5) * (speed_mps_ + next_speed) * dt_s;
   speed_mps_ = next_speed;
   return distance_m_;
 }

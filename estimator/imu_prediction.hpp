@@ -26,7 +26,7 @@ struct ImuPredictionOptions {
   int quality_threshold = 100;     ///< readouts with quality above it are measured
   /// Time constant of the bias estimate (s). Each good pair's b_obs carries the flow's speed
   /// noise divided by the interval (≈ 0.3 m/s² at 10 Hz); 10 s averages a hundred of them.
-  double bias_time_s = 10.0;
+  Real bias_time_s = 10.0;
   bool clamp_negative = true;      ///< a bridged speed below zero becomes zero
 };
 
@@ -34,21 +34,21 @@ class ImuPredictionEstimator final : public Estimator {
  public:
   explicit ImuPredictionEstimator(ImuPredictionOptions options = {})
       : options_(options), measure_(options.measurement) {}
-  double update(const Readout& r) override;
-  double bias_mps2() const { return bias_mps2_; }
+  Real update(const Readout& r) override;
+  Real bias_mps2() const { return bias_mps2_; }
 
  private:
-  void learnBias(double mean_speed, double accel, double dt_s);
+  void learnBias(Real mean_speed, Real accel, Real dt_s);
 
   ImuPredictionOptions options_;
   Measurement measure_;
   ReadInterval interval_;
-  double distance_m_ = 0.0;
-  double speed_mps_ = 0.0;   ///< at the last read
-  double bias_mps2_ = 0.0;
+  Real distance_m_ = 0.0;
+  Real speed_mps_ = 0.0;   ///< at the last read
+  Real bias_mps2_ = 0.0;
   bool has_speed_ = false;
   bool previous_good_ = false;
-  double previous_mean_speed_ = 0.0, previous_accel_ = 0.0, previous_dt_s_ = 0.0;
+  Real previous_mean_speed_ = 0.0, previous_accel_ = 0.0, previous_dt_s_ = 0.0;
 };
 
 }  // namespace tunnelsim::estimator

@@ -10,20 +10,20 @@ KalmanEstimator::KalmanEstimator(KalmanOptions options) : options_(options), mea
   P_[2][2] = options.initial_bias_sigma_mps2 * options.initial_bias_sigma_mps2;
 }
 
-void KalmanEstimator::predict(double dt_s, double accel, bool has_accel) {
-  const double t = dt_s, k = has_accel ? 1.0 : 0.0;
-  const double F[3][3] = {{0, t, -0.5 * t * t * k}, {0, 1, -t * k}, {0, 0, 1}};
-  const double u = k * (accel - x_[2]);
-  const double x[3] = {x_[1] * t + 0.5 * u * t * t, x_[1] + u * t, x_[2]};
-  double FP[3][3] = {}, next[3][3] = {};
+void KalmanEstimator::predict(Real dt_s, Real accel, bool has_accel) {
+  const Real t = dt_s, k = has_accel ? Real(1) : Real(0);
+  const Real F[3][3] = {{0, t, -Real(0.5) * t * t * k}, {0, 1, -t * k}, {0, 0, 1}};
+  const Real u = k * (accel - x_[2]);
+  const Real x[3] = {x_[1] * t + Real(0.5) * u * t * t, x_[1] + u * t, x_[2]};
+  Real FP[3][3] = {}, next[3][3] = {};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int m = 0; m < 3; ++m) FP[i][j] += F[i][m] * P_[m][j];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int m = 0; m < 3; ++m) next[i][j] += FP[i][m] * F[j][m];
-  const double noise = has_accel ? options_.accel_noise_mps2_rt_hz : options_.motion_noise_mps2_rt_hz;
-  const double q = noise * noise;
+  const Real noise = has_accel ? options_.accel_noise_mps2_rt_hz : options_.motion_noise_mps2_rt_hz;
+  const Real q = noise * noise;
   next[0][0] += q * t * t * t / 3;
   next[0][1] += q * t * t / 2;
   next[1][0] += q * t * t / 2;
@@ -33,21 +33,21 @@ void KalmanEstimator::predict(double dt_s, double accel, bool has_accel) {
   std::copy(&next[0][0], &next[0][0] + 9, &P_[0][0]);
 }
 
-bool KalmanEstimator::correct(double z_m, double share, double r_m2) {
-  const double innovation = z_m - share * x_[0];
-  const double S = share * share * P_[0][0] + r_m2;
+bool KalmanEstimator::correct(Real z_m, Real share, Real r_m2) {
+  const Real innovation = z_m - share * x_[0];
+  const Real S = share * share * P_[0][0] + r_m2;
   if (innovation * innovation > options_.gate_sigma * options_.gate_sigma * S) return false;
-  double K[3];
+  Real K[3];
   for (int i = 0; i < 3; ++i) K[i] = share * P_[i][0] / S;
   for (int i = 0; i < 3; ++i) x_[i] += K[i] * innovation;
-  double next[3][3];
+  Real next[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) next[i][j] = P_[i][j] - K[i] * share * P_[0][j];
   std::copy(&next[0][0], &next[0][0] + 9, &P_[0][0]);
   return true;
 }
 
-void KalmanEstimator::anchor(double z_m, double share, double r_m2, double dt_s, double end_speed_offset) {
+void KalmanEstimator::anchor(Real z_m, Real share, Real r_m2, Real dt_s, Real end_speed_offset) {
   x_[0] = z_m / share;
   x_[1] = x_[0] / dt_s + end_speed_offset;
   for (int i = 0; i < 3; ++i) P_[0][i] = P_[i][0] = P_[1][i] = P_[i][1] = 0.0;
@@ -57,24 +57,24 @@ void KalmanEstimator::anchor(double z_m, double share, double r_m2, double dt_s,
   rejections_ = 0;
 }
 
-double KalmanEstimator::update(const Readout& r) {
-  const double range_m = measure_.updateRange(r);
-  const double z_m = measure_.angleRad(r) * range_m;
-  const double dt_s = interval_.next_us(r) * 1e-6;
+Real KalmanEstimator::update(const Readout& r) {
+  const Real range_m = measure_.updateRange(r);
+  const Real z_m = measure_.angleRad(r) * range_m;
+  const Real dt_s = interval_.next_us(r) * Real(1e-6);
   const bool measured = dt_s > 0 && range_m > 0 && goodFlow(r, options_.quality_threshold);
   if (!anchored_ && !measured) {
     distance_m_ += z_m;  // nothing to predict from yet: take what the sensor says
     return distance_m_;
   }
   const bool has_accel = r.imu_samples > 0;
-  const double accel = meanForwardAccel_mps2(r, dt_s);
+  const Real accel = meanForwardAccel_mps2(r, dt_s);
   // The interval's mean speed lags its end speed by half the interval's change of speed.
-  const double end_speed_offset = has_accel ? 0.5 * (accel - x_[2]) * dt_s : 0.0;
-  double R = 0, share = 0;
+  const Real end_speed_offset = has_accel ? Real(0.5) * (accel - x_[2]) * dt_s : Real(0);
+  Real R = 0, share = 0;
   if (measured) {
-    share = std::min(1.0, r.integration_timespan_us * 1e-6 / dt_s);
-    const double flow_sigma = dt_s * options_.flow_noise_mps * 255.0 / r.quality;
-    const double range_sigma = z_m * options_.range_noise_m / range_m;
+    share = std::min(Real(1), r.integration_timespan_us * Real(1e-6) / dt_s);
+    const Real flow_sigma = dt_s * options_.flow_noise_mps * Real(255) / r.quality;
+    const Real range_sigma = z_m * options_.range_noise_m / range_m;
     R = flow_sigma * flow_sigma * share + range_sigma * range_sigma;
   }
   if (!anchored_) {
@@ -89,7 +89,7 @@ double KalmanEstimator::update(const Readout& r) {
       }
     }
   }
-  if (options_.clamp_negative) x_[0] = std::max(x_[0], 0.0), x_[1] = std::max(x_[1], 0.0);
+  if (options_.clamp_negative) x_[0] = std::max(x_[0], Real(0)), x_[1] = std::max(x_[1], Real(0));
   distance_m_ += x_[0];
   return distance_m_;
 }

@@ -35,14 +35,14 @@ namespace tunnelsim::estimator {
 struct KalmanOptions {
   MeasurementOptions measurement;       ///< how θ and r are read (and gyro compensation)
   int quality_threshold = 100;          ///< readouts with quality above it are measured
-  double flow_noise_mps = 0.05;         ///< σ of the flow's speed at quality 255, all frames valid
-  double range_noise_m = 0.025;         ///< Lidar Lite v3: ±2.5 cm beyond 1 m (datasheet)
-  double accel_noise_mps2_rt_hz = 0.1;  ///< with the accelerometer: what it does not explain
-  double motion_noise_mps2_rt_hz = 1.0; ///< without it: the carrier's own changes of speed
-  double bias_walk_mps2_rt_s = 0.01;    ///< how fast the accelerometer's bias may wander
-  double initial_speed_sigma_mps = 1.0; ///< σ of the speed before the first measurement
-  double initial_bias_sigma_mps2 = 0.3; ///< σ of the bias before the first measurement
-  double gate_sigma = 3.0;              ///< innovations beyond gate·√S are rejected
+  Real flow_noise_mps = 0.05;         ///< σ of the flow's speed at quality 255, all frames valid
+  Real range_noise_m = 0.025;         ///< Lidar Lite v3: ±2.5 cm beyond 1 m (datasheet)
+  Real accel_noise_mps2_rt_hz = 0.1;  ///< with the accelerometer: what it does not explain
+  Real motion_noise_mps2_rt_hz = 1.0; ///< without it: the carrier's own changes of speed
+  Real bias_walk_mps2_rt_s = 0.01;    ///< how fast the accelerometer's bias may wander
+  Real initial_speed_sigma_mps = 1.0; ///< σ of the speed before the first measurement
+  Real initial_bias_sigma_mps2 = 0.3; ///< σ of the bias before the first measurement
+  Real gate_sigma = 3.0;              ///< innovations beyond gate·√S are rejected
   int max_rejections = 10;              ///< then the filter re-anchors on the measurement
   bool clamp_negative = true;           ///< a speed or distance step below zero becomes zero
 };
@@ -50,23 +50,23 @@ struct KalmanOptions {
 class KalmanEstimator final : public Estimator {
  public:
   explicit KalmanEstimator(KalmanOptions options = {});
-  double update(const Readout& r) override;
-  double speed_mps() const { return x_[1]; }
-  double bias_mps2() const { return x_[2]; }
+  Real update(const Readout& r) override;
+  Real speed_mps() const { return x_[1]; }
+  Real bias_mps2() const { return x_[2]; }
 
  private:
-  void predict(double dt_s, double accel, bool has_accel);
+  void predict(Real dt_s, Real accel, bool has_accel);
   /// Returns false when the innovation fails the gate.
-  bool correct(double z_m, double share, double r_m2);
+  bool correct(Real z_m, Real share, Real r_m2);
   /// Starts (or restarts) the state on a measured displacement z of the valid share of dt.
-  void anchor(double z_m, double share, double r_m2, double dt_s, double end_speed_offset);
+  void anchor(Real z_m, Real share, Real r_m2, Real dt_s, Real end_speed_offset);
 
   KalmanOptions options_;
   Measurement measure_;
   ReadInterval interval_;
-  double x_[3] = {0, 0, 0};
-  double P_[3][3] = {};
-  double distance_m_ = 0.0;
+  Real x_[3] = {0, 0, 0};
+  Real P_[3][3] = {};
+  Real distance_m_ = 0.0;
   int rejections_ = 0;
   bool anchored_ = false;
 };

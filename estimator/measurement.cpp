@@ -4,9 +4,9 @@
 
 namespace tunnelsim::estimator {
 
-double Measurement::angleRad(const Readout& r) const {
-  double x = r.pixel_flow_x_integral_rad;
-  double y = r.pixel_flow_y_integral_rad;
+Real Measurement::angleRad(const Readout& r) const {
+  Real x = r.pixel_flow_x_integral_rad;
+  Real y = r.pixel_flow_y_integral_rad;
   if (options_.gyro_compensation) {
     // A pure rotation makes each flow integral equal the gyro integral about the same axis.
     x -= r.gyro_x_rate_integral_rad;
@@ -17,13 +17,13 @@ double Measurement::angleRad(const Readout& r) const {
     case FlowAxis::Y: return std::abs(y);
     case FlowAxis::Norm: break;
   }
-  return std::hypot(x, y);
+  return std::sqrt(x * x + y * y);  // correctly rounded everywhere, unlike hypot: host and flight agree
 }
 
-double Measurement::updateRange(const Readout& r) {
+Real Measurement::updateRange(const Readout& r) {
   // 0 is the Lidar Lite's "no return"; a raw value the calibration maps to no range at all
   // (below 93 cm raw) can only be a fault. Either way the last good range stands.
-  const double range_m = (options_.range_scale * r.range_raw_cm + options_.range_offset_cm) / 100.0;
+  const Real range_m = (options_.range_scale * r.range_raw_cm + options_.range_offset_cm) / Real(100);
   if (r.range_raw_cm > 0 && range_m > 0) range_m_ = range_m;
   return range_m_;
 }

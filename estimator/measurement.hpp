@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "estimator/sensor_log.hpp"
+#include "estimator/readout.hpp"
 
 namespace tunnelsim::estimator {
 
@@ -16,8 +16,8 @@ enum class FlowAxis { Norm, X, Y };
 /// Options shared by every estimator: how the log's raw values become an angle and a range.
 struct MeasurementOptions {
   FlowAxis axis = FlowAxis::Norm;     ///< flow component used for θ
-  double range_scale = 1.07;          ///< module calibration r = scale·raw + offset (cm)
-  double range_offset_cm = -100.0;    ///< module calibration offset (cm)
+  Real range_scale = 1.07;          ///< module calibration r = scale·raw + offset (cm)
+  Real range_offset_cm = -100.0;    ///< module calibration offset (cm)
   bool gyro_compensation = false;     ///< subtract the gyro integral from the flow integral
 };
 
@@ -25,15 +25,15 @@ struct MeasurementOptions {
 class Measurement {
  public:
   explicit Measurement(MeasurementOptions options = {}) : options_(options) {}
-  double angleRad(const Readout& r) const;
+  Real angleRad(const Readout& r) const;
   /// Range in metres from this readout's lidar value; a zero (no return) or a value that
   /// calibrates to no positive range keeps the last one.
-  double updateRange(const Readout& r);
+  Real updateRange(const Readout& r);
   const MeasurementOptions& options() const { return options_; }
 
  private:
   MeasurementOptions options_;
-  double range_m_ = 0.0;
+  Real range_m_ = 0.0;
 };
 
 /// The time between the Teensy's reads: 0 for the first read, which has no predecessor.
@@ -59,15 +59,15 @@ inline bool goodFlow(const Readout& r, int quality_threshold) {
 
 /// Mean specific force along the camera's x axis (the tunnel axis, the direction of travel)
 /// over the read interval dt_s, from the logged velocity increment; 0 without accelerometer.
-inline double meanForwardAccel_mps2(const Readout& r, double dt_s) {
-  return r.imu_samples > 0 && dt_s > 0 ? r.imu_dv_x_mps / dt_s : 0.0;
+inline Real meanForwardAccel_mps2(const Readout& r, Real dt_s) {
+  return r.imu_samples > 0 && dt_s > 0 ? r.imu_dv_x_mps / dt_s : Real(0);
 }
 
 class Estimator {
  public:
   virtual ~Estimator() = default;
   /// Consumes the next readout and returns the distance travelled so far (m).
-  virtual double update(const Readout& r) = 0;
+  virtual Real update(const Readout& r) = 0;
 };
 
 }  // namespace tunnelsim::estimator

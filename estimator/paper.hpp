@@ -1,7 +1,7 @@
 #pragma once
 // The paper's two distance estimators: standard and prediction.
 
-#include <deque>
+#include <array>
 
 #include "estimator/measurement.hpp"
 
@@ -11,11 +11,11 @@ namespace tunnelsim::estimator {
 class StandardEstimator final : public Estimator {
  public:
   explicit StandardEstimator(MeasurementOptions m = {}) : measure_(m) {}
-  double update(const Readout& r) override;
+  Real update(const Readout& r) override;
 
  private:
   Measurement measure_;
-  double distance_m_ = 0.0;
+  Real distance_m_ = 0.0;
 };
 
 /// How the per-sample predictions v_predicted[i] become one velocity.
@@ -36,12 +36,15 @@ enum class PredictionVelocity {
   IntegrationTimespan,  ///< v = θ·r / integration_timespan (the sensor's valid-frame time)
 };
 
+/// The history is a fixed ring (flight code allocates nothing): 6.4 s at 10 Hz.
+inline constexpr int kMaxPredictionHistory = 64;
+
 struct PredictionOptions {
   MeasurementOptions measurement;      ///< how θ and r are read
   int quality_threshold = 100;         ///< readouts with quality above it are measured
-  /// Good velocities remembered (j+1 in the paper). 10 at the module's 10 Hz readout is 1 s:
-  /// two strides of a walking carrier (1.8 Hz), so a prediction does not extrapolate the
-  /// surge of half a step.
+  /// Good velocities remembered (j+1 in the paper), at most kMaxPredictionHistory. 10 at the
+  /// module's 10 Hz readout is 1 s: two strides of a walking carrier (1.8 Hz), so a prediction
+  /// does not extrapolate the surge of half a step.
   int history = 10;
   PredictionCombine combine = PredictionCombine::Mean;  ///< how predictions are combined
   bool clamp_negative = true;          ///< a predicted speed below zero becomes zero
@@ -57,20 +60,27 @@ struct PredictionOptions {
 class PredictionEstimator final : public Estimator {
  public:
   explicit PredictionEstimator(PredictionOptions options = {});
-  double update(const Readout& r) override;
-  /// Velocity predicted for time t_p (s) from the current history; 0 without history.
-  double predict(double t_p) const;
+  Real update(const Readout& r) override;
+  /// Velocity predicted for the time t2_p_us / 2 (µs) from the current history; 0 without history.
+  Real predict(int64_t t2_p_us) const;
 
  private:
+  /// A remembered speed and twice its interval's midpoint in µs: integer times keep their
+  /// differences exact in float builds too, however long the flight.
   struct Sample {
-    double t_s;
-    double v_mps;
+    int64_t t2_us;
+    Real v_mps;
   };
+  /// The i-th remembered sample, oldest first.
+  const Sample& sample(int i) const { return ring_[(first_ + i) % kMaxPredictionHistory]; }
+  void remember(Sample s);
+
   PredictionOptions options_;
   Measurement measure_;
-  std::deque<Sample> history_;
+  std::array<Sample, kMaxPredictionHistory> ring_{};
+  int first_ = 0, count_ = 0;
   ReadInterval interval_;
-  double distance_m_ = 0.0;
+  Real distance_m_ = 0.0;
 };
 
 }  // namespace tunnelsim::estimator

@@ -9,29 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace tunnelsim::estimator {
+#include "estimator/readout.hpp"
 
-/// One readout of `i2c_integral_frame`, converted from its integer fields to SI units.
-struct Readout {
-  int64_t t_us = 0;                         ///< logger time of the read
-  uint16_t frame_count_since_last_readout = 0;
-  double pixel_flow_x_integral_rad = 0;     ///< int16 rad*10000 / 10000
-  double pixel_flow_y_integral_rad = 0;
-  double gyro_x_rate_integral_rad = 0;
-  double gyro_y_rate_integral_rad = 0;
-  double gyro_z_rate_integral_rad = 0;
-  uint32_t integration_timespan_us = 0;     ///< time covered by valid frames only
-  uint32_t sonar_timestamp_us = 0;
-  double ground_distance_m = 0;             ///< PX4Flow's own sonar (none on this module: 0)
-  double gyro_temperature_degc = 0;
-  int quality = 0;                          ///< 0..255, mean over valid frames
-  int range_raw_cm = 0;                     ///< Lidar Lite raw reading, 0 = no return
-  /// The Teensy's accelerometer: samples summed since the previous row (0: none, or a log
-  /// written without the imu_* columns), and their sum × sample period, i.e. the velocity
-  /// increment Σ f·Δt of the specific force f in the camera frame (m/s; gravity included).
-  int imu_samples = 0;
-  double imu_dv_x_mps = 0, imu_dv_y_mps = 0, imu_dv_z_mps = 0;
-};
+namespace tunnelsim::estimator {
 
 using SensorLog = std::vector<Readout>;
 

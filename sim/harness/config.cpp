@@ -32,7 +32,7 @@ void bind(sim::Binder& b, MeasurementOptions& o) {
 void bind(sim::Binder& b, PredictionOptions& o) {
   bind(b, o.measurement);
   b.field("quality_threshold", o.quality_threshold, sim::Bounds::between(0, 255));
-  b.field("history", o.history, sim::Bounds::between(1, 1000));
+  b.field("history", o.history, sim::Bounds::between(1, kMaxPredictionHistory));
   b.choice("combine", o.combine,
            {{"mean", PredictionCombine::Mean},
             {"median", PredictionCombine::Median},

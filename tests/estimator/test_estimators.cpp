@@ -133,7 +133,7 @@ TEST(PredictionEstimator, PredictsFromThePapersFormula) {
   PredictionEstimator p = startedAtZero();
   p.update(moving(kPeriodUs, 1.0));
   p.update(moving(2 * kPeriodUs, 2.0));
-  EXPECT_NEAR(p.predict(0.25), 2.5, 1e-9);
+  EXPECT_NEAR(p.predict(2 * 250000), 2.5, 1e-9);
 }
 
 TEST(PredictionEstimator, HistoryLengthLimitsTheSamplesUsed) {
@@ -143,7 +143,7 @@ TEST(PredictionEstimator, HistoryLengthLimitsTheSamplesUsed) {
   PredictionEstimator p(o);
   p.update(moving(kPeriodUs, 5.0));
   p.update(moving(2 * kPeriodUs, 1.0));
-  EXPECT_NEAR(p.predict(10.0), 1.0, 1e-9);
+  EXPECT_NEAR(p.predict(2 * 10000000), 1.0, 1e-9);
 }
 
 TEST(PredictionEstimator, ClampsANegativePredictionToZero) {
@@ -155,8 +155,8 @@ TEST(PredictionEstimator, ClampsANegativePredictionToZero) {
     p->update(moving(kPeriodUs, 1.0));
     p->update(moving(2 * kPeriodUs, 0.5));
   }
-  EXPECT_EQ(clamped.predict(5.0), 0.0);
-  EXPECT_LT(free.predict(5.0), 0.0);
+  EXPECT_EQ(clamped.predict(2 * 5000000), 0.0);
+  EXPECT_LT(free.predict(2 * 5000000), 0.0);
 }
 
 /// Walking at 0.5 m/s, then one readout whose only valid frame (2.5 ms) matched noise: 3 px of
