@@ -24,6 +24,7 @@ add_library(tunnelsim_sim
   harness/check.cpp
   harness/fit.cpp
   harness/tune.cpp
+  harness/flight_options.cpp
   harness/run_cost.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)

@@ -46,6 +46,15 @@ add_test(NAME CrashResume.KilledFullAndReadOnlyBatchesResumeByteIdentical
 set_tests_properties(CrashResume.KilledFullAndReadOnlyBatchesResumeByteIdentical PROPERTIES LABELS "long;crash" TIMEOUT 1800)
 
 # Every command the README shows, run on the shipped configs cut to 0.3 m runs.
+# The estimators as flight code: Cortex-M4F and M7, float and double, under QEMU, against the
+# host build on stored logs (about a minute: five small builds and a few QEMU runs).
+add_test(NAME Flight.CortexMBuildsMatchTheHostOnStoredLogs
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/flight_test --build ${CMAKE_BINARY_DIR}/flight
+          --cli $<TARGET_FILE:tunnelsim> --config ${CMAKE_CURRENT_SOURCE_DIR}/estimator/data/flight_options.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/estimator/data/floor_no_leds_50m.csv
+          ${CMAKE_CURRENT_SOURCE_DIR}/estimator/data/ceiling_leds_50m.csv)
+set_tests_properties(Flight.CortexMBuildsMatchTheHostOnStoredLogs PROPERTIES LABELS "flight" TIMEOUT 900)
+
 add_test(NAME ReadmeCommands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test
           --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})

@@ -23,6 +23,7 @@
 #include "sim/harness/config.hpp"
 #include "sim/harness/contact_sheet.hpp"
 #include "sim/harness/fit.hpp"
+#include "sim/harness/flight_options.hpp"
 #include "sim/harness/run_cost.hpp"
 #include "sim/harness/run_output.hpp"
 #include "sim/harness/tune.hpp"
@@ -346,7 +347,7 @@ int cmdReplay(const std::string& log_path, const std::string& truth_path, const 
                              read.skipped_rows, read.first_skipped);
   }
   sim::EstimatorsOptions options;
-  if (!scenario_path.empty()) options = sim::loadScenario(scenario_path).estimators;
+  if (!scenario_path.empty()) options = sim::loadEstimators(scenario_path);
   const std::map<std::string, estimator::DistanceTrack> tracks = estimator::runEstimators(options, log);
   std::optional<estimator::ReferenceTrack> reference;
   if (!truth_path.empty()) reference = estimator::readReferenceFile(truth_path);
@@ -408,7 +409,7 @@ int main(int argc, char** argv) {
   CLI::App* replay = app.add_subcommand("replay", "Run the estimators on a log.csv (simulated or recorded)");
   replay->add_option("log", log_path, "log.csv")->required();
   replay->add_option("--truth", truth_path, "truth.csv to score against");
-  replay->add_option("--config", scenario, "scenario YAML whose estimator options to use");
+  replay->add_option("--config", scenario, "scenario YAML, or a best.yaml, whose estimator options to use");
   bool skip_bad_rows = false;
   replay->add_flag("--skip-bad-rows", skip_bad_rows,
                    "drop rows with values the module cannot write (counted on stderr) instead of failing");
@@ -453,6 +454,11 @@ int main(int argc, char** argv) {
   tune->add_option("tune", tune_path, "tune YAML (configs/tune_kalman.yaml)")->required();
   tune->add_option("--out", out, "output folder: tune.md, best.yaml, evaluations.csv, tune.png")->required();
 
+  CLI::App* flight = app.add_subcommand("flight-options", "Write a scenario's or a best.yaml's estimator options as a C++ header for the flight build");
+  std::string flight_path;
+  flight->add_option("config", flight_path, "scenario YAML or a tune's best.yaml")->required();
+  flight->add_option("--out", out, "header to write (estimator_options.hpp)")->required();
+
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene tools");
   CLI::App* scene_export = scene_cmd->add_subcommand("export", "Write a scene's geometry to OBJ/glTF/PLY/STL");
   std::string scene_path;
@@ -491,6 +497,11 @@ int main(int argc, char** argv) {
     if (*check) return cmdCheck(suite_path, defaultOut(suite_path), junit, jobs, resume, no_limits);
     if (*fit) return cmdFit(fit_path, out, jobs, scan_key, scan_steps);
     if (*tune) return cmdTune(tune_path, out);
+    if (*flight) {
+      sim::writeFileAtomic(out, sim::flightOptionsHeader(sim::loadEstimators(flight_path), flight_path));
+      fmt::print("wrote {}\n", out);
+      return 0;
+    }
     if (*scene_export) {
       render::exportScene(render::buildScene(sim::loadSceneOptions(scene_path)), out);
       fmt::print("wrote {}\n", out);

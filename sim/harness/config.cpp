@@ -512,6 +512,20 @@ void readEstimators(const YAML::Node& block, const std::string& source, Estimato
   if (!issues.empty()) throw ConfigError(issues);
 }
 
+EstimatorsOptions loadEstimators(const std::string& path) {
+  const YAML::Node root = loadYamlFile(path, "estimators file");
+  if (root.IsMap() && root["scene"]) return loadScenario(path).estimators;
+  if (!root.IsMap() || !root["estimators"]) {
+    throw ConfigError({{path, 1, "estimators", "expected a scenario, or a file with an estimators: block (a best.yaml)"}});
+  }
+  IssueList p{path, {}};
+  p.unknownKeys(root, {"estimators"}, "");
+  if (!p.issues.empty()) throw ConfigError(p.issues);
+  EstimatorsOptions options;
+  readEstimators(root["estimators"], path, options);
+  return options;
+}
+
 YAML::Node estimatorsYaml(const EstimatorsOptions& options) {
   EstimatorsOptions copy = options;
   YAML::Node out(YAML::NodeType::Map);

@@ -24,6 +24,9 @@ std::string dumpScenario(const ScenarioConfig& config);
 /// An `estimators:` block (as a scenario has it) read over `options`: the keys it names
 /// replace theirs, the rest stand. Throws ConfigError naming `source`, the line and the key.
 void readEstimators(const YAML::Node& block, const std::string& source, EstimatorsOptions& options);
+/// The estimators' options of a file: a scenario's, or a file holding only an `estimators:`
+/// block (a tune's best.yaml). Throws ConfigError.
+EstimatorsOptions loadEstimators(const std::string& path);
 /// The options as an `estimators:` block, every default included.
 YAML::Node estimatorsYaml(const EstimatorsOptions& options);
 
