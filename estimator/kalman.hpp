@@ -32,8 +32,16 @@
 
 namespace tunnelsim::estimator {
 
+/// The filter's measurement model is the translation's flow, so it reads the flow with the
+/// gyro's integral over the same valid frames taken out (a rotation of the module is not travel).
+constexpr MeasurementOptions derotatedFlow() {
+  MeasurementOptions m;
+  m.gyro_compensation = true;
+  return m;
+}
+
 struct KalmanOptions {
-  MeasurementOptions measurement;       ///< how θ and r are read (and gyro compensation)
+  MeasurementOptions measurement = derotatedFlow();  ///< how θ and r are read: gyro-compensated
   int quality_threshold = 100;          ///< readouts with quality above it are measured
   Real flow_noise_mps = 0.05;         ///< σ of the flow's speed at quality 255, all frames valid
   Real range_noise_m = 0.025;         ///< Lidar Lite v3: ±2.5 cm beyond 1 m (datasheet)
