@@ -37,12 +37,14 @@ struct Ramp {
   double v0 = 0.5, a = 0.0, bias = 0.0;
   int n = 100, gap_from = 0, gap_to = 0;
   double truth() const { const double t = n * kDt; return v0 * t + 0.5 * a * t * t; }
-  SensorLog log() const {
+  /// The readouts; without the accelerometer's columns (imu_samples 0) when `accelerometer` is false.
+  SensorLog log(bool accelerometer = true) const {
     SensorLog out;
     for (int k = 1; k <= n; ++k) {
       const double mean = v0 + a * (k - 0.5) * kDt;
       const double dv = (a + bias) * kDt;
       out.push_back(k >= gap_from && k < gap_to ? dark(k, dv) : readout(k, mean, dv));
+      if (!accelerometer) out.back().imu_samples = 0, out.back().imu_dv_x_mps = 0;
     }
     return out;
   }
@@ -86,10 +88,8 @@ TEST(ImuPredictionEstimator, LearnsTheAccelerometerBiasFromGoodFlow) {
 TEST(ImuPredictionEstimator, WithoutAccelerometerDataHoldsTheSpeed) {
   Ramp ramp;
   ramp.gap_from = 31, ramp.gap_to = 61;
-  SensorLog log = ramp.log();
-  for (Readout& r : log) r.imu_samples = 0, r.imu_dv_x_mps = 0;
   ImuPredictionEstimator imu;
-  EXPECT_NEAR(run(imu, log), ramp.truth(), 1e-9);
+  EXPECT_NEAR(run(imu, ramp.log(false)), ramp.truth(), 1e-9);
 }
 
 TEST(KalmanEstimator, FollowsGoodFlowAndBridgesAGapWithTheAccelerometer) {
@@ -136,25 +136,26 @@ TEST(KalmanEstimator, RejectsASpikeAndReanchorsOnAChangeThatLasts) {
 TEST(KalmanEstimator, WithoutAccelerometerPredictsAConstantSpeed) {
   Ramp ramp;
   ramp.gap_from = 31, ramp.gap_to = 61;
-  SensorLog log = ramp.log();
-  for (Readout& r : log) r.imu_samples = 0, r.imu_dv_x_mps = 0;
   KalmanEstimator kalman;
-  EXPECT_NEAR(run(kalman, log), ramp.truth(), 1e-6);
+  EXPECT_NEAR(run(kalman, ramp.log(false)), ramp.truth(), 1e-6);
 }
 
-TEST(KalmanEstimator, GyroCompensationRemovesARotationFromTheMeasurement) {
+TEST(KalmanEstimator, ByDefaultTakesTheGyrosRotationOutOfTheFlow) {
   SensorLog log;
   for (int k = 1; k <= 100; ++k) {
     Readout r = readout(k, 0.5, 0.0);
-    const double wobble = 0.01 * std::sin(k);  // a nod adds the same angle to flow and gyro
-    r.pixel_flow_y_integral_rad += wobble;
-    r.gyro_y_rate_integral_rad = wobble;
+    // A roll adds the same angle to flow and gyro, across the travel: the flow's norm grows.
+    const double wobble = 0.02 * std::sin(k);
+    r.pixel_flow_x_integral_rad += wobble;
+    r.gyro_x_rate_integral_rad = wobble;
     log.push_back(r);
   }
-  KalmanOptions o;
-  o.measurement.gyro_compensation = true;
-  KalmanEstimator compensated(o);
-  EXPECT_NEAR(run(compensated, log), 5.0, 1e-6);
+  KalmanEstimator kalman;  // its measurement model is translation only
+  EXPECT_NEAR(run(kalman, log), 5.0, 1e-6);
+  KalmanOptions raw;
+  raw.measurement.gyro_compensation = false;
+  KalmanEstimator fooled(raw);
+  EXPECT_GT(run(fooled, log) - 5.0, 0.1);  // the roll's angle read as travel
 }
 
 TEST(Estimators, EveryEstimatorRunsByName) {
