@@ -117,6 +117,38 @@ TEST_F(Cli, BadFitFileOrScanKeyExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+TEST_F(Cli, TuneOnABatchWritesADropInBlockAndBadFilesExitTwo) {
+  write("base.yaml", shortScenario());
+  write("batch.yaml", "base: base.yaml\nmatrix:\n  - {name: lighting, key: module.lighting, values: [leds, no_leds]}\n"
+                      "table: {rows: lighting, columns: lighting}\n");
+  ASSERT_EQ(run("batch " + (dir_ / "batch.yaml").string() + " --out " + (dir_ / "runs").string()).code, 0);
+  const fs::path bad = write("tune.yaml", "runs: runs\nestimator: kalman\nparameters:\n  - {key: gate, grid: [3]}\n");
+  const Outcome refused = run("tune " + bad.string() + " --out " + (dir_ / "tuned").string());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("tune.yaml:4: parameters[0].key: 'gate' is not an option of this estimator"),
+            std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir_ / "tuned"));
+  const fs::path empty = write("empty.yaml", "runs: nowhere\nestimator: kalman\nparameters: [{key: gate_sigma, grid: [3]}]\n");
+  const Outcome no_runs = run("tune " + empty.string() + " --out " + (dir_ / "tuned").string());
+  EXPECT_EQ(no_runs.code, 2);
+  EXPECT_NE(no_runs.err.find("holds no runs.jsonl"), std::string::npos) << no_runs.err;
+
+  const fs::path good = write("tune.yaml", "runs: runs\nestimator: hold_last\nparameters:\n"
+                                           "  - {key: quality_threshold, grid: [50, 150]}\nfolds: {by: lighting}\n");
+  const Outcome tuned = run("tune " + good.string() + " --out " + (dir_ / "tuned").string());
+  ASSERT_EQ(tuned.code, 0) << tuned.err;
+  EXPECT_NE(tuned.out.find("Held out: k-fold by `lighting`"), std::string::npos) << tuned.out;
+  // best.yaml is an estimators block a replay (and the flight build) takes as it is.
+  const Outcome replay = run("replay " + (dir_ / "runs/runs").string() + "/" +
+                             fs::directory_iterator(dir_ / "runs/runs")->path().filename().string() +
+                             "/log.csv --config " + (dir_ / "tuned/best.yaml").string());
+  EXPECT_EQ(replay.code, 0) << replay.err;
+  const Outcome header = run("flight-options " + (dir_ / "tuned/best.yaml").string() + " --out " +
+                             (dir_ / "options.hpp").string());
+  ASSERT_EQ(header.code, 0) << header.err;
+  EXPECT_NE(slurp(dir_ / "options.hpp").find("o.hold_last.quality_threshold = "), std::string::npos);
+}
+
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
   const Outcome o = run("config " + test::sourcePath("configs/floor_leds.yaml"));
   ASSERT_EQ(o.code, 0) << o.err;
