@@ -268,6 +268,16 @@ const cv::Mat& faultedRadiance(const cv::Mat& radiance, double flash_gain, doubl
   return scratch;
 }
 
+/// The accelerometer as fitted to this carrier: unless set, it shakes at the gait's heel strikes.
+ImuOptions accelerometerOf(const ScenarioConfig& c) {
+  ImuOptions o = c.module.imu;
+  if (o.vibration_hz <= 0) {
+    const TrajectoryOptions& t = c.trajectory;
+    o.vibration_hz = t.surge_fraction > 0 ? 2.0 * t.surge_frequency_hz : 0.0;
+  }
+  return o;
+}
+
 }  // namespace
 
 /// What the module carries through one run: its sensors, the board, the Teensy's reads, the
@@ -284,7 +294,7 @@ struct Scenario::ModuleRun {
         dropped(c.faults.camera.drop_probability),
         transfer_us(transferDuration_us(c.module.i2c_read_bytes, c.module.i2c_clock_hz)),
         lidar_us(periodUs(c.module.lidar.rate_hz)),
-        accelerometer(c.module.imu, streamSeed(c.seed, "imu")),
+        accelerometer(accelerometerOf(c), streamSeed(c.seed, "imu")),
         imu_us(c.module.imu.enabled ? periodUs(c.module.imu.rate_hz) : 0) {}
   cv::RNG camera_rng;
   Gyro gyro;

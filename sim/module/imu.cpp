@@ -26,7 +26,8 @@ Eigen::Vector3d Accelerometer::sample(double t_s, const Eigen::Vector3d& specifi
   Eigen::Vector3d out;
   for (int i = 0; i < 3; ++i) {
     bias_[i] += o_.bias_walk_mps2_rt_s * std::sqrt(dt) * unit_(rng_);
-    const double vibration = o_.vibration_mps2 * std::sin(2.0 * M_PI * o_.vibration_hz * t_s + phase_[i]);
+    const double vibration =
+        o_.vibration_hz > 0 ? o_.vibration_mps2 * std::sin(2.0 * M_PI * o_.vibration_hz * t_s + phase_[i]) : 0.0;
     const double f = scale_[i] * (specific_force[i] + vibration) + bias_[i] + noise_sigma * unit_(rng_);
     out[i] = std::clamp(std::round(f / lsb), -32768.0, 32767.0) * lsb;
   }

@@ -19,7 +19,9 @@ struct ImuOptions {
   double bias_walk_mps2_rt_s = 2e-4;       ///< the bias's random walk
   double scale_error_sigma = 0.01;         ///< per-axis scale factor error
   double vibration_mps2 = 0.3;             ///< vibration amplitude per axis: the carrier's steps, a UAV's motors
-  double vibration_hz = 3.6;               ///< its frequency: a walker's heel strikes (twice the 1.8 Hz stride)
+  /// Its frequency; 0: the carrier's heel strikes, twice its gait's frequency (the trajectory's
+  /// surge_frequency_hz, when it surges). A UAV's motors: 100–200 Hz.
+  double vibration_hz = 0.0;
   double range_g = 4.0;                    ///< full scale ±range_g (the part's 2, 4, 8 or 16 g)
   double lsb_mps2() const;
 };
