@@ -2,7 +2,8 @@
 # to 1.2 m/s and a stop (trapezoid at 0.5 m/s²), height wander, the attitude loop's nod and
 # roll (a few degrees at 2–3 Hz: the flow sees rotation the gyro sees too), and motor
 # vibration on the accelerometer (1.5 m/s² at 160 Hz, aliased by its 500 Hz sampling). Floor
-# 1.45 m below, with and without the LEDs, estimators with and without gyro compensation.
+# 1.45 m below, with and without the LEDs, every estimator with and without gyro compensation
+# (the Kalman filter's default is with; the others' without).
 base: passenger_tunnel.yaml
 overrides:
   trajectory.speed_mps: 1.2
@@ -24,7 +25,12 @@ matrix:
   - name: gyro
     key: estimators
     values:
-      uncompensated: {}
+      uncompensated:
+        standard: {gyro_compensation: false}
+        prediction: {gyro_compensation: false}
+        hold_last: {gyro_compensation: false}
+        imu_prediction: {gyro_compensation: false}
+        kalman: {gyro_compensation: false}
       compensated:
         standard: {gyro_compensation: true}
         prediction: {gyro_compensation: true}
