@@ -1,5 +1,6 @@
 """What the plot scripts share: Debian's matplotlib without a display, CSV rows, atomic saves."""
 import csv
+import math
 import os
 import sys
 
@@ -27,3 +28,12 @@ def save(fig, out, dpi):
             os.remove(temporary)
         sys.stderr.write(f"{out}: cannot write: {e.strerror}\n")
         sys.exit(3)
+
+
+def legend_below(fig, ax, height_in):
+    """The axes' legend under the panels, in rows of at most three, with room kept for it."""
+    handles, labels = ax.get_legend_handles_labels()
+    columns = min(3, len(labels))
+    lines = math.ceil(len(labels) / columns)
+    fig.legend(handles, labels, loc="lower center", ncol=columns, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, (0.2 * lines + 0.15) / height_in, 1, 1))
