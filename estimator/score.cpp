@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
+
+#include "estimator/csv.hpp"
 
 namespace tunnelsim::estimator {
 
@@ -37,34 +37,12 @@ Score score(const DistanceTrack& estimate, const ReferenceTrack& reference) {
   return s;
 }
 
-namespace {
-
-std::vector<std::string> cells(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  return out;
-}
-
-template <class T>
-T parsed(const std::string& text, const std::string& where, const char* column) {
-  T value{};
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || ptr != text.data() + text.size()) {
-    throw LogError(fmt::format("{}: column '{}': expected a number, got '{}'", where, column, text));
-  }
-  return value;
-}
-
-}  // namespace
-
 ReferenceTrack readReferenceFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw LogError(fmt::format("{}: cannot open truth", path));
   std::string line;
   if (!std::getline(in, line)) throw LogError(fmt::format("{}:1: empty truth, expected a header", path));
-  const std::vector<std::string> header = cells(line);
+  const std::vector<std::string> header = csv::cells(line);
   const auto column = [&](const char* name) {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end()) throw LogError(fmt::format("{}:1: header lacks column '{}'", path, name));
@@ -74,17 +52,17 @@ ReferenceTrack readReferenceFile(const std::string& path) {
   ReferenceTrack track;
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
-    const std::vector<std::string> row = cells(line);
+    const std::vector<std::string> row = csv::cells(line);
     const std::string where = fmt::format("{}:{}", path, n);
     if (row.size() != header.size()) {
       throw LogError(fmt::format("{}: expected {} cells, got {}", where, header.size(), row.size()));
     }
-    const int64_t t = parsed<int64_t>(row[t_col], where, "t_us");
+    const int64_t t = csv::number<int64_t>(row[t_col], where, "t_us");
     if (!track.t_us.empty() && t <= track.t_us.back()) {
       throw LogError(fmt::format("{}: column 't_us': must increase (got {} after {})", where, t, track.t_us.back()));
     }
     track.t_us.push_back(t);
-    track.distance_m.push_back(parsed<double>(row[d_col], where, "distance_m"));
+    track.distance_m.push_back(csv::number<double>(row[d_col], where, "distance_m"));
   }
   if (track.t_us.empty()) throw LogError(fmt::format("{}: no rows", path));
   return track;

@@ -3,35 +3,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <istream>
 #include <map>
 #include <ostream>
-#include <sstream>
+
+#include "estimator/csv.hpp"
 
 namespace tunnelsim::estimator {
 namespace {
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream stream(line);
-  while (std::getline(stream, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-double parseNumber(const std::string& text, const std::string& where, const std::string& column) {
-  double value = 0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) {
-    throw LogError(fmt::format("{}: column '{}': expected a number, got '{}'", where, column, text));
-  }
-  return value;
-}
 
 /// What the module can write in a column: the I2C field's integer type scaled to SI, or the
 /// logger's own clock.
@@ -67,7 +48,7 @@ constexpr ColumnDomain kImuDomains[] = {
 
 /// The cell as a number the column can hold, else a LogError naming what was expected.
 double parseCell(const std::string& text, const std::string& where, const ColumnDomain& d) {
-  const double value = parseNumber(text, where, d.column);
+  const double value = csv::number<double>(text, where, d.column);
   const bool in_range = std::isfinite(value) && value >= d.min && value <= d.max;
   if (!in_range || (d.integer && value != std::floor(value))) {
     throw LogError(fmt::format("{}: column '{}': expected {} in {} .. {}, got '{}'", where, d.column,
@@ -159,7 +140,7 @@ Readout parseRow(const std::vector<std::string>& cells, std::map<std::string, si
 SensorLog readLog(std::istream& in, const std::string& source, LogReadOptions options, LogReadReport* report) {
   std::string line;
   if (!std::getline(in, line)) throw LogError(fmt::format("{}:1: empty log, expected a header", source));
-  const std::vector<std::string> header = splitCsv(line);
+  const std::vector<std::string> header = csv::cells(line);
   std::map<std::string, size_t> index;
   for (size_t i = 0; i < header.size(); ++i) index[header[i]] = i;
   const std::vector<std::string>& imu = imuColumns();
@@ -178,7 +159,7 @@ SensorLog readLog(std::istream& in, const std::string& source, LogReadOptions op
   while (std::getline(in, line)) {
     ++line_number;
     if (line.empty()) continue;
-    const std::vector<std::string> cells = splitCsv(line);
+    const std::vector<std::string> cells = csv::cells(line);
     const std::string where = fmt::format("{}:{}", source, line_number);
     try {
       if (cells.size() != header.size()) {
