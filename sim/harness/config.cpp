@@ -278,14 +278,27 @@ void bind(Binder& b, LidarOptions& l) {
   b.field("calibration_offset_cm", l.calibration_offset_cm);
 }
 
+namespace {
+
+/// A sensor's full scale is one of the part's few settings: anything else is an issue naming them.
+void requireSetting(Binder& b, const std::string& key, double value, const std::vector<double>& settings,
+                    const char* which) {
+  if (!b.reading() || std::find(settings.begin(), settings.end(), value) != settings.end()) return;
+  std::string list;
+  for (size_t i = 0; i < settings.size(); ++i) {
+    list += fmt::format("{}{}", i == 0 ? "" : i + 1 == settings.size() ? " or " : ", ", settings[i]);
+  }
+  b.issue(b.raw(key), key, fmt::format("expected {} ({})", list, which));
+}
+
+}  // namespace
+
 void bind(Binder& b, GyroOptions& g) {
   b.field("noise_rad_s", g.noise_rad_s, Bounds::atLeast(0));
   b.field("bias_rad_s", g.bias_rad_s);
   b.field("temperature_degc", g.temperature_degc, Bounds::between(-40, 85));
   b.field("range_dps", g.range_dps);
-  if (b.reading() && g.range_dps != 250 && g.range_dps != 500 && g.range_dps != 2000) {
-    b.issue(b.raw("range_dps"), "range_dps", "expected 250, 500 or 2000 (the firmware's GYRO_SENS_DPS settings)");
-  }
+  requireSetting(b, "range_dps", g.range_dps, {250, 500, 2000}, "the firmware's GYRO_SENS_DPS settings");
 }
 
 void bind(Binder& b, ImuOptions& a) {
@@ -299,9 +312,7 @@ void bind(Binder& b, ImuOptions& a) {
   b.field("vibration_mps2", a.vibration_mps2, Bounds::between(0, 1000));
   b.field("vibration_hz", a.vibration_hz, Bounds::between(0, 10000));
   b.field("range_g", a.range_g);
-  if (b.reading() && a.range_g != 2 && a.range_g != 4 && a.range_g != 8 && a.range_g != 16) {
-    b.issue(b.raw("range_g"), "range_g", "expected 2, 4, 8 or 16 (the accelerometer's full-scale settings)");
-  }
+  requireSetting(b, "range_g", a.range_g, {2, 4, 8, 16}, "the accelerometer's full-scale settings");
 }
 
 void bind(Binder& b, ModuleOptions& m) {
