@@ -295,7 +295,8 @@ struct Scenario::ModuleRun {
         transfer_us(transferDuration_us(c.module.i2c_read_bytes, c.module.i2c_clock_hz)),
         lidar_us(periodUs(c.module.lidar.rate_hz)),
         accelerometer(accelerometerOf(c), streamSeed(c.seed, "imu")),
-        imu_us(c.module.imu.enabled ? periodUs(c.module.imu.rate_hz) : 0) {}
+        imu_us(c.module.imu.enabled ? periodUs(c.module.imu.rate_hz) : 0),
+        next_imu_us(imu_us) {}
   cv::RNG camera_rng;
   Gyro gyro;
   LidarLite lidar;
@@ -308,7 +309,7 @@ struct Scenario::ModuleRun {
   int64_t next_lidar_us = 0;
   Accelerometer accelerometer;
   const int64_t imu_us;       ///< 0: no accelerometer
-  int64_t next_imu_us = 0;
+  int64_t next_imu_us;        ///< the first sample one period in
   ImuSum imu_sum;             ///< what the Teensy has summed since its last row
   int64_t read_ends_us = -1;  ///< -1: the bus is idle
   int range_raw_cm = 0;
@@ -386,7 +387,6 @@ void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result)
 
 void Scenario::sumAccelerometer(int64_t until_us, ModuleRun& module) const {
   if (module.imu_us == 0) return;
-  if (module.next_imu_us == 0) module.next_imu_us = module.imu_us;
   const double period_s = module.imu_us * 1e-6;
   for (; module.next_imu_us <= until_us; module.next_imu_us += module.imu_us) {
     const double t = module.next_imu_us * 1e-6;
