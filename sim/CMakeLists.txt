@@ -2,6 +2,7 @@ add_library(tunnelsim_sim
   random.cpp
   # the world it moves through
   world/trajectory.cpp
+  world/flight.cpp
   # what the module carries
   module/camera_sensor.cpp
   module/px4flow.cpp

@@ -48,9 +48,10 @@ sim::ScenarioConfig load(const std::string& path, std::optional<uint64_t> seed) 
 }
 
 void printSummary(const sim::RunResult& r, double wall_s) {
-  fmt::print("truth {:.3f} m over {} readouts, {} frames; mean quality {:.1f}, valid readouts {:.1f} %\n",
+  fmt::print("truth {:.3f} m over {} readouts, {} frames; mean quality {:.1f}, valid readouts {:.1f} %, "
+             "rotation {:.1f} % of the flow\n",
              r.truth_distance_m, r.log.size(), r.times.frames, r.flow.mean_quality,
-             100 * r.flow.valid_readout_fraction);
+             100 * r.flow.valid_readout_fraction, 100 * r.flow.rotation_share);
   for (const auto& [name, s] : r.scores) {
     fmt::print("  {:<31} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %)  rmse {:.3f} m\n", name, s.distance_m,
                s.error_m, s.error_pct, s.rmse_m);

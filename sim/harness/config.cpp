@@ -150,14 +150,45 @@ void bind(Binder& b, FacingStandoffs& f) {
   b.field("ceiling", f.ceiling, Bounds::atLeast(0));
 }
 
+void bind(Binder& b, FlightOptions& f) {
+  b.field("hover_s", f.hover_s, Bounds::between(0, 3600));
+  b.field("drift_m", f.drift_m, Bounds::between(0, 1));
+  b.field("height_wander_m", f.height_wander_m, Bounds::between(0, 1));
+  b.field("wander_period_s", f.wander_period_s, Bounds::positive());
+  b.field("attitude_oscillation_deg", f.attitude_oscillation_deg, Bounds::between(0, 10));
+  b.field("attitude_oscillation_hz", f.attitude_oscillation_hz, Bounds::atLeast(0));
+  b.field("motor_vibration_deg", f.motor_vibration_deg, Bounds::between(0, 1));
+  b.field("motor_vibration_hz", f.motor_vibration_hz, Bounds::atLeast(0));
+  b.field("draught_mps2", f.draught_mps2, Bounds::between(-5, 5));
+  b.field("gust_mps2", f.gust_mps2, Bounds::between(0, 5));
+  b.field("gust_period_s", f.gust_period_s, Bounds::positive());
+}
+
+namespace {
+/// The gait's keys move a walker; a quadrotor's motion is its flight's.
+void requireNoGait(Binder& b, const TrajectoryOptions& t) {
+  const std::vector<std::pair<const char*, double>> gait = {
+      {"sway_amplitude_m", t.sway_amplitude_m}, {"heave_amplitude_m", t.heave_amplitude_m},
+      {"roll_amplitude_deg", t.roll_amplitude_deg}, {"nod_amplitude_deg", t.nod_amplitude_deg},
+      {"surge_fraction", t.surge_fraction}};
+  for (const auto& [key, value] : gait) {
+    if (value != 0) {
+      b.issue(b.raw(key), key, "expected 0 with carrier: quadrotor (a walker's gait; a flight's motion is set under flight:)");
+    }
+  }
+}
+}  // namespace
+
 void bind(Binder& b, TrajectoryOptions& t) {
+  b.choice("carrier", t.carrier, {{"walker", Carrier::Walker}, {"quadrotor", Carrier::Quadrotor}});
+  b.section("flight", t.flight);
   b.choice("facing", t.facing,
            {{"floor", Facing::Floor}, {"left_wall", Facing::LeftWall},
             {"right_wall", Facing::RightWall}, {"ceiling", Facing::Ceiling}});
   b.field("standoff_m", t.standoff_m, Bounds::positive());
   b.section("standoff_by_facing_m", t.standoff_by_facing_m);
   b.field("start_x_m", t.start_x_m, Bounds::atLeast(0));
-  b.field("distance_m", t.distance_m, Bounds::positive());
+  b.field("distance_m", t.distance_m, Bounds::atLeast(0));
   b.field("speed_mps", t.speed_mps, Bounds::positive());
   b.choice("profile", t.profile, {{"constant", SpeedProfile::Constant}, {"trapezoid", SpeedProfile::Trapezoid}});
   b.field("accel_mps2", t.accel_mps2, Bounds::positive());
@@ -171,6 +202,12 @@ void bind(Binder& b, TrajectoryOptions& t) {
   b.field("nod_frequency_hz", t.nod_frequency_hz, Bounds::atLeast(0));
   b.field("surge_fraction", t.surge_fraction, Bounds::between(0, 0.9));
   b.field("surge_frequency_hz", t.surge_frequency_hz, Bounds::atLeast(0));
+  if (!b.reading()) return;
+  if (t.carrier == Carrier::Quadrotor) requireNoGait(b, t);
+  const bool still = t.carrier == Carrier::Walker || t.flight.hover_s == 0;
+  if (t.distance_m == 0 && still) {
+    b.issue(b.raw("distance_m"), "distance_m", "expected a distance > 0 (or a quadrotor's hover_s > 0)");
+  }
 }
 
 void bind(Binder& b, AutoExposureOptions& a);
@@ -222,6 +259,7 @@ void bind(Binder& b, Px4FlowOptions& p) {
   b.field("gyro_compensation", p.gyro_compensation);
   b.field("gyro_compensation_threshold", p.gyro_compensation_threshold, Bounds::atLeast(0));
   b.field("focal_length_mm", p.focal_length_mm, Bounds::positive());
+  b.field("gyro_read_after_frame_us", p.gyro_read_after_frame_us, Bounds::between(0, 100000));
 }
 
 void bind(Binder& b, KltOptions& k) {
@@ -298,6 +336,8 @@ void bind(Binder& b, GyroOptions& g) {
   b.field("bias_rad_s", g.bias_rad_s);
   b.field("temperature_degc", g.temperature_degc, Bounds::between(-40, 85));
   b.field("range_dps", g.range_dps);
+  b.field("output_rate_hz", g.output_rate_hz, Bounds::between(0, 10000));
+  b.field("bandwidth_hz", g.bandwidth_hz, Bounds::between(0, 1000));
   requireSetting(b, "range_dps", g.range_dps, {250, 500, 2000}, "the firmware's GYRO_SENS_DPS settings");
 }
 

@@ -30,7 +30,8 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
   j["flow"] = {{"method", config.module.flow.method == FlowMethodKind::Klt ? "klt" : "px4flow"},
                {"mean_quality", result.flow.mean_quality},
                {"valid_readout_fraction", result.flow.valid_readout_fraction},
-               {"valid_frame_fraction", result.flow.valid_frame_fraction}};
+               {"valid_frame_fraction", result.flow.valid_frame_fraction},
+               {"rotation_share", result.flow.rotation_share}};
   j["seed"] = config.seed;
   j["readouts"] = result.log.size();
   j["frames"] = result.times.frames;

@@ -1,7 +1,9 @@
 #include "sim/harness/scenario.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -45,7 +47,7 @@ Scenario::Scenario(ScenarioConfig config)
       scene_(render::buildScene(config_.scene)),
       camera_(config_.module.camera) {
   const TrajectoryOptions& t = config_.trajectory;
-  trajectory_ = std::make_unique<Trajectory>(t, startPosition(scene_, t));
+  trajectory_ = makeTrajectory(t, startPosition(scene_, t), config_.seed);
   const double end_x = t.start_x_m + t.distance_m;
   if (t.start_x_m < 0 || end_x > scene_.length()) {
     throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
@@ -71,8 +73,9 @@ double Scenario::duration_s() const {
 }
 
 int64_t Scenario::nominalFrames(const ScenarioConfig& c) {
-  const Trajectory trajectory(c.trajectory, Eigen::Vector3d::Zero());  // its timing needs no scene
-  return static_cast<int64_t>(runDuration_s(trajectory.duration_s(), c.module.readout_rate_hz) *
+  // Its timing needs no scene.
+  const std::unique_ptr<Trajectory> trajectory = makeTrajectory(c.trajectory, Eigen::Vector3d::Zero(), c.seed);
+  return static_cast<int64_t>(runDuration_s(trajectory->duration_s(), c.module.readout_rate_hz) *
                               c.module.camera.frame_rate_hz);
 }
 
@@ -197,6 +200,31 @@ void Scenario::exposeByRenders(double t_s) {
   if (samples > 1) exposed_.radiance /= samples;
 }
 
+namespace {
+
+/// The straight image motion that blurs as the exposure's path does: the box with the path's
+/// second moment along its main axis, from samples at the midpoints of 8 sub-exposures. For a
+/// straight path at constant speed that is the path itself; a vibration faster than the
+/// exposure, which the path's ends miss, blurs over √6 times its amplitude.
+template <class Pixel>
+Eigen::Vector2d exposureMotion(const Pixel& pixel, double t0, double t1) {
+  constexpr int n = 8;
+  std::array<Eigen::Vector2d, n> p;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int i = 0; i < n; ++i) {
+    p[i] = pixel(t0 + (i + 0.5) * (t1 - t0) / n);
+    mean += p[i] / n;
+  }
+  Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& q : p) moment += (q - mean) * (q - mean).transpose() / n;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> axes(moment);
+  // n midpoints of a box of length L have a variance of L²·(n² − 1) / (12·n²).
+  const double length = std::sqrt(12.0 * std::max(axes.eigenvalues()(1), 0.0) * n * n / (n * n - 1));
+  return length * axes.eigenvectors().col(1);
+}
+
+}  // namespace
+
 void Scenario::exposeByImageBlur(double t_s) {
   const double exposure = camera_.exposure_s();
   const Eigen::Isometry3d T_mid = trajectory_->T_world_camera(t_s - 0.5 * exposure);
@@ -216,7 +244,7 @@ void Scenario::exposeByImageBlur(double t_s) {
     const Eigen::Vector3d p = trajectory_->T_world_camera(t).inverse() * p_world;
     return Eigen::Vector2d(k.fx * p.x() / p.z(), k.fy * p.y() / p.z());
   };
-  const Eigen::Vector2d motion = pixel(t_s) - pixel(t_s - exposure);
+  const Eigen::Vector2d motion = exposureMotion(pixel, t_s - exposure, t_s);
   if (sub_exposure_.laser_irradiance.empty()) {
     render::blurAlongMotion(sub_exposure_.radiance, motion, exposed_.radiance);
   } else {
@@ -286,6 +314,7 @@ struct Scenario::ModuleRun {
   ModuleRun(const ScenarioConfig& c)
       : camera_rng(streamSeed(c.seed, "camera_noise")),
         gyro(c.module.gyro, c.faults.gyro, streamSeed(c.seed, "gyro")),
+        gyro_output(c.module.gyro),
         lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar")),
         board(c.module.flow, static_cast<int16_t>(std::lround(c.module.gyro.temperature_degc * 100)), c.faults.px4flow),
         reads(c.module.readout_rate_hz, c.module.logger_clock_ppm, c.faults.i2c, streamSeed(c.seed, "faults/i2c")),
@@ -299,6 +328,8 @@ struct Scenario::ModuleRun {
         next_imu_us(imu_us) {}
   cv::RNG camera_rng;
   Gyro gyro;
+  GyroOutputFilter gyro_output;
+  int64_t last_frame_us = 0;  ///< the previous frame's arrival: the firmware reads the gyro after it
   LidarLite lidar;
   Px4FlowBoard board;
   ReadSchedule reads;
@@ -353,7 +384,13 @@ void Scenario::captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times) 
   camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), module.camera_rng,
                   module.frame);
   const auto t2 = Clock::now();
-  const GyroRates rates = module.gyro.read(t, trajectory_->omega_camera(t));
+  // The firmware read the gyro's register at the top of the loop that waited for this frame.
+  const int64_t read_us = std::min(t_us, module.last_frame_us + config_.module.flow.px4flow.gyro_read_after_frame_us);
+  module.last_frame_us = t_us;
+  const double t_read = read_us * 1e-6;
+  const Eigen::Vector3d omega =
+      module.gyro_output.at(t_read, [this](double s) { return trajectory_->omega_camera(s); });
+  const GyroRates rates = module.gyro.read(t_read, omega);
   if (!module.dropped(module.drop_rng)) module.valid_frames += module.board.onFrame(t_us, module.frame, rates).quality > 0;
   const auto t3 = Clock::now();
   times.render_s += seconds(t0, t1);
@@ -396,12 +433,15 @@ void Scenario::sumAccelerometer(int64_t until_us, ModuleRun& module) const {
 }
 
 void Scenario::summariseFlow(RunResult& result, int64_t valid_frames) {
-  double quality_sum = 0;
+  double quality_sum = 0, rotation = 0, flow = 0;
   int valid_readouts = 0;
   for (const estimator::Readout& r : result.log) {
     quality_sum += r.quality;
     valid_readouts += r.frame_count_since_last_readout > 0;
+    rotation += std::hypot(r.gyro_x_rate_integral_rad, r.gyro_y_rate_integral_rad);
+    flow += std::hypot(r.pixel_flow_x_integral_rad, r.pixel_flow_y_integral_rad);
   }
+  if (flow > 0) result.flow.rotation_share = rotation / flow;
   if (!result.log.empty()) {
     result.flow.mean_quality = quality_sum / result.log.size();
     result.flow.valid_readout_fraction = double(valid_readouts) / result.log.size();

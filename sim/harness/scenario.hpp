@@ -105,6 +105,9 @@ struct FlowStats {
   double mean_quality = 0;             ///< mean reported quality over readouts
   double valid_readout_fraction = 0;   ///< readouts that contained at least one valid frame
   double valid_frame_fraction = 0;     ///< camera frames with quality > 0
+  /// Σ|gyro integral| / Σ|flow integral| over readouts (x and y): the share of the
+  /// uncompensated flow that is the module's own rotation (≈ 1 for a pure rotation).
+  double rotation_share = 0;
 };
 
 /// Wall time spent in each stage, summed over frames (seconds).

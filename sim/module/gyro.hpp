@@ -3,6 +3,8 @@
 // to the full scale of its range setting.
 
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "sim/module/faults.hpp"
@@ -17,7 +19,35 @@ struct GyroOptions {
   /// GYRO_SENS_DPS (the firmware's 250, 500 or 2000 dps): the L3GD20 then reads at most
   /// 32767 digits of 8.75, 17.5 or 70 mdps, 1.147 × the setting.
   double range_dps = 250.0;
+  /// The L3GD20's output data rate and low-pass bandwidth as the firmware sets them (760 Hz,
+  /// 30 Hz): its output lags a changing rate by about 1/(2π·30 Hz) ≈ 5 ms. 0: the true rate.
+  double output_rate_hz = 760.0;
+  double bandwidth_hz = 30.0;
   double fullScale_rad_s() const;
+};
+
+/// The L3GD20's output register: the true rate sampled at output_rate_hz through a one-pole
+/// low-pass at bandwidth_hz (the datasheet gives the cut-off, not the order: one pole is our
+/// assumption), holding the last sample between samples.
+class GyroOutputFilter {
+ public:
+  explicit GyroOutputFilter(const GyroOptions& o)
+      : period_s_(o.output_rate_hz > 0 ? 1.0 / o.output_rate_hz : 0.0),
+        alpha_(o.bandwidth_hz > 0 && o.output_rate_hz > 0 ? 1.0 - std::exp(-2.0 * M_PI * o.bandwidth_hz / o.output_rate_hz)
+                                                          : 1.0) {}
+  /// The register at time t (non-decreasing between calls), for a true rate rate_at(τ).
+  template <class RateAt>
+  Eigen::Vector3d at(double t_s, RateAt&& rate_at) {
+    if (period_s_ == 0.0 || alpha_ == 1.0) return rate_at(t_s);
+    if (samples_ == 0) output_ = rate_at(0.0);  // settled on the rate at power-up
+    for (double t = samples_ * period_s_; t <= t_s; t = ++samples_ * period_s_) output_ += alpha_ * (rate_at(t) - output_);
+    return output_;
+  }
+
+ private:
+  double period_s_, alpha_;
+  int64_t samples_ = 0;
+  Eigen::Vector3d output_ = Eigen::Vector3d::Zero();
 };
 
 class Gyro {

@@ -18,6 +18,10 @@ struct Px4FlowOptions {
   bool gyro_compensation = false;          ///< BFLOW_GYRO_COM
   float gyro_compensation_threshold = 0.01f;  ///< GYRO_COMP_THR, rad/s
   float focal_length_mm = 16.0f;           ///< LENS_FOCAL_LEN
+  /// The firmware reads the gyro at the top of its main loop, before it waits for the next
+  /// frame: this long after the previous frame arrived (compute_flow, the integral, the I2C
+  /// buffer). An estimate: under one 400 Hz frame period, since the firmware keeps 400 Hz.
+  int gyro_read_after_frame_us = 1500;
 };
 
 /// The firmware's frame geometry: 64×64 frames, 8×8 tiles on a 5×5 grid.

@@ -1,5 +1,7 @@
 #include "sim/world/trajectory.hpp"
 
+#include "sim/world/flight.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -35,7 +37,13 @@ Eigen::Matrix3d Trajectory::restRotation(Facing facing) {
   return R;
 }
 
-Trajectory::Trajectory(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world)
+std::unique_ptr<Trajectory> makeTrajectory(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world,
+                                           uint64_t seed) {
+  if (options.carrier == Carrier::Quadrotor) return std::make_unique<Flight>(options, p_start_world, seed);
+  return std::make_unique<Walk>(options, p_start_world);
+}
+
+Walk::Walk(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world)
     : o_(options), p_start_(p_start_world), R_rest_(restRotation(options.facing)) {
   const double d = o_.distance_m, v = o_.speed_mps;
   if (o_.profile == SpeedProfile::Constant) {
@@ -57,7 +65,7 @@ Trajectory::Trajectory(const TrajectoryOptions& options, const Eigen::Vector3d& 
 }
 
 /// The speed profile without surge: constant, or trapezoid.
-double Trajectory::baseSpeed(double t) const {
+double Walk::baseSpeed(double t) const {
   if (t < 0 || t > duration_s_) return 0.0;
   if (o_.profile == SpeedProfile::Constant) return o_.speed_mps;
   const double a = o_.accel_mps2;
@@ -66,7 +74,7 @@ double Trajectory::baseSpeed(double t) const {
   return a * (duration_s_ - t);
 }
 
-double Trajectory::surgeIntegral(double t) const {
+double Walk::surgeIntegral(double t) const {
   const double w = twoPi(o_.surge_frequency_hz);
   if (o_.surge_fraction == 0.0 || w == 0.0) return 0.0;
   t = std::clamp(t, 0.0, duration_s_);
@@ -84,7 +92,7 @@ double Trajectory::surgeIntegral(double t) const {
   return sum;
 }
 
-double Trajectory::alongTrack(double t) const {
+double Walk::alongTrack(double t) const {
   t = std::clamp(t, 0.0, duration_s_);
   double base;
   if (o_.profile == SpeedProfile::Constant) {
@@ -98,11 +106,11 @@ double Trajectory::alongTrack(double t) const {
   return base + o_.surge_fraction * surgeIntegral(t);
 }
 
-double Trajectory::speed(double t) const {
+double Walk::speed(double t) const {
   return baseSpeed(t) * (1.0 + o_.surge_fraction * std::sin(twoPi(o_.surge_frequency_hz) * t));
 }
 
-Eigen::Isometry3d Trajectory::T_world_camera(double t) const {
+Eigen::Isometry3d Walk::T_world_camera(double t) const {
   const double sway = o_.sway_amplitude_m * std::sin(twoPi(o_.sway_frequency_hz) * t);
   const double heave = o_.heave_amplitude_m * std::sin(twoPi(o_.heave_frequency_hz) * t);
   const double roll = o_.roll_amplitude_deg * M_PI / 180.0 * std::sin(twoPi(o_.roll_frequency_hz) * t);
@@ -115,7 +123,7 @@ Eigen::Isometry3d Trajectory::T_world_camera(double t) const {
   return T;
 }
 
-Eigen::Vector3d Trajectory::omega_camera(double t) const {
+Eigen::Vector3d Walk::omega_camera(double t) const {
   const double deg = M_PI / 180.0;
   const double wr = twoPi(o_.roll_frequency_hz), wn = twoPi(o_.nod_frequency_hz);
   const double roll_rate = o_.roll_amplitude_deg * deg * wr * std::cos(wr * t);
@@ -128,7 +136,7 @@ Eigen::Vector3d Trajectory::omega_camera(double t) const {
 Eigen::Vector3d Trajectory::acceleration_world(double t) const {
   constexpr double h = 5e-4;
   // Inside the run, so the start and stop of a constant-speed walk are not read as a kick.
-  t = std::clamp(t, h, std::max(h, duration_s_ - h));
+  t = std::clamp(t, h, std::max(h, duration_s() - h));
   const Eigen::Vector3d p0 = T_world_camera(t - h).translation(), p1 = T_world_camera(t).translation(),
                         p2 = T_world_camera(t + h).translation();
   return (p2 - 2.0 * p1 + p0) / (h * h);

@@ -1,7 +1,11 @@
 #pragma once
-// Ground truth: the module's motion as a const function of time.
+// Ground truth: the module's motion as a const function of time, carried by a walker
+// (Walk) or flown by a quadrotor (Flight, flight.hpp).
 
 #include <Eigen/Geometry>
+
+#include <cstdint>
+#include <memory>
 
 namespace tunnelsim::sim {
 
@@ -15,6 +19,29 @@ enum class SpeedProfile {
   Trapezoid,  ///< accelerate at accel_mps2, cruise at speed_mps, brake to a stop
 };
 
+/// What moves the module.
+enum class Carrier {
+  Walker,     ///< hand-carried down the tunnel: a gait's surge, heave, nod and roll
+  Quadrotor,  ///< flown: attitude from the airframe's dynamics (flight.hpp)
+};
+
+/// A quadrotor's flight along the path (trajectory.flight; carrier: quadrotor). The path's
+/// speed and profile are the trajectory's: `trapezoid` takes off into forward flight and stops
+/// with smooth (raised-cosine) acceleration, `constant` is in cruise from the start.
+struct FlightOptions {
+  double hover_s = 1.0;                   ///< hovering before the path starts and after it ends
+  double drift_m = 0.05;                  ///< position loop: RMS wander along and across the tunnel
+  double height_wander_m = 0.03;          ///< position loop: RMS wander in height
+  double wander_period_s = 6.0;           ///< the wanders' typical period
+  double attitude_oscillation_deg = 0.5;  ///< attitude loop's limit cycle: amplitude about roll and pitch
+  double attitude_oscillation_hz = 4.0;
+  double motor_vibration_deg = 0.02;      ///< the rotors' vibration of the airframe, about every axis
+  double motor_vibration_hz = 150.0;
+  double draught_mps2 = 0.0;              ///< ventilation: mean push along the tunnel (drag per unit mass)
+  double gust_mps2 = 0.0;                 ///< its slow variation, RMS, along and across the tunnel
+  double gust_period_s = 10.0;            ///< the gusts' typical period
+};
+
 /// Per-surface distances for a carrier that holds the module differently for each surface
 /// (0: use standoff_m).
 struct FacingStandoffs {
@@ -22,6 +49,8 @@ struct FacingStandoffs {
 };
 
 struct TrajectoryOptions {
+  Carrier carrier = Carrier::Walker;         ///< walked or flown
+  FlightOptions flight;                      ///< the quadrotor's (carrier: quadrotor)
   Facing facing = Facing::Floor;             ///< surface looked at
   double standoff_m = 1.0;                   ///< camera to that surface, along the optical axis
   FacingStandoffs standoff_by_facing_m;      ///< overrides standoff_m for the surfaces it names
@@ -30,6 +59,7 @@ struct TrajectoryOptions {
   double speed_mps = 0.5;                    ///< constant or cruise speed
   SpeedProfile profile = SpeedProfile::Constant;  ///< speed over time
   double accel_mps2 = 0.25;                  ///< acceleration and braking (trapezoid)
+  // The walker's gait (carrier: walker):
   double sway_amplitude_m = 0.0;             ///< sideways oscillation, parallel to the surface
   double sway_frequency_hz = 0.3;
   double heave_amplitude_m = 0.0;            ///< oscillation towards/away from the surface
@@ -46,18 +76,18 @@ struct TrajectoryOptions {
 };
 
 /// Camera frame: x along the tunnel (+x world), z towards the faced surface, y = z × x.
+/// World frame: x along the tunnel, z up.
 class Trajectory {
  public:
-  /// `p_start_world`: camera centre at t = 0; the facing direction comes from the options.
-  Trajectory(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world);
+  virtual ~Trajectory() = default;
 
-  double duration_s() const { return duration_s_; }
+  virtual double duration_s() const = 0;
   /// Distance travelled along the tunnel axis at time t (s); the quantity estimators measure.
-  double alongTrack(double t) const;
-  double speed(double t) const;
-  Eigen::Isometry3d T_world_camera(double t) const;
+  virtual double alongTrack(double t) const = 0;
+  virtual double speed(double t) const = 0;
+  virtual Eigen::Isometry3d T_world_camera(double t) const = 0;
   /// Angular velocity of the camera in the camera frame (rad/s): what a gyro on it measures.
-  Eigen::Vector3d omega_camera(double t) const;
+  virtual Eigen::Vector3d omega_camera(double t) const = 0;
   /// Acceleration of the camera centre in the world frame (m/s²), by a central difference of
   /// the pose over ±0.5 ms: exact for the quadratic pieces, 10⁻⁴ relative for a 2 Hz gait.
   Eigen::Vector3d acceleration_world(double t) const;
@@ -69,6 +99,25 @@ class Trajectory {
   static Eigen::Vector3d facingDirection(Facing facing);
   /// Rotation world <- camera at rest for a facing.
   static Eigen::Matrix3d restRotation(Facing facing);
+};
+
+/// The carrier the options name, starting with the camera centre at `p_start_world`; `seed`
+/// draws the flight's wander and gusts (a walk has none).
+std::unique_ptr<Trajectory> makeTrajectory(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world,
+                                           uint64_t seed);
+
+/// Carried by a walker: the speed profile, modulated by the gait's surge, plus sway, heave,
+/// roll and nod as sinusoids.
+class Walk final : public Trajectory {
+ public:
+  /// `p_start_world`: camera centre at t = 0; the facing direction comes from the options.
+  Walk(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world);
+
+  double duration_s() const override { return duration_s_; }
+  double alongTrack(double t) const override;
+  double speed(double t) const override;
+  Eigen::Isometry3d T_world_camera(double t) const override;
+  Eigen::Vector3d omega_camera(double t) const override;
 
  private:
   double baseSpeed(double t) const;

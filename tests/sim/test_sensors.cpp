@@ -135,7 +135,7 @@ TEST(Accelerometer, TrajectorySpecificForceIsGravityAtRestAndTheAccelerationInMo
   o.speed_mps = 1.0;
   o.accel_mps2 = 0.5;
   o.facing = Facing::Floor;
-  const Trajectory floor(o, Eigen::Vector3d::Zero());
+  const Walk floor(o, Eigen::Vector3d::Zero());
   // Accelerating along the tunnel (camera x); the floor-facing camera's z points down, so the
   // upward specific force of gravity reads −g on z.
   const Eigen::Vector3d f = floor.specificForce_camera(1.0);
@@ -144,7 +144,7 @@ TEST(Accelerometer, TrajectorySpecificForceIsGravityAtRestAndTheAccelerationInMo
   EXPECT_NEAR(f.z(), -kGravity_mps2, 1e-6);
   EXPECT_NEAR(floor.specificForce_camera(floor.duration_s() / 2).x(), 0.0, 1e-6);  // cruise
   o.facing = Facing::Ceiling;
-  EXPECT_NEAR(Trajectory(o, Eigen::Vector3d::Zero()).specificForce_camera(1.0).z(), kGravity_mps2, 1e-6);
+  EXPECT_NEAR(Walk(o, Eigen::Vector3d::Zero()).specificForce_camera(1.0).z(), kGravity_mps2, 1e-6);
 }
 
 }  // namespace

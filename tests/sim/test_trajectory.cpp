@@ -20,7 +20,7 @@ TEST(Trajectory, ConstantSpeedCoversTheDistance) {
   TrajectoryOptions o;
   o.distance_m = 10;
   o.speed_mps = 0.5;
-  const Trajectory t(o, {2, 0, 1});
+  const Walk t(o, {2, 0, 1});
   EXPECT_DOUBLE_EQ(t.duration_s(), 20.0);
   EXPECT_DOUBLE_EQ(t.alongTrack(7.0), 3.5);
   EXPECT_DOUBLE_EQ(t.alongTrack(99.0), 10.0);
@@ -33,7 +33,7 @@ TEST(Trajectory, TrapezoidAcceleratesCruisesAndStops) {
   o.distance_m = 10;
   o.speed_mps = 1.0;
   o.accel_mps2 = 0.5;  // 2 s and 1 m to reach cruise, same to stop
-  const Trajectory t(o, {0, 0, 1});
+  const Walk t(o, {0, 0, 1});
   EXPECT_DOUBLE_EQ(t.duration_s(), 2 + 8 + 2);
   EXPECT_DOUBLE_EQ(t.alongTrack(2.0), 1.0);
   EXPECT_DOUBLE_EQ(t.alongTrack(12.0), 10.0);
@@ -47,7 +47,7 @@ TEST(Trajectory, TooShortForCruiseBecomesTriangular) {
   o.distance_m = 1;
   o.speed_mps = 2.0;
   o.accel_mps2 = 1.0;
-  const Trajectory t(o, {0, 0, 1});
+  const Walk t(o, {0, 0, 1});
   EXPECT_DOUBLE_EQ(t.duration_s(), 2.0);
   EXPECT_DOUBLE_EQ(t.speed(1.0), 1.0);
   EXPECT_DOUBLE_EQ(t.alongTrack(2.0), 1.0);
@@ -63,7 +63,7 @@ TEST(Trajectory, SpeedIsTheDerivativeOfDistanceWithSurge) {
     o.accel_mps2 = 0.3;
     o.surge_fraction = 0.2;
     o.surge_frequency_hz = 1.3;
-    const Trajectory t(o, {0, 0, 1});
+    const Walk t(o, {0, 0, 1});
     for (double s = 0.05; s < t.duration_s(); s += 0.37) {
       const double h = 1e-5;
       const double numeric = (t.alongTrack(s + h) - t.alongTrack(s - h)) / (2 * h);
@@ -80,7 +80,7 @@ TEST(Trajectory, GyroTruthIsTheBodyRateOfThePose) {
   o.roll_frequency_hz = 0.7;
   o.nod_amplitude_deg = 2;
   o.nod_frequency_hz = 1.9;
-  const Trajectory t(o, {0, 1, 1.5});
+  const Walk t(o, {0, 1, 1.5});
   for (double s : {0.1, 0.77, 1.3, 2.9}) {
     const double h = 1e-6;
     const Eigen::Matrix3d R0 = t.T_world_camera(s - h).linear(), R1 = t.T_world_camera(s + h).linear();

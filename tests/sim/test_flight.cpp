@@ -1,0 +1,176 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estimator/measurement.hpp"
+#include "sim/harness/scenario.hpp"
+#include "sim/world/flight.hpp"
+#include "support.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+/// A flight with nothing but its path: no wander, gusts, oscillation or vibration.
+TrajectoryOptions calmFlight() {
+  TrajectoryOptions o;
+  o.carrier = Carrier::Quadrotor;
+  o.profile = SpeedProfile::Trapezoid;
+  o.distance_m = 20;
+  o.speed_mps = 2.0;
+  o.accel_mps2 = 0.5;  // 4 s and 4 m to reach cruise
+  o.flight = {};
+  o.flight.hover_s = 2.0;
+  o.flight.drift_m = o.flight.height_wander_m = 0;
+  o.flight.attitude_oscillation_deg = o.flight.motor_vibration_deg = 0;
+  return o;
+}
+
+TEST(Quadrotor, HoversTakesOffCruisesStopsAndHovers) {
+  const Flight f(calmFlight(), {0, 0, 1}, 1);
+  EXPECT_DOUBLE_EQ(f.duration_s(), 2 + 4 + 6 + 4 + 2);
+  EXPECT_DOUBLE_EQ(f.alongTrack(1.0), 0.0);
+  EXPECT_NEAR(f.alongTrack(2.0 + 4.0), 4.0, 1e-12);
+  EXPECT_DOUBLE_EQ(f.speed(9.0), 2.0);
+  EXPECT_NEAR(f.alongTrack(f.duration_s()), 20.0, 1e-12);
+  EXPECT_DOUBLE_EQ(f.speed(f.duration_s() - 1), 0.0);
+  for (double t = 0.05; t < f.duration_s(); t += 0.31) {  // speed is the derivative of distance
+    const double h = 1e-5;
+    EXPECT_NEAR((f.alongTrack(t + h) - f.alongTrack(t - h)) / (2 * h), f.speed(t), 1e-6) << "t = " << t;
+  }
+}
+
+TEST(Quadrotor, TiltsItsThrustAlongTheForceItNeeds) {
+  // Accelerating, the airframe pitches forward by atan(a/g); an accelerometer on it then reads
+  // the thrust alone, along its own z axis. Holding against a draught it leans into it.
+  TrajectoryOptions o = calmFlight();
+  const Flight f(o, {0, 0, 1}, 1);
+  const double t = 2.0 + 2.0;  // mid-ramp: the raised cosine's peak, 2 × the mean acceleration
+  const Eigen::Vector3d thrust_axis = f.tilt(t).col(2);
+  EXPECT_NEAR(std::atan2(thrust_axis.x(), thrust_axis.z()), std::atan(1.0 / kGravity_mps2), 1e-9);
+  const Eigen::Vector3d body_force = f.tilt(t).transpose() * f.T_world_camera(t).linear() *
+                                     f.specificForce_camera(t);
+  EXPECT_NEAR(body_force.head<2>().norm(), 0.0, 1e-4 * body_force.norm());
+  o.flight.draught_mps2 = 0.8;
+  const Flight held(o, {0, 0, 1}, 1);
+  const Eigen::Vector3d leaning = held.tilt(1.0).col(2);
+  EXPECT_NEAR(std::atan2(-leaning.x(), leaning.z()), std::atan(0.8 / kGravity_mps2), 1e-9);
+  EXPECT_NEAR(held.T_world_camera(1.0).translation().x(), 0.0, 1e-12);  // held in place
+}
+
+TEST(Quadrotor, AttitudeLoopAndRotorsShowInTheGyroTruth) {
+  TrajectoryOptions o = calmFlight();
+  o.flight.attitude_oscillation_deg = 2.0;
+  o.flight.attitude_oscillation_hz = 4.0;
+  const Flight f(o, {0, 0, 1}, 7);
+  double peak = 0;
+  for (double t = 0.0; t < 1.0; t += 1e-4) peak = std::max(peak, std::abs(f.omega_camera(t).y()));
+  EXPECT_NEAR(peak, 2.0 * M_PI / 180 * 2 * M_PI * 4.0, 0.01 * peak);  // A·ω about the nod axis
+  o.flight.attitude_oscillation_deg = 0;
+  o.flight.motor_vibration_deg = 0.02;
+  o.flight.motor_vibration_hz = 150;
+  const Flight shaken(o, {0, 0, 1}, 7);
+  double rms = 0;
+  int n = 0;
+  for (double t = 0.0; t < 0.5; t += 1e-4, ++n) rms += shaken.omega_camera(t).squaredNorm();
+  // Three axes of amplitude A·ω: an RMS rate of √(3/2)·A·ω.
+  EXPECT_NEAR(std::sqrt(rms / n), std::sqrt(1.5) * 0.02 * M_PI / 180 * 2 * M_PI * 150, 0.03 * std::sqrt(rms / n));
+}
+
+TEST(Quadrotor, WandersDifferentlyForEachSeedAndIdenticallyForOne) {
+  TrajectoryOptions o = calmFlight();
+  o.flight.drift_m = 0.1;
+  o.flight.height_wander_m = 0.05;
+  const Flight a(o, {0, 0, 1}, 1), b(o, {0, 0, 1}, 1), c(o, {0, 0, 1}, 2);
+  EXPECT_TRUE(a.T_world_camera(0.0).translation().isApprox(Eigen::Vector3d(0, 0, 1)));  // starts at the standoff
+  EXPECT_EQ(a.T_world_camera(5.5).matrix(), b.T_world_camera(5.5).matrix());
+  EXPECT_GT((a.T_world_camera(5.5).translation() - c.T_world_camera(5.5).translation()).norm(), 1e-3);
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (double t = 0; t < 600; t += 0.1, ++n) {
+    const double z = a.T_world_camera(t).translation().z();
+    sum += z;
+    sum2 += z * z;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n - std::pow(sum / n, 2)), 0.05, 0.005);  // the height wander's RMS
+}
+
+// ---- the flight through the module ----------------------------------------------------
+
+/// Hovering 1.45 m over the lit floor of the field test's venue, the airframe rocking about
+/// roll and pitch at `deg` and `hz`.
+ScenarioConfig hoverRocking(double deg, double hz) {
+  ScenarioConfig c = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
+  TrajectoryOptions& t = c.trajectory;
+  t.carrier = Carrier::Quadrotor;
+  t.surge_fraction = t.heave_amplitude_m = t.nod_amplitude_deg = 0;
+  t.start_x_m = 5;
+  t.distance_m = 0;
+  t.flight.hover_s = 5.0;
+  t.flight.drift_m = t.flight.height_wander_m = t.flight.motor_vibration_deg = 0;
+  t.flight.attitude_oscillation_deg = deg;
+  t.flight.attitude_oscillation_hz = hz;
+  c.module.lighting = LightingPreset::Leds;
+  return c;
+}
+
+/// Σ|θ| over the log's readouts, with and without the gyro's integral taken out.
+std::pair<double, double> summedAngles(const RunResult& r) {
+  estimator::MeasurementOptions raw, derotated;
+  derotated.gyro_compensation = true;
+  double uncompensated = 0, compensated = 0;
+  for (const estimator::Readout& row : r.log) {
+    uncompensated += estimator::Measurement(raw).angleRad(row);
+    compensated += estimator::Measurement(derotated).angleRad(row);
+  }
+  return {uncompensated, compensated};
+}
+
+TEST(QuadrotorFlight, APureRotationTimedWithItsImagesCompensatesToUnderTwoPercent) {
+  // The gyro's true rate read at the image pair's centre (the L3GD20's filter off, read half
+  // a frame before the frame): what remains of 6° at 4 Hz is the flow's own error.
+  ScenarioConfig c = hoverRocking(6.0, 4.0);
+  c.module.gyro.bandwidth_hz = 0;
+  c.module.flow.px4flow.gyro_read_after_frame_us = 500;
+  const RunResult r = Scenario(c).run();
+  const auto [uncompensated, compensated] = summedAngles(r);
+  EXPECT_GT(uncompensated * 1.45, 20.0);  // metres of apparent travel without compensation
+  EXPECT_LT(compensated, 0.02 * uncompensated);
+  EXPECT_NEAR(r.flow.rotation_share, 1.0, 0.03);
+}
+
+TEST(QuadrotorFlight, TheGyrosFilterLagLeavesAShareOfFastRotation) {
+  // As the firmware has it: the L3GD20 at 760 Hz behind its 30 Hz low-pass (≈ 5 ms late),
+  // read at the loop's top, 1.5 ms after the previous frame. The rate it subtracts is a few
+  // milliseconds off the images', a residual of about 2·sin(π·f·τ) of the rotation.
+  const RunResult r = Scenario(hoverRocking(6.0, 4.0)).run();
+  const auto [uncompensated, compensated] = summedAngles(r);
+  EXPECT_GT(compensated, 0.04 * uncompensated);
+  EXPECT_LT(compensated, 0.12 * uncompensated);
+}
+
+TEST(QuadrotorFlight, SlowRotationHidesInTheHalfPixelSteps) {
+  // 2° at 0.5 Hz moves the image 0.1 px a frame: the firmware's integer-and-half-pixel search
+  // reads most such frames as no motion, so the flow sees well under half of the rotation
+  // the gyro reports, and subtracting the gyro adds apparent travel instead of removing it.
+  const RunResult r = Scenario(hoverRocking(2.0, 0.5)).run();
+  EXPECT_GT(r.flow.rotation_share, 2.0);
+  const auto [uncompensated, compensated] = summedAngles(r);
+  EXPECT_GT(compensated, uncompensated);
+}
+
+TEST(QuadrotorFlight, AGaitKeyWithAQuadrotorIsAConfigError) {
+  const std::string text =
+      "scene: ../scenes/passenger_tunnel.yaml\n"
+      "trajectory: {carrier: quadrotor, nod_amplitude_deg: 1.0}\n";
+  try {
+    loadScenarioText(text, "x.yaml", test::sourcePath("configs"));
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectory.nod_amplitude_deg: expected 0 with carrier: quadrotor"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim
