@@ -73,7 +73,7 @@ GLuint link(const GlApi& gl, const char* vertex, const char* fragment) {
 struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_world, ambient, spot_pos, spot_axis, spot_beam, lamp_pos, far_lamp_pos,
-      lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra;
+      lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, surface_shift;
 };
 
 /// The scene's triangles of one material, contiguous in the vertex buffer.
@@ -166,6 +166,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.sl_pos = u("u_sl_pos");
   p.sl_shape = u("u_sl_shape");
   p.sl_extra = u("u_sl_extra");
+  p.surface_shift = u("u_surface_shift");
 
   gl.UseProgram(p.id);
   gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
@@ -272,13 +273,14 @@ Renderer::~Renderer() {
   gl.DeleteVertexArrays(1, &gl_->vao);
 }
 
-RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting) {
+RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, double time_s) {
   RenderedView view;
-  render(T_world_camera, lighting, view);
+  render(T_world_camera, lighting, view, time_s);
   return view;
 }
 
-void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into) {
+void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into,
+                      double time_s) {
   const GlApi& gl = context_->api();
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
@@ -349,6 +351,8 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
       gl.Uniform4f(p.sl_shape, projector_shape[0], projector_shape[1], projector_shape[2], projector_shape[3]);
       gl.Uniform4f(p.sl_extra, projector_extra[0], projector_extra[1], projector_extra[2], projector_extra[3]);
     }
+    // A moving surface (water) carries its texture: what is at u now was at u − v·t.
+    gl.Uniform2f(p.surface_shift, float(gl_->materials[range.material].flow_mps * time_s), 0.f);
     gl.DrawArrays(GL_TRIANGLES, range.first, range.count);
   }
 

@@ -88,9 +88,10 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   /// Draws into `into`, reusing its images when they already have the right size (no
-  /// allocation from frame to frame).
-  void render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into);
-  RenderedView render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting);
+  /// allocation from frame to frame). `time_s` places the surfaces that move (water).
+  void render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into,
+              double time_s = 0.0);
+  RenderedView render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, double time_s = 0.0);
   /// Clears the targets and reads them back, drawing nothing: the floor a frame cannot beat.
   void clearAndRead(RenderedView& into);
   const Intrinsics& intrinsics() const { return intrinsics_; }

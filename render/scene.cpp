@@ -66,9 +66,21 @@ std::vector<Section> crossSection(const TunnelOptions& t, const SurfaceMaterials
       if (spring > 0) addFlat(out, {-hw, spring}, {-hw, 0}, m.walls);
       break;
     }
-    case TunnelShape::Circular:
-      addArc(out, {0, hw}, hw, -M_PI / 2, 1.5 * M_PI, 2 * t.arch_segments, m);
+    case TunnelShape::Circular: {
+      const double depth = t.water_depth_m;
+      if (depth <= 0) {
+        addArc(out, {0, hw}, hw, -M_PI / 2, 1.5 * M_PI, 2 * t.arch_segments, m);
+        break;
+      }
+      if (depth >= t.width_m) throw SceneError("circular tunnel: water_depth_m must be below its diameter");
+      // The wetted arc under the water is out of sight: the pipe above the water line, closed
+      // by the water's flat surface from bank to bank.
+      const double level = std::asin((depth - hw) / hw);
+      addArc(out, {0, hw}, hw, level, M_PI - level, 2 * t.arch_segments, m);
+      const double bank = hw * std::cos(level);
+      addFlat(out, {-bank, depth}, {bank, depth}, m.water);
       break;
+    }
   }
   return out;
 }

@@ -36,6 +36,9 @@ struct Material {
   double worn_fraction = 0.0;   ///< share of the surface worn smooth (traffic, cleaning) (0..1)
   double worn_scale_m = 0.5;    ///< size of the worn patches
   double worn_texture = 0.2;    ///< share of the texture contrast and relief left where worn
+  /// The surface itself moves along the tunnel axis (+x) at this speed (m/s): flowing water,
+  /// whose texture (suspended matter, foam), ripples and patches are carried with it.
+  double flow_mps = 0.0;
 };
 
 /// A row of tunnel lamps along the axis: isotropic point lights every `spacing_m`.
@@ -61,6 +64,9 @@ struct TunnelOptions {
   double length_m = 70.0;                        ///< along x, from x = 0
   double segment_m = 1.0;                        ///< triangle length along x
   int arch_segments = 24;                        ///< facets of the horseshoe arch
+  /// Circular: the used water's depth at the invert (0: dry). Its level is a flat surface
+  /// across the pipe, of the `water` material, over the invert below it.
+  double water_depth_m = 0.0;
 };
 
 /// Which material covers which part of the procedural tunnel.
@@ -68,6 +74,7 @@ struct SurfaceMaterials {
   std::string floor = "concrete";    ///< material name of the floor
   std::string walls = "concrete";    ///< material name of both side walls
   std::string ceiling = "concrete";  ///< material name of the ceiling (or arch crown)
+  std::string water = "water";       ///< material name of the water's surface (circular, water_depth_m > 0)
 };
 
 /// A mesh loaded through assimp (OBJ, glTF, PLY, ...), in metres, tunnel axis along x.

@@ -15,6 +15,7 @@ uniform mat3 u_R_camera_world;
 uniform vec4 u_intrinsics;      // fx, fy, cx, cy
 uniform vec2 u_size;
 uniform vec2 u_near_far;
+uniform vec2 u_surface_shift;   // how far a moving surface has carried its texture
 out vec3 v_world;
 out vec3 v_normal;
 out vec3 v_camera;
@@ -26,7 +27,7 @@ void main() {
   v_world = a_position;
   v_normal = a_normal;
   v_camera = pc;
-  v_surface = a_surface;
+  v_surface = a_surface - u_surface_shift;
   v_tangent = a_tangent;
   float n = u_near_far.x, f = u_near_far.y;
   // Image y (down) maps to window y, so glReadPixels' first row is the image's top row.

@@ -1,33 +1,43 @@
-# A deep-tunnel sewer (Singapore DTSS class): a circular concrete pipe of 6 m diameter in total
-# darkness, the invert under a film of dark water.
+# A deep-tunnel sewer (Singapore DTSS class; scenes/README.md has the sources): a circular pipe
+# of 6 m internal diameter lined with HDPE, in total darkness, the used water flowing along
+# its invert. The water's surface is what a downward camera sees: it moves.
 tunnel:
   shape: circular
   width_m: 6.0
   height_m: 6.0
   length_m: 60.0
   arch_segments: 36
+  water_depth_m: 0.6
 surfaces:
-  floor: wet_invert
-  walls: sewer_concrete
-  ceiling: sewer_concrete
+  floor: hdpe_liner     # above the water line the invert is lined too
+  walls: hdpe_liner
+  ceiling: hdpe_liner
+  water: used_water
 materials:
-  sewer_concrete:
-    albedo: 0.18
-    contrast: 0.30
-    grain_m: 0.002
-    octaves: 7
-    relief_m: 0.0008
-    relief_scale_m: 0.006
-    specular: 0.02
-    roughness: 0.5
-  wet_invert:
-    albedo: 0.12
-    contrast: 0.25
-    grain_m: 0.002
+  hdpe_liner:
+    # Smooth extruded HDPE: little texture, semi-glossy (n ≈ 1.53, so F0 ≈ 0.044), soiled
+    # in low-contrast patches of biofilm (wet_* as darker, glossier patches).
+    albedo: 0.45
+    contrast: 0.04
+    grain_m: 0.003
     octaves: 6
-    relief_m: 0.0005
-    relief_scale_m: 0.006
-    wet_fraction: 0.8
-    wet_scale_m: 0.4
-    wet_darkening: 0.6
+    relief_m: 0.0001
+    relief_scale_m: 0.01
+    specular: 0.044
+    roughness: 0.25
+    wet_fraction: 0.25
+    wet_scale_m: 0.3
+    wet_darkening: 0.3
+  used_water:
+    # Turbid used water: dark, its texture the suspended matter and foam it carries, ripples of
+    # a few centimetres, water's Fresnel F0 of 0.02 on a smooth surface; all of it flowing.
+    albedo: 0.08
+    contrast: 0.35
+    grain_m: 0.004
+    octaves: 6
+    relief_m: 0.0004
+    relief_scale_m: 0.02
+    specular: 0.02
+    roughness: 0.08
+    flow_mps: 1.0
 ambient_irradiance_w_m2: 0.0

@@ -92,6 +92,7 @@ void bind(sim::Binder& b, Material& m) {
   b.field("worn_fraction", m.worn_fraction, sim::Bounds::between(0, 1));
   b.field("worn_scale_m", m.worn_scale_m, sim::Bounds::positive());
   b.field("worn_texture", m.worn_texture, sim::Bounds::between(0, 1));
+  b.field("flow_mps", m.flow_mps, sim::Bounds::between(-20, 20));
 }
 
 void bind(sim::Binder& b, LampOptions& l) {
@@ -111,12 +112,14 @@ void bind(sim::Binder& b, TunnelOptions& t) {
   b.field("length_m", t.length_m, sim::Bounds::positive());
   b.field("segment_m", t.segment_m, sim::Bounds::positive());
   b.field("arch_segments", t.arch_segments, sim::Bounds::between(2, 512));
+  b.field("water_depth_m", t.water_depth_m, sim::Bounds::atLeast(0));
 }
 
 void bind(sim::Binder& b, SurfaceMaterials& s) {
   b.field("floor", s.floor);
   b.field("walls", s.walls);
   b.field("ceiling", s.ceiling);
+  b.field("water", s.water);
 }
 
 void bind(sim::Binder& b, MeshOptions& m) {

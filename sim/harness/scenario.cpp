@@ -40,6 +40,12 @@ Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOption
   return axis_point + (hit->distance_m - standoff) * dir;
 }
 
+/// The material the camera faces at the start (along the tunnel a procedural surface is one).
+const render::Material& facedSurface(const render::Scene& scene, const TrajectoryOptions& t) {
+  const Eigen::Vector3d axis_point(t.start_x_m, 0.0, scene.axisHeight());
+  return scene.materials()[scene.raycast(axis_point, Trajectory::facingDirection(t.facing))->material];
+}
+
 }  // namespace
 
 Scenario::Scenario(ScenarioConfig config)
@@ -48,6 +54,7 @@ Scenario::Scenario(ScenarioConfig config)
       camera_(config_.module.camera) {
   const TrajectoryOptions& t = config_.trajectory;
   trajectory_ = makeTrajectory(t, startPosition(scene_, t), config_.seed);
+  faced_flow_mps_ = facedSurface(scene_, t).flow_mps;
   const double end_x = t.start_x_m + t.distance_m;
   if (t.start_x_m < 0 || end_x > scene_.length()) {
     throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
@@ -194,7 +201,7 @@ void Scenario::exposeByRenders(double t_s) {
     const double t = samples == 1 ? t_s : t_s - exposure + (i + 0.5) * exposure / samples;
     const Eigen::Isometry3d T = trajectory_->T_world_camera(t);
     lighting(T, lighting_);
-    renderer_->render(T, lighting_, i == 0 ? exposed_ : sub_exposure_);
+    renderer_->render(T, lighting_, i == 0 ? exposed_ : sub_exposure_, t);
     if (i > 0) exposed_.radiance += sub_exposure_.radiance;
   }
   if (samples > 1) exposed_.radiance /= samples;
@@ -227,21 +234,24 @@ Eigen::Vector2d exposureMotion(const Pixel& pixel, double t0, double t1) {
 
 void Scenario::exposeByImageBlur(double t_s) {
   const double exposure = camera_.exposure_s();
-  const Eigen::Isometry3d T_mid = trajectory_->T_world_camera(t_s - 0.5 * exposure);
+  const double t_mid = t_s - 0.5 * exposure;
+  const Eigen::Isometry3d T_mid = trajectory_->T_world_camera(t_mid);
   lighting(T_mid, lighting_);
-  renderer_->render(T_mid, lighting_, sub_exposure_);
+  renderer_->render(T_mid, lighting_, sub_exposure_, t_mid);
   if (config_.module.camera.motion_blur_max_samples <= 1) {
     std::swap(exposed_, sub_exposure_);
     return;
   }
-  // The surface point at the image centre mid-exposure (its depth from the render), seen
-  // from the poses that open and close the exposure: its image motion is the view's.
+  // The surface point at the image centre mid-exposure (its depth from the render), carried
+  // by its surface if that moves, seen from the poses that open and close the exposure: its
+  // image motion is the view's.
   const render::Intrinsics& k = renderer_->intrinsics();
   const cv::Mat& depth = sub_exposure_.depth_m;
   const double z = depth.at<float>(depth.rows / 2, depth.cols / 2);
   const Eigen::Vector3d p_world = T_mid * Eigen::Vector3d(0, 0, z);
   auto pixel = [&](double t) {
-    const Eigen::Vector3d p = trajectory_->T_world_camera(t).inverse() * p_world;
+    const Eigen::Vector3d carried = p_world + Eigen::Vector3d::UnitX() * (faced_flow_mps_ * (t - t_mid));
+    const Eigen::Vector3d p = trajectory_->T_world_camera(t).inverse() * carried;
     return Eigen::Vector2d(k.fx * p.x() / p.z(), k.fy * p.y() / p.z());
   };
   const Eigen::Vector2d motion = exposureMotion(pixel, t_s - exposure, t_s);

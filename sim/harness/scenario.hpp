@@ -203,6 +203,7 @@ class Scenario {
   render::Scene scene_;
   CameraSensor camera_;
   std::unique_ptr<Trajectory> trajectory_;
+  double faced_flow_mps_ = 0;  ///< the faced surface's own motion along the tunnel (water)
   std::unique_ptr<render::Renderer> renderer_;
   render::RenderedView exposed_, sub_exposure_;  ///< kept between frames: no per-frame allocation
   render::Lighting lighting_;

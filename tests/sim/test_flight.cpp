@@ -158,6 +158,38 @@ TEST(QuadrotorFlight, SlowRotationHidesInTheHalfPixelSteps) {
   EXPECT_GT(compensated, uncompensated);
 }
 
+/// Over the used water of the sewer (scenes/dtss_sewer.yaml), 1.5 m above it, LEDs on.
+ScenarioConfig overTheWater(double water_mps, double flight_mps) {
+  ScenarioConfig c = hoverRocking(0.0, 1.0);
+  c.scene = loadSceneOptions(test::sourcePath("scenes/dtss_sewer.yaml"));
+  c.scene.materials.at("used_water").flow_mps = water_mps;
+  c.trajectory.standoff_by_facing_m = {};
+  c.trajectory.standoff_m = 1.5;
+  c.trajectory.start_x_m = 10;
+  if (flight_mps > 0) {
+    c.trajectory.profile = SpeedProfile::Constant;
+    c.trajectory.speed_mps = flight_mps;
+    c.trajectory.distance_m = 4.0 * flight_mps;
+    c.trajectory.flight.hover_s = 0;
+  } else {
+    c.trajectory.flight.hover_s = 2.0;  // 4 s in all
+  }
+  return c;
+}
+
+TEST(QuadrotorFlight, HoveringOverFlowingWaterReadsTheWatersSpeed) {
+  // The camera sees the water's surface, not the ground under it: hovering over water that
+  // flows at u reads what flying at u over still water reads. Both sit 6 % under u at this
+  // height and speed (1.2 px a frame), the firmware's half-pixel steps' own bias.
+  const RunResult hover = Scenario(overTheWater(1.0, 0.0)).run();
+  const RunResult fly = Scenario(overTheWater(0.0, 1.0)).run();
+  const double hover_mps = hover.scores.at("standard").distance_m / 4.0;
+  const double fly_mps = fly.scores.at("standard").distance_m / 4.0;
+  EXPECT_NEAR(hover.truth_distance_m, 0.0, 1e-12);
+  EXPECT_NEAR(hover_mps, fly_mps, 0.02 * fly_mps);
+  EXPECT_NEAR(hover_mps, 1.0, 0.08);
+}
+
 TEST(QuadrotorFlight, AGaitKeyWithAQuadrotorIsAConfigError) {
   const std::string text =
       "scene: ../scenes/passenger_tunnel.yaml\n"
