@@ -4,6 +4,7 @@ add_library(tunnelsim_render
   scene.cpp
   renderer.cpp
   motion_blur.cpp
+  fog.cpp
   noise.cpp
   scene_export.cpp
 )

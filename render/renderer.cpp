@@ -94,6 +94,7 @@ struct Renderer::Gl {
   std::vector<DrawRange> ranges;
   std::vector<Material> materials;
   LampOptions lamps;
+  double fog_per_m = 0;  ///< the air's extinction (0: clear, no FOG in the shaders)
   double scene_length = 0;
   std::map<ProgramKey, Program> programs;
 };
@@ -115,7 +116,8 @@ int projectorPattern(const Lighting& lighting) {
 }
 
 /// The specialisation of the fragment shader for one material under one set of lights.
-std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far) {
+std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far,
+                          double fog_per_m) {
   const bool lamps = lamps_near + lamps_far > 0;
   const bool wet = m.wet_fraction > 0;
   const bool worn = m.worn_fraction > 0;
@@ -123,11 +125,11 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
       "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define WORN {}\n"
       "#define SPECULAR {}\n#define WET_LAYER {}u\n#define WORN_LAYER {}u\n"
       "#define SPOTS {}\n#define BEAM_COSINE {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n"
-      "#define PROJECTOR {}\n#define LASER_SPECKLE {}\n#define SPECKLE_LAYER {}u\n",
+      "#define PROJECTOR {}\n#define LASER_SPECKLE {}\n#define SPECKLE_LAYER {}u\n#define FOG {}\n",
       m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
       int(worn), int(m.specular > 0 || wet), kWetLayer, kWornLayer, lighting.spots.size(),
       int(cosineBeams(lighting)), int(lamps), lamps_near, lamps_far, projectorPattern(lighting),
-      int(laserSpeckle(lighting)), kSpeckleLayer);
+      int(laserSpeckle(lighting)), kSpeckleLayer, int(fog_per_m > 0));
 }
 
 }  // namespace
@@ -146,7 +148,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
                        int(laserSpeckle(lighting))};
   auto it = gl_->programs.find(key);
   if (it != gl_->programs.end()) return it->second;
-  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far);
+  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far, gl_->fog_per_m);
 
   const std::string vertex = std::string("#version 330 core\n") + shaders::kVertex;
   const std::string fragment = "#version 330 core\n" + defines + shaders::kFragment;
@@ -177,6 +179,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   gl.Uniform4f(u("u_m4"), float(patchThreshold(m.worn_fraction, kWornLayer)), float(m.worn_scale_m),
               float(m.worn_texture), 0.f);
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
+  gl.Uniform1f(u("u_fog"), float(gl_->fog_per_m));
   gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
               float(intrinsics_.cy));
   gl.Uniform2f(u("u_size"), float(intrinsics_.width), float(intrinsics_.height));
@@ -193,6 +196,7 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   }
   gl_->materials = scene.materials();
   gl_->lamps = scene.lamps();
+  gl_->fog_per_m = scene.fog().extinction_per_m;
   gl_->scene_length = scene.length();
 
   // Interleaved vertices, triangles grouped by material: position, normal, surface

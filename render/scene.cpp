@@ -117,13 +117,14 @@ Eigen::Vector3f at(double x, const Eigen::Vector2d& yz) {
 
 Scene::Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
              std::vector<std::string> material_names, double axis_height_m, double length_m,
-             LampOptions lamps)
+             LampOptions lamps, FogOptions fog)
     : vertices_(std::move(vertices)),
       materials_(std::move(materials)),
       material_names_(std::move(material_names)),
       axis_height_m_(axis_height_m),
       length_m_(length_m),
-      lamps_(lamps) {}
+      lamps_(lamps),
+      fog_(fog) {}
 
 std::optional<RayHit> Scene::raycast(const Eigen::Vector3d& origin,
                                      const Eigen::Vector3d& direction) const {
@@ -181,7 +182,8 @@ Scene makeProceduralTunnel(const SceneOptions& options) {
   const double axis = t.shape == TunnelShape::Rectangular ? 0.5 * t.height_m
                       : t.shape == TunnelShape::Horseshoe  ? t.height_m - 0.5 * t.width_m
                                                            : 0.5 * t.width_m;
-  return Scene(std::move(vertices), std::move(materials), std::move(names), axis, t.length_m, options.lamps);
+  return Scene(std::move(vertices), std::move(materials), std::move(names), axis, t.length_m, options.lamps,
+               options.fog);
 }
 
 }  // namespace tunnelsim::render
@@ -280,7 +282,7 @@ Scene loadMeshScene(const SceneOptions& options) {
   }
   if (vertices.empty()) throw SceneError(fmt::format("{}: mesh has no triangles", mesh.file));
   return Scene(std::move(vertices), std::move(materials), std::move(names), mesh.axis_height_m, max_x,
-               options.lamps);
+               options.lamps, options.fog);
 }
 
 Scene buildScene(const SceneOptions& options) {

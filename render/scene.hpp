@@ -87,6 +87,14 @@ struct MeshOptions {
   unsigned import_limit_s = 30;
 };
 
+/// Humid air: mist or fog that dims light over distance and scatters some of it back (Beer–
+/// Lambert extinction, Henyey–Greenstein phase function).
+struct FogOptions {
+  double extinction_per_m = 0.0;  ///< σ: light lost per metre of path (0: clear air)
+  double scattering_albedo = 0.9; ///< share of the loss that is scattering, not absorption
+  double asymmetry = 0.85;        ///< g: droplets scatter mostly forward
+};
+
 struct SceneOptions {
   TunnelOptions tunnel;                       ///< procedural geometry (when no mesh)
   SurfaceMaterials surfaces;                  ///< procedural surface -> material
@@ -94,6 +102,7 @@ struct SceneOptions {
   std::map<std::string, Material> materials;  ///< named materials
   double ambient_irradiance_w_m2 = 0.0;       ///< uniform irradiance from distant lamps (W/m²)
   LampOptions lamps;                          ///< tunnel lighting
+  FogOptions fog;                             ///< the air
 };
 
 struct Vertex {
@@ -117,7 +126,7 @@ class Scene {
  public:
   Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
         std::vector<std::string> material_names, double axis_height_m, double length_m,
-        LampOptions lamps = {});
+        LampOptions lamps = {}, FogOptions fog = {});
 
   const std::vector<Vertex>& vertices() const { return vertices_; }
   const std::vector<Material>& materials() const { return materials_; }
@@ -125,6 +134,7 @@ class Scene {
   double axisHeight() const { return axis_height_m_; }
   double length() const { return length_m_; }
   const LampOptions& lamps() const { return lamps_; }
+  const FogOptions& fog() const { return fog_; }
 
   /// Nearest surface along a ray (direction need not be unit length), if any.
   std::optional<RayHit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
@@ -136,6 +146,7 @@ class Scene {
   double axis_height_m_;
   double length_m_;
   LampOptions lamps_;
+  FogOptions fog_;
 };
 
 /// Builds the scene the options describe (procedural or mesh); throws SceneError.

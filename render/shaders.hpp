@@ -39,8 +39,8 @@ void main() {
 )";
 
 // Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, WORN, SPECULAR, WET_LAYER, WORN_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
-// LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER
-// before it. Loop counts are
+// LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER,
+// FOG before it. Loop counts are
 // defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
 inline constexpr const char* kFragment = R"(
 const float PI = 3.14159265358979;
@@ -63,6 +63,7 @@ uniform mat3 u_sl_R;             // world -> projector
 uniform vec3 u_sl_pos;
 uniform vec4 u_sl_shape;         // pitch, sigma, tan(half fov), peak intensity
 uniform vec4 u_sl_extra;         // zero-order peak intensity, speckle cell, speckle contrast, -
+uniform float u_fog;             // extinction per metre of air
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_camera;
@@ -220,6 +221,12 @@ void main() {
   if (dot(n, view) < 0.0) n = -n;  // meshes may face either way
   vec3 t_u = normalize(v_tangent - dot(v_tangent, n) * n);
   Surface s = surfaceAt(v_surface, n, t_u, footprint);
+#if FOG  // Beer–Lambert: every light dims over its path to the surface, and then over the view's
+  float view_loss = exp(-u_fog * length(v_camera));
+#define PATH_LOSS(d2) exp(-u_fog * sqrt(d2))
+#else
+#define PATH_LOSS(d2) 1.0
+#endif
 
   float radiance = s.rho / PI * u_ambient;
 #if SPOTS > 0
@@ -232,14 +239,14 @@ void main() {
 #else
     float beam = pow(max(dot(-l, u_spot_axis[i]), 0.0), u_spot_beam[i].y);
 #endif
-    radiance += shade(s, view, l, u_spot_beam[i].x * beam / d2);
+    radiance += shade(s, view, l, u_spot_beam[i].x * beam / d2) * PATH_LOSS(d2);
   }
 #endif
 #if LAMPS
   for (int k = 0; k < LAMPS_NEAR; ++k) {
     vec3 to_light = u_lamp_pos[k] - v_world;
     float d2 = dot(to_light, to_light);
-    radiance += shade(s, view, to_light * inversesqrt(d2), u_lamp_intensity / d2);
+    radiance += shade(s, view, to_light * inversesqrt(d2), u_lamp_intensity / d2) * PATH_LOSS(d2);
   }
   // Lamps a spacing or more away: Σ E·cos = n · Σ E·l while every one is above the (tilted)
   // surface's horizon, and their glaze highlights are nowhere near a view that looks at the
@@ -267,11 +274,21 @@ void main() {
 #if LASER_SPECKLE  // coherent light on a rough surface: a grain fixed to the surface
       response *= max(0.0, 1.0 + u_sl_extra.z / NOISE_STD * valueNoise(v_surface / u_sl_extra.y, SPECKLE_LAYER).x);
 #endif
-      o_laser_irradiance = laser / d2;
+      o_laser_irradiance = laser / d2 * PATH_LOSS(d2);
+#if FOG
+      o_laser_irradiance *= view_loss;  // the laser's share of what reaches the camera
+#endif
       o_laser_response = response;
       radiance += o_laser_irradiance * o_laser_response;
     }
   }
+#endif
+#if FOG
+#if PROJECTOR >= 0
+  radiance = (radiance - o_laser_irradiance * o_laser_response) * view_loss + o_laser_irradiance * o_laser_response;
+#else
+  radiance *= view_loss;
+#endif
 #endif
   o_radiance = radiance;
   o_depth = v_camera.z;

@@ -95,6 +95,12 @@ void bind(sim::Binder& b, Material& m) {
   b.field("flow_mps", m.flow_mps, sim::Bounds::between(-20, 20));
 }
 
+void bind(sim::Binder& b, FogOptions& f) {
+  b.field("extinction_per_m", f.extinction_per_m, sim::Bounds::between(0, 100));
+  b.field("scattering_albedo", f.scattering_albedo, sim::Bounds::between(0, 1));
+  b.field("asymmetry", f.asymmetry, sim::Bounds::between(-0.99, 0.99));
+}
+
 void bind(sim::Binder& b, LampOptions& l) {
   b.field("spacing_m", l.spacing_m, sim::Bounds::atLeast(0));
   b.field("first_x_m", l.first_x_m);
@@ -142,6 +148,7 @@ void bind(Binder& b, render::SceneOptions& s) {
   b.map("materials", s.materials);
   b.field("ambient_irradiance_w_m2", s.ambient_irradiance_w_m2, Bounds::atLeast(0));
   b.section("lamps", s.lamps);
+  b.section("fog", s.fog);
 }
 
 // ---- module options ----------------------------------------------------------------------

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "render/fog.hpp"
 #include "render/motion_blur.hpp"
 #include "render/noise.hpp"
 #include "sim/module/px4flow_i2c.hpp"
@@ -191,7 +192,21 @@ const render::RenderedView& Scenario::exposeAt(double t_s) {
   } else {
     exposeByImageBlur(t_s);
   }
+  addFogVeil(t_s);
   return exposed_;
+}
+
+void Scenario::addFogVeil(double t_s) {
+  const render::FogOptions& fog = config_.scene.fog;
+  if (fog.extinction_per_m <= 0) return;
+  // The LEDs' light the air scatters back over the view: the same over every pixel of a view
+  // a few degrees wide, so one path along the optical axis, to the surface at its centre.
+  const double t_mid = t_s - 0.5 * camera_.exposure_s();
+  const Eigen::Isometry3d T_mid = trajectory_->T_world_camera(t_mid);
+  lighting(T_mid, lighting_);
+  const cv::Mat& depth = exposed_.depth_m;
+  const double range = depth.at<float>(depth.rows / 2, depth.cols / 2);
+  exposed_.radiance += cv::Scalar(render::backscatterVeil(fog, lighting_, T_mid, range));
 }
 
 void Scenario::exposeByRenders(double t_s) {

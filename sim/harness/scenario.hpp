@@ -181,6 +181,8 @@ class Scenario {
 
  private:
   void exposeByRenders(double t_s);
+  /// Adds the back-scatter of the module's lights in fog to the exposed view.
+  void addFogVeil(double t_s);
   void exposeByImageBlur(double t_s);
   /// Sub-frame renders needed for the image motion during the exposure ending at t.
   int blurSamples(double t_s) const;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/core.hpp>
 
 #include "estimator/measurement.hpp"
 #include "sim/harness/scenario.hpp"
@@ -188,6 +189,31 @@ TEST(QuadrotorFlight, HoveringOverFlowingWaterReadsTheWatersSpeed) {
   EXPECT_NEAR(hover.truth_distance_m, 0.0, 1e-12);
   EXPECT_NEAR(hover_mps, fly_mps, 0.02 * fly_mps);
   EXPECT_NEAR(hover_mps, 1.0, 0.08);
+}
+
+/// The radiance's mean and std over the view, at t = 1 s of the lit floor's hover.
+std::pair<double, double> viewStatistics(const ScenarioConfig& c) {
+  const cv::Mat radiance = Scenario(c).view(1.0, 0).native.radiance;
+  cv::Scalar mean, std;
+  cv::meanStdDev(radiance, mean, std);
+  return {mean[0], std[0]};
+}
+
+TEST(QuadrotorFlight, FogDimsTheSurfaceByBeerLambertAndVeilsIt) {
+  // LEDs beside the lens, the floor 1.45 m away: their light goes there and back, so the
+  // surface's texture reaches the camera times e^(−2σd); the back-scatter adds a uniform veil.
+  ScenarioConfig c = hoverRocking(0.0, 1.0);
+  const auto [clear_mean, clear_std] = viewStatistics(c);
+  const double sigma = 0.2;
+  c.scene.fog.extinction_per_m = sigma;
+  const auto [foggy_mean, foggy_std] = viewStatistics(c);
+  const double beer_lambert = std::exp(-2 * sigma * 1.45);
+  EXPECT_NEAR(foggy_std / clear_std, beer_lambert, 0.1 * beer_lambert);
+  const double veil = foggy_mean - clear_mean * beer_lambert;
+  EXPECT_GT(veil, 0.01 * clear_mean);
+  c.scene.fog.extinction_per_m = 2 * sigma;  // thin fog: the veil grows about as σ
+  const double thicker = viewStatistics(c).first - clear_mean * std::exp(-4 * sigma * 1.45);
+  EXPECT_GT(thicker, 1.3 * veil);
 }
 
 TEST(QuadrotorFlight, AGaitKeyWithAQuadrotorIsAConfigError) {
