@@ -39,6 +39,9 @@ struct Material {
   /// The surface itself moves along the tunnel axis (+x) at this speed (m/s): flowing water,
   /// whose texture (suspended matter, foam), ripples and patches are carried with it.
   double flow_mps = 0.0;
+  /// Diffuse reflectance at the lidar's 905 nm (−1: the albedo). Water absorbs there
+  /// (a ≈ 6.8 /m), so little comes back from under its surface.
+  double lidar_reflectance = -1.0;
 };
 
 /// A row of tunnel lamps along the axis: isotropic point lights every `spacing_m`.

@@ -40,4 +40,7 @@ materials:
     specular: 0.02
     roughness: 0.08
     flow_mps: 1.0
+    # At the lidar's 905 nm water absorbs (a ≈ 6.8 /m): volume reflectance ≈ 0.33·b_b/a, with
+    # b_b ≈ 0.06 /m of back-scatter for moderately turbid water, is about 0.003.
+    lidar_reflectance: 0.003
 ambient_irradiance_w_m2: 0.0

@@ -93,6 +93,7 @@ void bind(sim::Binder& b, Material& m) {
   b.field("worn_scale_m", m.worn_scale_m, sim::Bounds::positive());
   b.field("worn_texture", m.worn_texture, sim::Bounds::between(0, 1));
   b.field("flow_mps", m.flow_mps, sim::Bounds::between(-20, 20));
+  b.field("lidar_reflectance", m.lidar_reflectance, sim::Bounds::between(-1, 1));
 }
 
 void bind(sim::Binder& b, FogOptions& f) {

@@ -32,6 +32,7 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
                {"valid_readout_fraction", result.flow.valid_readout_fraction},
                {"valid_frame_fraction", result.flow.valid_frame_fraction},
                {"rotation_share", result.flow.rotation_share}};
+  j["lidar"] = {{"pulses", result.lidar.pulses}, {"no_return_fraction", result.lidar.no_return_fraction}};
   j["seed"] = config.seed;
   j["readouts"] = result.log.size();
   j["frames"] = result.times.frames;

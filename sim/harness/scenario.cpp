@@ -291,6 +291,15 @@ double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& o
   return hit ? hit->distance_m : std::numeric_limits<double>::infinity();
 }
 
+LidarTarget Scenario::lidarTarget(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
+  const Eigen::Vector3d axis = T.linear().col(2);
+  const auto hit = scene_.raycast(T * offset, axis);
+  if (!hit) return {};
+  const render::Material& m = scene_.materials()[hit->material];
+  return {hit->distance_m, std::abs(hit->normal_world.dot(axis)),
+          m.lidar_reflectance >= 0 ? m.lidar_reflectance : m.albedo, m.specular, m.roughness};
+}
+
 Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
   cv::RNG rng(streamSeed(config_.seed, "camera_noise"));
   SensorView v;
@@ -340,7 +349,8 @@ struct Scenario::ModuleRun {
       : camera_rng(streamSeed(c.seed, "camera_noise")),
         gyro(c.module.gyro, c.faults.gyro, streamSeed(c.seed, "gyro")),
         gyro_output(c.module.gyro),
-        lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar")),
+        lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar"),
+              streamSeed(c.seed, "lidar/glints")),
         board(c.module.flow, static_cast<int16_t>(std::lround(c.module.gyro.temperature_degc * 100)), c.faults.px4flow),
         reads(c.module.readout_rate_hz, c.module.logger_clock_ppm, c.faults.i2c, streamSeed(c.seed, "faults/i2c")),
         flashes(c.faults.camera.flash_rate_hz, c.faults.camera.flash_s, streamSeed(c.seed, "faults/flash")),
@@ -363,6 +373,7 @@ struct Scenario::ModuleRun {
   std::bernoulli_distribution dropped;
   const int64_t transfer_us, lidar_us;
   int64_t next_lidar_us = 0;
+  int64_t lidar_pulses = 0, lidar_zeros = 0;
   Accelerometer accelerometer;
   const int64_t imu_us;       ///< 0: no accelerometer
   int64_t next_imu_us;        ///< the first sample one period in
@@ -394,6 +405,8 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
     ++result.times.frames;
   }
   summariseFlow(result, module.valid_frames);
+  result.lidar.pulses = module.lidar_pulses;
+  if (module.lidar_pulses > 0) result.lidar.no_return_fraction = double(module.lidar_zeros) / module.lidar_pulses;
   result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
   score(result);
   return result;
@@ -431,7 +444,9 @@ void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result)
     module.reads.advance();
     for (; module.next_lidar_us <= read.t_us; module.next_lidar_us += module.lidar_us) {
       const double tl = module.next_lidar_us * 1e-6;
-      module.range_raw_cm = module.lidar.measure(tl, rangeAlong(trajectory_->T_world_camera(tl), m.lidar_offset_m));
+      module.range_raw_cm = module.lidar.measure(tl, lidarTarget(trajectory_->T_world_camera(tl), m.lidar_offset_m));
+      ++module.lidar_pulses;
+      module.lidar_zeros += module.range_raw_cm == 0;
     }
     sumAccelerometer(read.t_us, module);
     if (read.missed || !module.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing

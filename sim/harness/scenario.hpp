@@ -110,6 +110,11 @@ struct FlowStats {
   double rotation_share = 0;
 };
 
+struct LidarStats {
+  int64_t pulses = 0;
+  double no_return_fraction = 0;  ///< pulses that read 0: too weak a return, out of range, or a fault
+};
+
 /// Wall time spent in each stage, summed over frames (seconds).
 struct StageTimes {
   double render_s = 0, camera_s = 0, flow_s = 0, other_s = 0;
@@ -122,6 +127,7 @@ struct RunResult {
   std::map<std::string, estimator::DistanceTrack> tracks;
   std::map<std::string, estimator::Score> scores;
   FlowStats flow;
+  LidarStats lidar;
   StageTimes times;
   double truth_distance_m = 0;
 };
@@ -191,6 +197,8 @@ class Scenario {
   double cameraEquivalentLaserShare() const;
   /// Laser speckle at the render samples: (contrast, surface cell), from λ, F# and the pixel.
   std::pair<double, double> laserSpeckle() const;
+  /// What the lidar's pulse meets along the camera's axis from `offset` (camera frame).
+  LidarTarget lidarTarget(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
   static void summariseFlow(RunResult& result, int64_t valid_frames);
   struct ModuleRun;

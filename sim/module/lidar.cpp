@@ -1,14 +1,17 @@
 #include "sim/module/lidar.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tunnelsim::sim {
 
-LidarLite::LidarLite(LidarOptions options, uint64_t seed, LidarFaults faults, uint64_t fault_seed)
+LidarLite::LidarLite(LidarOptions options, uint64_t seed, LidarFaults faults, uint64_t fault_seed,
+                     uint64_t glint_seed)
     : o_(options),
       faults_(faults),
       rng_(seed),
       fault_rng_(fault_seed),
+      glint_rng_(glint_seed),
       dropouts_(faults.dropout_rate_hz, faults.dropout_s, fault_seed ^ 0x9E3779B97F4A7C15ull) {}
 
 int LidarLite::healthy(double true_range_m) {
@@ -20,7 +23,44 @@ int LidarLite::healthy(double true_range_m) {
   return static_cast<int>(std::max(0L, std::lround(raw_cm)));
 }
 
-int LidarLite::measure(double t_s, double true_range_m) {
+double LidarLite::meanSignal(const LidarTarget& target, double max_range_m) {
+  const double c = std::clamp(target.cos_incidence, 1e-3, 1.0), r = target.range_m;
+  const double a2 = target.roughness * target.roughness;
+  const double q = c * c * (a2 - 1.0) + 1.0;
+  const double facets = a2 / (M_PI * q * q);  // GGX: the share of facets facing the lidar
+  const double k = 0.5 * target.roughness, g1 = c / (c * (1.0 - k) + k);
+  const double specular = target.specular_f0 * facets * g1 * g1 / (4.0 * c);
+  const double diffuse = target.diffuse_reflectance * c / M_PI;
+  const double weakest = 0.7 / M_PI / (max_range_m * max_range_m);
+  return (diffuse + specular) / (r * r) / weakest;
+}
+
+namespace {
+/// The target's diffuse and specular parts on their own.
+std::pair<LidarTarget, LidarTarget> parts(const LidarTarget& t) {
+  LidarTarget diffuse = t, specular = t;
+  diffuse.specular_f0 = 0;
+  specular.diffuse_reflectance = 0;
+  return {diffuse, specular};
+}
+}  // namespace
+
+double LidarLite::noReturnProbability(const LidarTarget& t, double max_range_m) {
+  const auto [diffuse, specular] = parts(t);
+  const double s_d = meanSignal(diffuse, max_range_m), s_s = meanSignal(specular, max_range_m);
+  if (s_d >= 1.0) return 0.0;
+  return s_s > 0 ? 1.0 - std::exp(-(1.0 - s_d) / s_s) : 1.0;
+}
+
+bool LidarLite::returns(const LidarTarget& t) {
+  if (t.specular_f0 <= 0) return meanSignal(t, o_.max_range_m) >= 1.0;
+  const auto [diffuse, specular] = parts(t);
+  const double glints = std::exponential_distribution<double>(1.0)(glint_rng_);
+  return meanSignal(diffuse, o_.max_range_m) + glints * meanSignal(specular, o_.max_range_m) >= 1.0;
+}
+
+int LidarLite::measure(double t_s, const LidarTarget& target) {
+  const double true_range_m = target.range_m;
   const LidarFaults& f = faults_;
   // The pulse travels what the faults make of the true range; the noise stream is drawn for
   // every reading, so a fault leaves the healthy readings' noise as it was.
@@ -29,6 +69,7 @@ int LidarLite::measure(double t_s, double true_range_m) {
     range_m += std::uniform_real_distribution<double>(0.0, f.spike_extra_m)(fault_rng_);
   }
   int raw_cm = healthy(range_m);
+  if (raw_cm > 0 && !returns(target)) raw_cm = 0;
   if (dropouts_.active(t_s)) raw_cm = 0;
   if (inWindow(t_s, f.stuck_at_s, f.stuck_for_s)) raw_cm = last_raw_cm_;
   last_raw_cm_ = raw_cm;

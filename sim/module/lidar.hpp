@@ -3,6 +3,7 @@
 // resolution, and the systematic error that the module's calibration r = 1.07·raw − 100 undoes.
 
 #include <cstdint>
+#include <limits>
 #include <random>
 
 #include "sim/module/faults.hpp"
@@ -18,20 +19,42 @@ struct LidarOptions {
   double calibration_offset_cm = -100;  ///< (the module's calibration, inverted here)
 };
 
+/// What the pulse meets: how far, at what incidence, and how the surface sends 905 nm light
+/// back (a diffuse part and a specular one of GGX facets: water, glossy liner).
+struct LidarTarget {
+  double range_m = std::numeric_limits<double>::infinity();
+  double cos_incidence = 1.0;
+  double diffuse_reflectance = 0.7;  ///< the datasheet's reference target
+  double specular_f0 = 0.0;          ///< Fresnel reflectance at normal incidence
+  double roughness = 0.3;            ///< GGX α: the facets' (ripples') slopes
+};
+
 class LidarLite {
  public:
-  /// `seed` drives the range noise, `fault_seed` the faults (their own stream).
-  LidarLite(LidarOptions options, uint64_t seed, LidarFaults faults = {}, uint64_t fault_seed = 0);
-  /// The raw reading (integer cm) at time t for a true range; 0 when there is no return.
-  /// Calls come in time order.
-  int measure(double t_s, double true_range_m);
+  /// `seed` drives the range noise, `fault_seed` the faults and `glint_seed` a specular
+  /// return's fluctuation (each its own stream).
+  LidarLite(LidarOptions options, uint64_t seed, LidarFaults faults = {}, uint64_t fault_seed = 0,
+            uint64_t glint_seed = 0);
+  /// The raw reading (integer cm) at time t; 0 when there is no return. Calls come in time
+  /// order. A bare range is the datasheet's 70 % diffuse target, square on.
+  int measure(double t_s, const LidarTarget& target);
+  int measure(double t_s, double true_range_m) { return measure(t_s, LidarTarget{true_range_m}); }
+  /// The pulse's mean return against the weakest it detects (the datasheet's 70 % diffuse
+  /// target at its 40 m): diffuse ρ·cosθ/π and specular F·D(θ)·G/(4·cosθ), over r².
+  static double meanSignal(const LidarTarget& target, double max_range_m);
+  /// The share of pulses that find no return: 1 − exp(−(1 − s_d)/s_s) when the diffuse part
+  /// s_d alone is under the threshold, the glints' s_s fluctuating exponentially.
+  static double noReturnProbability(const LidarTarget& target, double max_range_m);
   const LidarOptions& options() const { return o_; }
 
  private:
   int healthy(double true_range_m);
+  /// Whether this pulse's return is strong enough: its specular part, a few glints of the
+  /// ripples in the beam, fluctuates from pulse to pulse as an exponential variable.
+  bool returns(const LidarTarget& target);
   LidarOptions o_;
   LidarFaults faults_;
-  std::mt19937_64 rng_, fault_rng_;
+  std::mt19937_64 rng_, fault_rng_, glint_rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   BurstProcess dropouts_;
   int last_raw_cm_ = 0;

@@ -191,6 +191,26 @@ TEST(QuadrotorFlight, HoveringOverFlowingWaterReadsTheWatersSpeed) {
   EXPECT_NEAR(hover_mps, 1.0, 0.08);
 }
 
+TEST(QuadrotorFlight, LidarDropoutsOverTiltedWaterLeaveTheEstimatorsFinite) {
+  // Leaning 27° into a strong draught 2.3 m over the water, the lidar's pulses meet it
+  // obliquely and a share of them, as its model states, return too weakly; every estimator
+  // carries on with its last range.
+  ScenarioConfig c = overTheWater(0.5, 0.0);
+  c.trajectory.standoff_m = 2.3;
+  c.trajectory.flight.draught_mps2 = 5.0;
+  const double tilt = std::atan(5.0 / kGravity_mps2);
+  const render::Material& w = c.scene.materials.at("used_water");
+  const double predicted = LidarLite::noReturnProbability(
+      {2.3 / std::cos(tilt), std::cos(tilt), w.lidar_reflectance, w.specular, w.roughness}, c.module.lidar.max_range_m);
+  ASSERT_GT(predicted, 0.1);
+  const RunResult r = Scenario(c).run();
+  EXPECT_NEAR(r.lidar.no_return_fraction, predicted, 0.1);
+  for (const auto& [name, score] : r.scores) {
+    EXPECT_TRUE(std::isfinite(score.distance_m)) << name;
+    EXPECT_GE(score.distance_m, 0.0) << name;
+  }
+}
+
 /// The radiance's mean and std over the view, at t = 1 s of the lit floor's hover.
 std::pair<double, double> viewStatistics(const ScenarioConfig& c) {
   const cv::Mat radiance = Scenario(c).view(1.0, 0).native.radiance;

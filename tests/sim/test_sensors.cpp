@@ -29,6 +29,33 @@ TEST(LidarLite, NoReturnOutsideItsRange) {
   EXPECT_EQ(lidar.measure(0.0, std::numeric_limits<double>::infinity()), 0);
 }
 
+/// The sewer's used water (scenes/dtss_sewer.yaml) at 905 nm, `range_m` away at `incidence_deg`.
+LidarTarget water(double range_m, double incidence_deg) {
+  return {range_m, std::cos(incidence_deg * M_PI / 180), 0.003, 0.02, 0.08};
+}
+
+double noReturnShare(LidarLite& lidar, const LidarTarget& target) {
+  int zeros = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) zeros += lidar.measure(i * 0.02, target) == 0;
+  return double(zeros) / n;
+}
+
+double predictedNoReturn(const LidarTarget& t) { return LidarLite::noReturnProbability(t, 40.0); }
+
+TEST(LidarLite, WaterReturnsSquareOnAndDropsObliquePulsesAsItsGlintsFade) {
+  LidarLite lidar({}, 1, {}, 2, 3);
+  // Square on, the ripples' facets mirror the pulse straight back: almost every one returns.
+  EXPECT_LT(noReturnShare(lidar, water(3.0, 0.0)), 0.005);
+  EXPECT_NEAR(noReturnShare(lidar, water(3.0, 0.0)), predictedNoReturn(water(3.0, 0.0)), 0.002);
+  // At 30° and 3 m the few glints that still face the lidar carry it, or not.
+  const double predicted = predictedNoReturn(water(3.0, 30.0));
+  EXPECT_GT(predicted, 0.5);
+  EXPECT_NEAR(noReturnShare(lidar, water(3.0, 30.0)), predicted, 0.015);
+  // A matt, light liner at the same angle returns every pulse.
+  EXPECT_EQ(noReturnShare(lidar, {3.0, std::cos(M_PI / 6), 0.45, 0.044, 0.25}), 0.0);
+}
+
 TEST(LidarLite, NoiseHasTheConfiguredSpread) {
   LidarOptions o;
   o.noise_m = 0.05;
