@@ -27,10 +27,24 @@ std::unique_ptr<Estimator> makeEstimator(const std::string& name, const Estimato
   return nullptr;
 }
 
+bool& gyroCompensation(EstimatorsOptions& o, const std::string& name) {
+  if (name == "prediction") return o.prediction.measurement.gyro_compensation;
+  if (name == "hold_last") return o.hold_last.measurement.gyro_compensation;
+  if (name == "imu_prediction") return o.imu_prediction.measurement.gyro_compensation;
+  if (name == "kalman") return o.kalman.measurement.gyro_compensation;
+  return o.standard.gyro_compensation;
+}
+
 std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options) {
   std::vector<NamedEstimator> set;
+  EstimatorsOptions other_way = options;
   for (const std::string& name : estimatorNames()) {
     set.push_back({name, makeEstimator(name, options)});
+    if (options.compare_gyro_compensation) {
+      bool& compensated = gyroCompensation(other_way, name);
+      compensated = !compensated;
+      set.push_back({name + (compensated ? "_derotated" : "_raw"), makeEstimator(name, other_way)});
+    }
     if (name == "prediction" && options.compare_velocity_readings) {
       PredictionOptions other = options.prediction;
       const bool read_interval = other.velocity == PredictionVelocity::ReadInterval;

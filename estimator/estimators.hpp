@@ -28,6 +28,9 @@ struct EstimatorsOptions {
   HoldLastOptions hold_last;            ///< "hold_last"
   ImuPredictionOptions imu_prediction;  ///< "imu_prediction"
   KalmanOptions kalman;                 ///< "kalman"
+  /// Also run every estimator with its gyro compensation the other way, as "<name>_derotated"
+  /// (compensated, where it is not) or "<name>_raw": both readings from one flight's log.
+  bool compare_gyro_compensation = false;
 };
 
 struct NamedEstimator {
@@ -39,6 +42,9 @@ struct NamedEstimator {
 const std::vector<std::string>& estimatorNames();
 /// A fresh instance of one estimator by name; null for a name it does not know.
 std::unique_ptr<Estimator> makeEstimator(const std::string& name, const EstimatorsOptions& options);
+
+/// The gyro-compensation switch of the estimator of that name (one of estimatorNames()).
+bool& gyroCompensation(EstimatorsOptions& options, const std::string& name);
 
 /// One fresh instance of each estimator the options name, in table order.
 std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options);

@@ -25,6 +25,7 @@ add_library(tunnelsim_sim
   harness/check.cpp
   harness/fit.cpp
   harness/tune.cpp
+  harness/report.cpp
   harness/flight_options.cpp
   harness/run_cost.cpp
 )

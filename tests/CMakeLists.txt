@@ -22,6 +22,7 @@ tunnelsim_test(sim_tests
   sim/test_config.cpp
   sim/test_trajectory.cpp
   sim/test_flight.cpp
+  sim/test_report.cpp
   sim/test_sensors.cpp
   sim/test_faults.cpp
   sim/test_run_cost.cpp

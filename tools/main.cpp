@@ -19,6 +19,7 @@
 #include "render/gl_context.hpp"
 #include "render/scene_export.hpp"
 #include "sim/harness/batch.hpp"
+#include "sim/harness/report.hpp"
 #include "sim/harness/check.hpp"
 #include "sim/harness/config.hpp"
 #include "sim/harness/contact_sheet.hpp"
@@ -170,6 +171,10 @@ void summarise(const sim::BatchSpec& spec, const std::string& dir) {
     sim::writeFileAtomic((fs::path(dir) / "table.csv").string(), tables.csv);
     std::cout << tables.markdown;
   }
+  if (const sim::Report report = sim::makeReport(spec, runs); !report.markdown.empty()) {
+    sim::writeFileAtomic((fs::path(dir) / "report.md").string(), report.markdown);
+    sim::writeFileAtomic((fs::path(dir) / "report.csv").string(), report.csv);
+  }
   std::vector<sim::LabelledFrame> frames;
   std::vector<const nlohmann::json*> ordered;
   for (const auto& [id, j] : runs) ordered.push_back(&j);
@@ -233,8 +238,8 @@ int cmdBatch(const std::string& batch_path, const std::string& out, int jobs, bo
     return 130;
   }
   summarise(spec, out);
-  fmt::print("{} runs ({} skipped as done), {} failed; wrote {}/{{runs.jsonl,table.md,table.csv,contact_sheet.png,plots/}}\n",
-             s.total, s.skipped, s.failed, out);
+  fmt::print("{} runs ({} skipped as done), {} failed; wrote {}/{{runs.jsonl,table.md,table.csv,{}contact_sheet.png,plots/}}\n",
+             s.total, s.skipped, s.failed, out, spec.report_algorithm_axes ? "report.md,report.csv," : "");
   return s.failed > 0 ? 1 : 0;
 }
 

@@ -119,7 +119,7 @@ static BatchSpec loadBatchUnchecked(const std::string& path) {
   BatchSpec spec;
   spec.file = path;
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of batch keys"}});
-  p.unknownKeys(root, {"base", "matrix", "variants", "overrides", "table", "reference"}, "");
+  p.unknownKeys(root, {"base", "matrix", "variants", "overrides", "table", "reference", "report"}, "");
   const fs::path dir = fs::path(path).parent_path();
   if (!root["base"] || !root["base"].IsScalar()) {
     p.add(root, "base", "missing: name the base scenario (base: scenario.yaml)");
@@ -159,6 +159,20 @@ static BatchSpec loadBatchUnchecked(const std::string& path) {
     for (const std::string& axis : {spec.table_rows, spec.table_columns}) {
       if (!names.count(axis)) p.add(table, "table", fmt::format("'{}' is not the name of a matrix axis", axis));
     }
+  }
+  if (const YAML::Node report = root["report"]) {
+    std::vector<std::string> axes;
+    if (report.IsMap()) p.unknownKeys(report, {"algorithm"}, "report");
+    const YAML::Node algorithm = report.IsMap() ? report["algorithm"] : YAML::Node();
+    if (algorithm && algorithm.IsSequence()) {
+      for (const YAML::Node& a : algorithm) {
+        axes.push_back(a.as<std::string>());
+        if (!names.count(axes.back())) p.add(a, "report.algorithm", fmt::format("'{}' is not the name of a matrix axis", axes.back()));
+      }
+    } else if (!report.IsMap() || (algorithm && !algorithm.IsNull())) {
+      p.add(report, "report", "expected {algorithm: [matrix axis names]}");
+    }
+    spec.report_algorithm_axes = axes;
   }
   if (const YAML::Node ref = root["reference"]) {
     BatchReference r;

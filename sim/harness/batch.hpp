@@ -51,6 +51,10 @@ struct BatchSpec {
   /// the run's own truth (for batches whose rows change the module, not the walk).
   std::string table_value = "distance_m";
   std::optional<BatchReference> reference;
+  /// report: {algorithm: [axes]}: a recommendation report (report.md) whose algorithms are
+  /// each estimator under each label of these axes (e.g. gyro compensation), and whose
+  /// conditions are the other axes' labels but the seed.
+  std::optional<std::vector<std::string>> report_algorithm_axes;
 };
 
 /// One run of the batch: its overrides in matrix order and a stable id.

@@ -443,6 +443,7 @@ void bind(Binder& b, EstimatorsOptions& e) {
   b.section("standard", e.standard);
   b.section("prediction", e.prediction);
   b.field("compare_velocity_readings", e.compare_velocity_readings);
+  b.field("compare_gyro_compensation", e.compare_gyro_compensation);
   b.section("hold_last", e.hold_last);
   b.section("imu_prediction", e.imu_prediction);
   b.section("kalman", e.kalman);

@@ -408,6 +408,8 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
   result.lidar.pulses = module.lidar_pulses;
   if (module.lidar_pulses > 0) result.lidar.no_return_fraction = double(module.lidar_zeros) / module.lidar_pulses;
   result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
+  result.mean_speed_mps = result.truth_distance_m / trajectory_->duration_s();
+  result.surface_speed_mps = faced_flow_mps_;
   score(result);
   return result;
 }

@@ -130,6 +130,8 @@ struct RunResult {
   LidarStats lidar;
   StageTimes times;
   double truth_distance_m = 0;
+  double mean_speed_mps = 0;       ///< the truth's distance over the trajectory's duration
+  double surface_speed_mps = 0;    ///< the faced surface's own motion along the tunnel (water)
 };
 
 class ScenarioError : public std::runtime_error {

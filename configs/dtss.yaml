@@ -1,0 +1,27 @@
+# What to take underground (issue: the real target): the DTSS flight of configs/dtss_flight.yaml
+# over facing × lighting × height (standoff from the faced surface) × speed × the water's
+# flow, two seeds; every estimator with and without gyro compensation (both read from each
+# flight's log). Its report.md ranks the algorithms in each condition and names the mechanism
+# that dominates: tools/tunnelsim batch configs/dtss.yaml --out out/dtss
+base: dtss_flight.yaml
+overrides: {trajectory.distance_m: 12.0}
+matrix:
+  - name: facing
+    key: trajectory.facing
+    values: {water: floor, wall: left_wall, crown: ceiling}
+  - name: lighting
+    key: module.lighting
+    values: [leds, leds_and_structured_light]
+  - name: height
+    key: trajectory.standoff_m
+    values: {1.0m: 1.0, 2.0m: 2.0}
+  - name: speed
+    key: trajectory.speed_mps
+    values: {0.5mps: 0.5, 1.5mps: 1.5}
+  - name: water
+    key: scene.materials.used_water.flow_mps
+    values: {0.3mps: 0.3, 1.0mps: 1.0}
+  - name: seed
+    key: seed
+    values: [1, 2]
+report: {algorithm: []}
