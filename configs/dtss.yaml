@@ -1,14 +1,14 @@
 # What to take underground (issue: the real target): the DTSS flight of configs/dtss_flight.yaml
-# over facing × lighting × height (standoff from the faced surface) × speed × the water's
-# flow, two seeds; every estimator with and without gyro compensation (both read from each
-# flight's log). Its report.md ranks the algorithms in each condition and names the mechanism
-# that dominates: tools/tunnelsim batch configs/dtss.yaml --out out/dtss
+# over what the module faces (the water flowing slowly or fast, the HDPE wall, the crown) ×
+# lighting × height (standoff from the faced surface) × speed, two seeds; every estimator with
+# and without gyro compensation (both read from each flight's log). Its report.md ranks the
+# algorithms in each condition and names the mechanism that dominates.
 base: dtss_flight.yaml
 overrides: {trajectory.distance_m: 12.0}
 matrix:
   - name: facing
-    key: trajectory.facing
-    values: {water: floor, wall: left_wall, crown: ceiling}
+    key: [trajectory.facing, scene.materials.used_water.flow_mps]
+    values: {water_0.3mps: [floor, 0.3], water_1.0mps: [floor, 1.0], wall: [left_wall, 1.0], crown: [ceiling, 1.0]}
   - name: lighting
     key: module.lighting
     values: [leds, leds_and_structured_light]
@@ -18,9 +18,6 @@ matrix:
   - name: speed
     key: trajectory.speed_mps
     values: {0.5mps: 0.5, 1.5mps: 1.5}
-  - name: water
-    key: scene.materials.used_water.flow_mps
-    values: {0.3mps: 0.3, 1.0mps: 1.0}
   - name: seed
     key: seed
     values: [1, 2]

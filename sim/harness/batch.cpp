@@ -55,15 +55,22 @@ BatchAxis parseAxis(const YAML::Node& n, size_t i, IssueList& p) {
   BatchAxis axis;
   const std::string where = fmt::format("matrix[{}]", i);
   if (!n.IsMap() || !n["key"] || !n["values"]) {
-    p.add(n, where, "expected {key: a.key.path, values: [...] or {label: value}, name: optional}");
+    p.add(n, where, "expected {key: a.key.path (or a list of them), values: [...] or {label: value}, name: optional}");
     return axis;
   }
   for (const auto& kv : n) {
     const std::string k = kv.first.as<std::string>();
     if (k != "key" && k != "values" && k != "name") p.add(kv.first, where + "." + k, "unknown key (expected key, values, name)");
   }
-  axis.key = n["key"].as<std::string>();
-  axis.name = n["name"] ? n["name"].as<std::string>() : axis.key;
+  const YAML::Node key = n["key"];
+  if (key.IsSequence()) {
+    for (const YAML::Node& k : key) axis.keys.push_back(k.as<std::string>());
+  } else {
+    axis.keys.push_back(key.as<std::string>());
+  }
+  std::string joined;
+  for (const std::string& k : axis.keys) joined += (joined.empty() ? "" : "+") + k;
+  axis.name = n["name"] ? n["name"].as<std::string>() : joined;
   const YAML::Node values = n["values"];
   if (values.IsSequence()) {
     for (const YAML::Node& v : values) {
@@ -77,6 +84,14 @@ BatchAxis parseAxis(const YAML::Node& n, size_t i, IssueList& p) {
     }
   }
   if (axis.values.empty()) p.add(values, where + ".values", "expected a non-empty list or map of values");
+  if (axis.keys.size() > 1) {
+    for (size_t v = 0; v < axis.values.size(); ++v) {
+      if (!axis.values[v].IsSequence() || axis.values[v].size() != axis.keys.size()) {
+        p.add(axis.values[v], fmt::format("{}.values.{}", where, axis.labels[v]),
+              fmt::format("expected a list of {} values, one per key", axis.keys.size()));
+      }
+    }
+  }
   return axis;
 }
 
@@ -216,7 +231,12 @@ std::vector<BatchRun> expandBatch(const BatchSpec& spec) {
       for (size_t a = 0; a < spec.axes.size(); ++a) {
         const BatchAxis& axis = spec.axes[a];
         run.labels[axis.name] = axis.labels[pick[a]];
-        run.overrides.emplace_back(axis.key, axis.values[pick[a]]);
+        const YAML::Node& value = axis.values[pick[a]];
+        if (axis.keys.size() == 1) {
+          run.overrides.emplace_back(axis.keys[0], value);
+        } else {
+          for (size_t k = 0; k < axis.keys.size(); ++k) run.overrides.emplace_back(axis.keys[k], value[k]);
+        }
         parts.push_back(slug(axis.labels[pick[a]]));
       }
       // The id hashes only this run's own overrides, so editing other runs leaves it alone.

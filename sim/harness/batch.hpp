@@ -19,7 +19,9 @@ struct ScenarioConfig;
 /// One axis of the matrix: a config key path and its values, each with a label.
 struct BatchAxis {
   std::string name;                  ///< label of the axis (defaults to the key path)
-  std::string key;                   ///< dotted key path into the scenario, e.g. trajectory.facing
+  /// Dotted key paths into the scenario, e.g. trajectory.facing; with several, each value is a
+  /// list of one value per key (conditions that set more than one key, not a full product).
+  std::vector<std::string> keys;
   std::vector<std::string> labels;   ///< one per value, for ids and tables
   std::vector<YAML::Node> values;
 };

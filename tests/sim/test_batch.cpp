@@ -96,6 +96,28 @@ TEST_F(Batch, VariantsCrossTheMatrixAndOverridesReachTheScenario) {
   EXPECT_EQ(c.seed, 2u);
 }
 
+TEST_F(Batch, AnAxisOfSeveralKeysSetsThemTogether) {
+  // Conditions that are not a full product: the floor at two contrasts, the ceiling at one.
+  const BatchSpec spec = loadBatch(batchFile(
+      "matrix:\n"
+      "  - name: surface\n"
+      "    key: [trajectory.facing, scene.materials.concrete_floor.contrast]\n"
+      "    values: {floor_rough: [floor, 0.5], floor_smooth: [floor, 0.1], ceiling: [ceiling, 0.35]}\n").string());
+  const std::vector<BatchRun> runs = expandBatch(spec);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[1].labels.at("surface"), "floor_smooth");
+  const ScenarioConfig c = loadScenarioText(runScenarioText(spec, runs[1]), "run", dir_.string());
+  EXPECT_EQ(c.trajectory.facing, Facing::Floor);
+  EXPECT_DOUBLE_EQ(c.scene.materials.at("concrete_floor").contrast, 0.1);
+  try {
+    loadBatch(batchFile("matrix:\n  - {name: s, key: [trajectory.facing, seed], values: {a: [floor]}}\n").string());
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("matrix[0].values.a: expected a list of 2 values, one per key"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Batch, BadBatchFilesAreReportedWithLines) {
   try {
     loadBatch(batchFile("matrixx: []\ntable: {rows: nope, columns: seed}\n").string());
