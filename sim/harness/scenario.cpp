@@ -25,26 +25,25 @@ double seconds(Clock::time_point a, Clock::time_point b) {
 
 int64_t periodUs(double rate_hz) { return static_cast<int64_t>(std::llround(1e6 / rate_hz)); }
 
-/// Camera centre at t = 0: on the tunnel axis at start_x, moved towards the faced surface
-/// until it is the standoff away from it.
-Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOptions& t) {
+/// The faced surface, from the tunnel axis at start_x; throws when there is none.
+render::RayHit facedSurface(const render::Scene& scene, const TrajectoryOptions& t) {
   const Eigen::Vector3d axis_point(t.start_x_m, 0.0, scene.axisHeight());
-  const Eigen::Vector3d dir = Trajectory::facingDirection(t.facing);
-  const auto hit = scene.raycast(axis_point, dir);
+  const auto hit = scene.raycast(axis_point, Trajectory::facingDirection(t.facing));
   if (!hit) throw ScenarioError("scenario: no surface in the facing direction from the tunnel axis");
-  const double standoff = t.standoff();
-  if (standoff >= hit->distance_m) {
-    throw ScenarioError(fmt::format(
-        "scenario: a standoff of {} m (trajectory.standoff_m or standoff_by_facing_m) puts the module "
-        "beyond the tunnel axis (the faced surface is {:.3f} m from it)", standoff, hit->distance_m));
-  }
-  return axis_point + (hit->distance_m - standoff) * dir;
+  return *hit;
 }
 
-/// The material the camera faces at the start (along the tunnel a procedural surface is one).
-const render::Material& facedSurface(const render::Scene& scene, const TrajectoryOptions& t) {
+/// Camera centre at t = 0: on the tunnel axis at start_x, moved towards the faced surface
+/// until it is the standoff away from it.
+Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOptions& t, const render::RayHit& faced) {
+  const double standoff = t.standoff();
+  if (standoff >= faced.distance_m) {
+    throw ScenarioError(fmt::format(
+        "scenario: a standoff of {} m (trajectory.standoff_m or standoff_by_facing_m) puts the module "
+        "beyond the tunnel axis (the faced surface is {:.3f} m from it)", standoff, faced.distance_m));
+  }
   const Eigen::Vector3d axis_point(t.start_x_m, 0.0, scene.axisHeight());
-  return scene.materials()[scene.raycast(axis_point, Trajectory::facingDirection(t.facing))->material];
+  return axis_point + (faced.distance_m - standoff) * Trajectory::facingDirection(t.facing);
 }
 
 }  // namespace
@@ -54,8 +53,10 @@ Scenario::Scenario(ScenarioConfig config)
       scene_(render::buildScene(config_.scene)),
       camera_(config_.module.camera) {
   const TrajectoryOptions& t = config_.trajectory;
-  trajectory_ = makeTrajectory(t, startPosition(scene_, t), config_.seed);
-  faced_flow_mps_ = facedSurface(scene_, t).flow_mps;
+  const render::RayHit faced = facedSurface(scene_, t);
+  trajectory_ = makeTrajectory(t, startPosition(scene_, t, faced), config_.seed);
+  // Along the tunnel a procedural surface is one material: the one faced at the start.
+  faced_flow_mps_ = scene_.materials()[faced.material].flow_mps;
   const double end_x = t.start_x_m + t.distance_m;
   if (t.start_x_m < 0 || end_x > scene_.length()) {
     throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
