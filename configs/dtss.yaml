@@ -21,4 +21,5 @@ matrix:
   - name: seed
     key: seed
     values: [1, 2]
+table: {rows: facing, columns: speed, value: error_m}   # each estimator's error (m) over lighting, height and seeds
 report: {algorithm: []}
