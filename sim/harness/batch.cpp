@@ -141,8 +141,8 @@ static BatchSpec loadBatchUnchecked(const std::string& path) {
   } else {
     spec.base_file = (dir / root["base"].as<std::string>()).lexically_normal().string();
     try {
-      spec.base = YAML::LoadFile(spec.base_file);
-    } catch (const YAML::Exception&) {
+      spec.base = loadYamlFile(spec.base_file, "base scenario");
+    } catch (const ConfigError&) {
       p.add(root["base"], "base", fmt::format("cannot read base scenario '{}'", spec.base_file));
     }
   }
@@ -194,7 +194,7 @@ static BatchSpec loadBatchUnchecked(const std::string& path) {
     r.file = ref["file"] ? (dir / ref["file"].as<std::string>()).lexically_normal().string() : "";
     if (ref["estimator"]) r.estimator = ref["estimator"].as<std::string>();
     try {
-      const YAML::Node file = YAML::LoadFile(r.file);
+      const YAML::Node file = loadYamlFile(r.file, "reference file");
       if (file["ground_truth_m"]) r.ground_truth_m = file["ground_truth_m"].as<double>();
       const YAML::Node cells = file["cells"];
       for (const auto& row : cells)
@@ -202,6 +202,8 @@ static BatchSpec loadBatchUnchecked(const std::string& path) {
       spec.reference = r;
     } catch (const YAML::Exception& e) {
       p.add(ref, "reference", fmt::format("cannot read reference cells from '{}': {}", r.file, e.what()));
+    } catch (const ConfigError& e) {
+      p.add(ref, "reference", fmt::format("cannot read reference cells from '{}': {}", r.file, e.issues().front().message));
     }
   }
   if (!p.issues.empty()) throw ConfigError(p.issues);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 
 namespace tunnelsim::sim {
 
@@ -219,6 +220,10 @@ void IssueList::unknownKeys(const YAML::Node& map, const std::set<std::string>& 
 }
 
 YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
+  // A folder opens as a stream on Linux and then fails its first read with std::ios_base::failure,
+  // which is no YAML exception: only regular files go to the parser.
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw ConfigError({{path, 0, "", "cannot read " + what}});
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
