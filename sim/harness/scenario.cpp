@@ -288,8 +288,7 @@ void Scenario::exposeByImageBlur(double t_s) {
 }
 
 double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
-  const auto hit = scene_.raycast(T * offset, T.linear().col(2));
-  return hit ? hit->distance_m : std::numeric_limits<double>::infinity();
+  return lidarTarget(T, offset).range_m;  // infinite when nothing is hit
 }
 
 LidarTarget Scenario::lidarTarget(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
