@@ -35,7 +35,9 @@ namespace tunnelsim::render {
   X(PFNGLTEXIMAGE2DPROC, TexImage2D) X(PFNGLUNIFORM1FPROC, Uniform1f) X(PFNGLUNIFORM2FPROC, Uniform2f) \
   X(PFNGLUNIFORM2FVPROC, Uniform2fv) X(PFNGLUNIFORM3FVPROC, Uniform3fv) X(PFNGLUNIFORM4FPROC, Uniform4f) \
   X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv) X(PFNGLUSEPROGRAMPROC, UseProgram)     \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) X(PFNGLVIEWPORTPROC, Viewport)
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) X(PFNGLVIEWPORTPROC, Viewport)   \
+  X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer) X(PFNGLUNIFORM1IPROC, Uniform1i) \
+  X(PFNGLUNIFORM1IVPROC, Uniform1iv) X(PFNGLUNIFORM1FVPROC, Uniform1fv)
 
 /// One pointer per function, named without the `gl` prefix: `gl.DrawArrays(...)`.
 struct GlApi {

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <map>
 
 namespace tunnelsim::render {
@@ -72,15 +74,8 @@ GLuint link(const GlApi& gl, const char* vertex, const char* fragment) {
 /// A compiled program and the uniform locations it is driven by.
 struct Renderer::Program {
   GLuint id = 0;
-  GLint R_camera_world, camera_world, ambient, spot_pos, spot_axis, spot_beam, lamp_pos, far_lamp_pos,
-      lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, surface_shift;
-};
-
-/// The scene's triangles of one material, contiguous in the vertex buffer.
-struct DrawRange {
-  int material;
-  GLint first;
-  GLsizei count;
+  GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
+      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, tile_phase;
 };
 
 constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
@@ -91,7 +86,8 @@ using ProgramKey = std::array<int, 7>;
 
 struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, laser_irradiance = 0, laser_response = 0, depth = 0;
-  std::vector<DrawRange> ranges;
+  TriangleIndex triangles;  ///< the vertex buffer holds the scene's vertices in its order
+  Bounds bounds;
   std::vector<Material> materials;
   LampOptions lamps;
   double fog_per_m = 0;  ///< the air's extinction (0: clear, no FOG in the shaders)
@@ -115,6 +111,79 @@ int projectorPattern(const Lighting& lighting) {
   return lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
 }
 
+/// Vertex positions go to the GPU as a chunk index along x and a float offset within it.
+constexpr double kChunkM = 16.0;
+
+struct Chunked {
+  int chunk;
+  float offset;
+};
+Chunked chunked(double x) {
+  const double chunk = std::floor(x / kChunkM);
+  return {int(chunk), float(x - chunk * kChunkM)};
+}
+
+/// The noise fields whose lattices the fragment shader places by the view's origin (it gets
+/// these indices as defines).
+enum NoiseField : int { kTextureField, kReliefField, kWetField, kWornField, kSpeckleField, kNoiseFields };
+
+/// Where the view's origin `origin_m` along u falls on each field's finest lattice: its cell
+/// and the fraction of that cell before it. The shader halves both per coarser octave, exact
+/// while the cell fits an int (40 km of a 20 µm grain); beyond, the texture repeats.
+struct Lattices {
+  GLint cell[kNoiseFields] = {};
+  float frac[kNoiseFields] = {};
+};
+Lattices lattices(const Material& m, double speckle_cell_m, double origin_m) {
+  Lattices out;
+  const double finest_m[kNoiseFields] = {m.grain_m, m.relief_scale_m, m.wet_scale_m, m.worn_scale_m, speckle_cell_m};
+  for (int f = 0; f < kNoiseFields; ++f) {
+    if (!(finest_m[f] > 0)) continue;
+    const double cells = origin_m / finest_m[f], whole = std::floor(cells);
+    out.cell[f] = GLint(uint32_t(int64_t(whole)));
+    out.frac[f] = float(cells - whole);
+  }
+  return out;
+}
+
+/// The x the camera can see of a tunnel inside `bounds`: its view pyramid (to the far plane)
+/// clipped to the box across the tunnel (y, z); empty (x0 > x1) when none of it is inside.
+std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, const Intrinsics& k, double far_m,
+                                      const Bounds& bounds) {
+  const Eigen::Vector3d apex = T_world_camera.translation();
+  std::array<Eigen::Vector3d, 4> corners;
+  const double px[4] = {0, double(k.width), double(k.width), 0}, py[4] = {0, 0, double(k.height), double(k.height)};
+  for (int i = 0; i < 4; ++i) {
+    corners[i] = T_world_camera * (far_m * Eigen::Vector3d((px[i] - k.cx) / k.fx, (py[i] - k.cy) / k.fy, 1.0));
+  }
+  std::vector<std::vector<Eigen::Vector3d>> faces = {{corners[0], corners[1], corners[2], corners[3]}};
+  for (int i = 0; i < 4; ++i) faces.push_back({apex, corners[i], corners[(i + 1) % 4]});
+  // Every vertex of the clipped pyramid lies on one of its own faces (the box's sides are all
+  // parallel to x, so no three of them meet), so clipping each face finds them all.
+  constexpr double kSlack = 1e-3;
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
+  for (auto& face : faces) {
+    for (int axis : {1, 2}) {
+      for (double sign : {1.0, -1.0}) {  // keep sign·p[axis] <= sign·limit
+        const double limit = sign > 0 ? bounds.max[axis] + kSlack : bounds.min[axis] - kSlack;
+        std::vector<Eigen::Vector3d> kept;
+        for (size_t i = 0; i < face.size(); ++i) {
+          const Eigen::Vector3d &a = face[i], &b = face[(i + 1) % face.size()];
+          const double da = sign * (a[axis] - limit), db = sign * (b[axis] - limit);
+          if (da <= 0) kept.push_back(a);
+          if ((da < 0) != (db < 0) && da != db) kept.push_back(a + (b - a) * (da / (da - db)));
+        }
+        face = std::move(kept);
+      }
+    }
+    for (const Eigen::Vector3d& p : face) {
+      x0 = std::min(x0, p.x());
+      x1 = std::max(x1, p.x());
+    }
+  }
+  return {x0 - kSlack, x1 + kSlack};
+}
+
 /// The specialisation of the fragment shader for one material under one set of lights.
 std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far,
                           double fog_per_m) {
@@ -125,11 +194,14 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
       "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define WORN {}\n"
       "#define SPECULAR {}\n#define WET_LAYER {}u\n#define WORN_LAYER {}u\n"
       "#define SPOTS {}\n#define BEAM_COSINE {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n"
-      "#define PROJECTOR {}\n#define LASER_SPECKLE {}\n#define SPECKLE_LAYER {}u\n#define FOG {}\n",
+      "#define PROJECTOR {}\n#define LASER_SPECKLE {}\n#define SPECKLE_LAYER {}u\n#define FOG {}\n"
+      "#define TEXTURE_FIELD {}\n#define RELIEF_FIELD {}\n#define WET_FIELD {}\n#define WORN_FIELD {}\n"
+      "#define SPECKLE_FIELD {}\n#define NOISE_FIELDS {}\n",
       m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
       int(worn), int(m.specular > 0 || wet), kWetLayer, kWornLayer, lighting.spots.size(),
       int(cosineBeams(lighting)), int(lamps), lamps_near, lamps_far, projectorPattern(lighting),
-      int(laserSpeckle(lighting)), kSpeckleLayer, int(fog_per_m > 0));
+      int(laserSpeckle(lighting)), kSpeckleLayer, int(fog_per_m > 0), int(kTextureField), int(kReliefField),
+      int(kWetField), int(kWornField), int(kSpeckleField), int(kNoiseFields));
 }
 
 }  // namespace
@@ -150,13 +222,14 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   if (it != gl_->programs.end()) return it->second;
   const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far, gl_->fog_per_m);
 
-  const std::string vertex = std::string("#version 330 core\n") + shaders::kVertex;
+  const std::string vertex = fmt::format("#version 330 core\n#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex;
   const std::string fragment = "#version 330 core\n" + defines + shaders::kFragment;
   Program p;
   p.id = link(gl, vertex.c_str(), fragment.c_str());
   auto u = [&](const char* name) { return gl.GetUniformLocation(p.id, name); };
   p.R_camera_world = u("u_R_camera_world");
-  p.camera_world = u("u_camera_world");
+  p.camera_chunk = u("u_camera_chunk");
+  p.camera_local = u("u_camera_local");
   p.ambient = u("u_ambient");
   p.spot_pos = u("u_spot_pos");
   p.spot_axis = u("u_spot_axis");
@@ -168,7 +241,9 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.sl_pos = u("u_sl_pos");
   p.sl_shape = u("u_sl_shape");
   p.sl_extra = u("u_sl_extra");
-  p.surface_shift = u("u_surface_shift");
+  p.lattice_cell = u("u_lattice_cell");
+  p.lattice_frac = u("u_lattice_frac");
+  p.tile_phase = u("u_tile_phase");
 
   gl.UseProgram(p.id);
   gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
@@ -199,32 +274,23 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   gl_->fog_per_m = scene.fog().extinction_per_m;
   gl_->scene_length = scene.length();
 
-  // Interleaved vertices, triangles grouped by material: position, normal, surface
-  // coordinates, tangent.
+  // Interleaved vertices in the scene's order (by material, then along x): position and u as
+  // chunk offsets, normal, v, tangent, and the chunks.
   struct Packed {
     float p[3], n[3], s[2], t[3];
+    GLint chunk[2];
   };
-  const std::vector<Vertex>& vertices = scene.vertices();
-  std::vector<size_t> triangles(vertices.size() / 3);
-  for (size_t i = 0; i < triangles.size(); ++i) triangles[i] = i;
-  std::stable_sort(triangles.begin(), triangles.end(), [&](size_t a, size_t b) {
-    return vertices[3 * a].material < vertices[3 * b].material;
-  });
+  gl_->triangles = scene.index();
+  gl_->bounds = scene.bounds();
   std::vector<Packed> packed;
-  packed.reserve(vertices.size());
-  for (size_t tri : triangles) {
-    const int material = vertices[3 * tri].material;
-    if (gl_->ranges.empty() || gl_->ranges.back().material != material) {
-      gl_->ranges.push_back({material, GLint(packed.size()), 0});
-    }
-    for (size_t k = 0; k < 3; ++k) {
-      const Vertex& v = vertices[3 * tri + k];
-      packed.push_back({{v.p_world.x(), v.p_world.y(), v.p_world.z()},
-                        {v.normal_world.x(), v.normal_world.y(), v.normal_world.z()},
-                        {v.surface_m.x(), v.surface_m.y()},
-                        {v.tangent_world.x(), v.tangent_world.y(), v.tangent_world.z()}});
-    }
-    gl_->ranges.back().count += 3;
+  packed.reserve(scene.vertices().size());
+  for (const Vertex& v : scene.vertices()) {
+    const Chunked x = chunked(v.p_world.x()), u = chunked(v.surface_m.x());
+    packed.push_back({{x.offset, float(v.p_world.y()), float(v.p_world.z())},
+                      {v.normal_world.x(), v.normal_world.y(), v.normal_world.z()},
+                      {u.offset, float(v.surface_m.y())},
+                      {v.tangent_world.x(), v.tangent_world.y(), v.tangent_world.z()},
+                      {x.chunk, u.chunk}});
   }
   gl.GenVertexArrays(1, &gl_->vao);
   gl.BindVertexArray(gl_->vao);
@@ -235,7 +301,8 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, n));
   gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, s));
   gl.VertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(Packed), (void*)offsetof(Packed, t));
-  for (GLuint a = 0; a < 4; ++a) gl.EnableVertexAttribArray(a);
+  gl.VertexAttribIPointer(4, 2, GL_INT, sizeof(Packed), (void*)offsetof(Packed, chunk));
+  for (GLuint a = 0; a < 5; ++a) gl.EnableVertexAttribArray(a);
 
   // Two single-channel float targets, read back without any repacking.
   auto target = [&](GLuint& texture, GLenum attachment) {
@@ -292,12 +359,16 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   beginFrame(lighting.projector.has_value());
   gl.BindVertexArray(gl_->vao);
 
+  // Everything is placed relative to the camera, in double precision here.
+  const Eigen::Vector3d camera = T_world_camera.translation();
+  const auto from_camera = [&](const Eigen::Vector3d& p) { return Eigen::Vector3f((p - camera).cast<float>()); };
   const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
-  const Eigen::Vector3f camera_world = T_world_camera.translation().cast<float>();
+  const Chunked camera_x = chunked(camera.x());
+  const float camera_local[3] = {camera_x.offset, float(camera.y()), float(camera.z())};
   float spot_pos[kMaxSpots][3], spot_axis[kMaxSpots][3], spot_beam[kMaxSpots][2];
   for (size_t s = 0; s < lighting.spots.size(); ++s) {
     const SpotLight& spot = lighting.spots[s];
-    const Eigen::Vector3f p = spot.p_world.cast<float>(), axis = spot.axis_world.normalized().cast<float>();
+    const Eigen::Vector3f p = from_camera(spot.p_world), axis = spot.axis_world.normalized().cast<float>();
     std::copy(p.data(), p.data() + 3, spot_pos[s]);
     std::copy(axis.data(), axis.data() + 3, spot_axis[s]);
     spot_beam[s][0] = float(spot.intensity_w_sr);
@@ -308,38 +379,44 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   float lamp_pos[2 * kLampsEachSide + 1][3], far_lamp_pos[2 * kLampsEachSide + 1][3];
   int lamp_count = 0, far_lamp_count = 0;
   if (const LampOptions& lamps = gl_->lamps; lamps.spacing_m > 0) {
-    const double camera_x = T_world_camera.translation().x();
-    const double k0 = std::floor((camera_x - lamps.first_x_m) / lamps.spacing_m + 0.5);
+    const double k0 = std::floor((camera.x() - lamps.first_x_m) / lamps.spacing_m + 0.5);
     for (int k = -kLampsEachSide; k <= kLampsEachSide; ++k) {
       const double x = lamps.first_x_m + (k0 + k) * lamps.spacing_m;
       if (x < 0.0 || x > gl_->scene_length) continue;
-      const float p[3] = {float(x), float(lamps.y_m), float(lamps.z_m)};
-      const bool near = std::abs(x - camera_x) < lamps.spacing_m;
-      std::copy(p, p + 3, near ? lamp_pos[lamp_count++] : far_lamp_pos[far_lamp_count++]);
+      const Eigen::Vector3f p = from_camera({x, lamps.y_m, lamps.z_m});
+      const bool near = std::abs(x - camera.x()) < lamps.spacing_m;
+      std::copy(p.data(), p.data() + 3, near ? lamp_pos[lamp_count++] : far_lamp_pos[far_lamp_count++]);
     }
   }
 
   Eigen::Matrix3f R_projector_world = Eigen::Matrix3f::Identity();
-  Eigen::Vector3f projector_world = Eigen::Vector3f::Zero();
+  Eigen::Vector3f projector_pos = Eigen::Vector3f::Zero();
   float projector_shape[4] = {};  // pitch, sigma, tan(half fov), peak intensity
   float projector_extra[4] = {};  // zero-order peak intensity, speckle cell, speckle amplitude
+  double speckle_cell_m = 0;
   if (lighting.projector) {
     const Projector& pr = *lighting.projector;
     R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
-    projector_world = pr.T_world_projector.translation().cast<float>();
+    projector_pos = from_camera(pr.T_world_projector.translation());
     const float shape[4] = {float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
                             float(pr.peakIntensity())};
     std::copy(shape, shape + 4, projector_shape);
     const float extra[4] = {float(pr.zeroOrderPeakIntensity()), float(pr.speckle_cell_m), float(pr.speckle_contrast),
                             0.f};
     std::copy(extra, extra + 4, projector_extra);
+    if (pr.speckle_contrast > 0) speckle_cell_m = pr.speckle_cell_m;
   }
 
-  for (const DrawRange& range : gl_->ranges) {
-    const Program& p = program(range.material, lighting, lamp_count, far_lamp_count);
+  const auto [view_x0, view_x1] = xSpanInView(T_world_camera, intrinsics_, far_m_, gl_->bounds);
+  for (const MaterialSpan& span : gl_->triangles.spans) {
+    const auto [first, last] = gl_->triangles.along(span, view_x0, view_x1);
+    if (first >= last) continue;
+    const Material& m = gl_->materials[span.material];
+    const Program& p = program(span.material, lighting, lamp_count, far_lamp_count);
     gl.UseProgram(p.id);
     gl.UniformMatrix3fv(p.R_camera_world, 1, GL_FALSE, R_camera_world.data());
-    gl.Uniform3fv(p.camera_world, 1, camera_world.data());
+    gl.Uniform1i(p.camera_chunk, camera_x.chunk);
+    gl.Uniform3fv(p.camera_local, 1, camera_local);
     gl.Uniform1f(p.ambient, float(lighting.ambient_irradiance_w_m2));
     const GLsizei spots = GLsizei(lighting.spots.size());
     if (spots > 0) {
@@ -351,13 +428,19 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     if (far_lamp_count > 0) gl.Uniform3fv(p.far_lamp_pos, far_lamp_count, &far_lamp_pos[0][0]);
     if (lighting.projector) {
       gl.UniformMatrix3fv(p.sl_R, 1, GL_FALSE, R_projector_world.data());
-      gl.Uniform3fv(p.sl_pos, 1, projector_world.data());
+      gl.Uniform3fv(p.sl_pos, 1, projector_pos.data());
       gl.Uniform4f(p.sl_shape, projector_shape[0], projector_shape[1], projector_shape[2], projector_shape[3]);
       gl.Uniform4f(p.sl_extra, projector_extra[0], projector_extra[1], projector_extra[2], projector_extra[3]);
     }
-    // A moving surface (water) carries its texture: what is at u now was at u − v·t.
-    gl.Uniform2f(p.surface_shift, float(gl_->materials[range.material].flow_mps * time_s), 0.f);
-    gl.DrawArrays(GL_TRIANGLES, range.first, range.count);
+    // The view's origin (the camera's x) on the surface's texture; a moving surface (water)
+    // carries its texture, so what is at u now was at u − v·t.
+    const double origin_m = camera.x() - m.flow_mps * time_s;
+    const Lattices anchored = lattices(m, speckle_cell_m, origin_m);
+    gl.Uniform1iv(p.lattice_cell, kNoiseFields, anchored.cell);
+    gl.Uniform1fv(p.lattice_frac, kNoiseFields, anchored.frac);
+    const double tile_phase = m.tile_size_m > 0 ? origin_m - m.tile_size_m * std::floor(origin_m / m.tile_size_m) : 0;
+    gl.Uniform2f(p.tile_phase, float(tile_phase), 0.f);
+    gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
   }
 
   readTargets(into, lighting.projector.has_value());

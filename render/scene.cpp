@@ -4,8 +4,10 @@
 #include <assimp/scene.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <limits>
 #include <csignal>
 #include <cstring>
 #include <fmt/format.h>
@@ -109,8 +111,43 @@ PlanarMap planarMap(const Eigen::Vector3f& face_normal) {
   return {1, 2};
 }
 
-Eigen::Vector3f at(double x, const Eigen::Vector2d& yz) {
-  return Eigen::Vector3f(float(x), float(yz.x()), float(yz.y()));
+Eigen::Vector3d at(double x, const Eigen::Vector2d& yz) { return {x, yz.x(), yz.y()}; }
+
+}  // namespace
+
+namespace {
+
+double leastX(const Vertex* t) { return std::min({t[0].p_world.x(), t[1].p_world.x(), t[2].p_world.x()}); }
+double mostX(const Vertex* t) { return std::max({t[0].p_world.x(), t[1].p_world.x(), t[2].p_world.x()}); }
+
+/// The triangles regrouped by material and, within one, by their least x.
+std::vector<Vertex> sortedAlongTunnel(const std::vector<Vertex>& vertices) {
+  std::vector<size_t> order(vertices.size() / 3);
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const int ma = vertices[3 * a].material, mb = vertices[3 * b].material;
+    return ma != mb ? ma < mb : leastX(&vertices[3 * a]) < leastX(&vertices[3 * b]);
+  });
+  std::vector<Vertex> sorted;
+  sorted.reserve(3 * order.size());
+  for (size_t t : order) sorted.insert(sorted.end(), vertices.begin() + 3 * t, vertices.begin() + 3 * t + 3);
+  return sorted;
+}
+
+/// Where a ray is inside the box: [t0, t1], empty when t0 > t1.
+std::pair<double, double> slabs(const Bounds& b, const Eigen::Vector3d& origin, const Eigen::Vector3d& d) {
+  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0) {
+      if (origin[a] < b.min[a] || origin[a] > b.max[a]) return {1, 0};
+      continue;
+    }
+    double ta = (b.min[a] - origin[a]) / d[a], tb = (b.max[a] - origin[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return {t0, t1};
 }
 
 }  // namespace
@@ -118,37 +155,71 @@ Eigen::Vector3f at(double x, const Eigen::Vector2d& yz) {
 Scene::Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
              std::vector<std::string> material_names, double axis_height_m, double length_m,
              LampOptions lamps, FogOptions fog)
-    : vertices_(std::move(vertices)),
+    : vertices_(sortedAlongTunnel(vertices)),
       materials_(std::move(materials)),
       material_names_(std::move(material_names)),
       axis_height_m_(axis_height_m),
       length_m_(length_m),
       lamps_(lamps),
-      fog_(fog) {}
+      fog_(fog) {
+  if (vertices_.empty()) return;
+  bounds_ = {vertices_[0].p_world, vertices_[0].p_world};
+  for (const Vertex& v : vertices_) {
+    bounds_.min = bounds_.min.cwiseMin(v.p_world);
+    bounds_.max = bounds_.max.cwiseMax(v.p_world);
+  }
+  std::vector<double>& least_x = index_.least_x;
+  std::vector<MaterialSpan>& spans = index_.spans;
+  least_x.resize(vertices_.size() / 3);
+  for (size_t t = 0; t < least_x.size(); ++t) {
+    const Vertex* tri = &vertices_[3 * t];
+    least_x[t] = leastX(tri);
+    if (spans.empty() || spans.back().material != tri->material) spans.push_back({tri->material, t, 0, 0.0});
+    MaterialSpan& span = spans.back();
+    ++span.count;
+    span.longest_x_m = std::max(span.longest_x_m, mostX(tri) - least_x[t]);
+  }
+}
+
+std::pair<size_t, size_t> TriangleIndex::along(const MaterialSpan& span, double x0, double x1) const {
+  const auto begin = least_x.begin() + span.first, end = begin + span.count;
+  // A triangle starting before x0 − the longest one's extent ends before x0.
+  const auto first = std::lower_bound(begin, end, x0 - span.longest_x_m);
+  const auto last = std::upper_bound(first, end, x1);
+  return {size_t(first - least_x.begin()), size_t(last - least_x.begin())};
+}
 
 std::optional<RayHit> Scene::raycast(const Eigen::Vector3d& origin,
                                      const Eigen::Vector3d& direction) const {
   const Eigen::Vector3d d = direction.normalized();
+  const auto [t_in, t_out] = slabs(bounds_, origin, d);
+  if (vertices_.empty() || t_in > t_out) return std::nullopt;
+  const double xa = origin.x() + t_in * d.x();
+  const double xb = std::isfinite(t_out) ? origin.x() + t_out * d.x() : xa;
   std::optional<RayHit> best;
-  for (size_t i = 0; i + 2 < vertices_.size(); i += 3) {
-    // Möller–Trumbore ray/triangle intersection.
-    const Eigen::Vector3d v0 = vertices_[i].p_world.cast<double>();
-    const Eigen::Vector3d e1 = vertices_[i + 1].p_world.cast<double>() - v0;
-    const Eigen::Vector3d e2 = vertices_[i + 2].p_world.cast<double>() - v0;
-    const Eigen::Vector3d p = d.cross(e2);
-    const double det = e1.dot(p);
-    if (std::abs(det) < 1e-12) continue;
-    const Eigen::Vector3d s = origin - v0;
-    const double u = s.dot(p) / det;
-    if (u < 0 || u > 1) continue;
-    const Eigen::Vector3d q = s.cross(e1);
-    const double v = d.dot(q) / det;
-    if (v < 0 || u + v > 1) continue;
-    const double t = e2.dot(q) / det;
-    if (t <= 1e-9 || (best && t >= best->distance_m)) continue;
-    Eigen::Vector3d n = e1.cross(e2).normalized();
-    if (n.dot(d) > 0) n = -n;
-    best = RayHit{t, n, vertices_[i].material};
+  for (const MaterialSpan& span : index_.spans) {
+    constexpr double kSlack = 1e-6;  // a hit on a triangle's edge rounds to either side of it
+    const auto [first, last] = index_.along(span, std::min(xa, xb) - kSlack, std::max(xa, xb) + kSlack);
+    for (size_t i = 3 * first; i < 3 * last; i += 3) {
+      // Möller–Trumbore ray/triangle intersection.
+      const Eigen::Vector3d& v0 = vertices_[i].p_world;
+      const Eigen::Vector3d e1 = vertices_[i + 1].p_world - v0;
+      const Eigen::Vector3d e2 = vertices_[i + 2].p_world - v0;
+      const Eigen::Vector3d p = d.cross(e2);
+      const double det = e1.dot(p);
+      if (std::abs(det) < 1e-12) continue;
+      const Eigen::Vector3d s = origin - v0;
+      const double u = s.dot(p) / det;
+      if (u < 0 || u > 1) continue;
+      const Eigen::Vector3d q = s.cross(e1);
+      const double v = d.dot(q) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double t = e2.dot(q) / det;
+      if (t <= 1e-9 || (best && t >= best->distance_m)) continue;
+      Eigen::Vector3d n = e1.cross(e2).normalized();
+      if (n.dot(d) > 0) n = -n;
+      best = RayHit{t, n, vertices_[i].material};
+    }
   }
   return best;
 }
@@ -170,7 +241,7 @@ Scene makeProceduralTunnel(const SceneOptions& options) {
     const double va = around_m, vb = around_m + (s.b - s.a).norm();
     around_m = vb;
     auto vertex = [&](double x, const Eigen::Vector2d& yz, const Eigen::Vector3f& n, double v) {
-      return Vertex{at(x, yz), n, m, Eigen::Vector2f(float(x), float(v)), Eigen::Vector3f::UnitX()};
+      return Vertex{at(x, yz), n, m, Eigen::Vector2d(x, v), Eigen::Vector3f::UnitX()};
     };
     for (int k = 0; k < steps; ++k) {
       const double x0 = t.length_m * k / steps, x1 = t.length_m * (k + 1) / steps;
@@ -240,7 +311,7 @@ Scene loadMeshScene(const SceneOptions& options) {
   std::vector<Material> materials;
   std::vector<std::string> names;
   std::vector<Vertex> vertices;
-  float max_x = 0.f;
+  double max_x = 0.0;
   for (unsigned mi = 0; mi < ai->mNumMeshes; ++mi) {
     const aiMesh* m = ai->mMeshes[mi];
     const std::string mesh_name = m->mName.C_Str();
@@ -265,16 +336,16 @@ Scene loadMeshScene(const SceneOptions& options) {
                                        face.mIndices[k], m->mNumVertices));
         }
       }
-      Eigen::Vector3f corner[3];
+      Eigen::Vector3d corner[3];
       for (unsigned k = 0; k < 3; ++k) {
         const aiVector3D& p = m->mVertices[face.mIndices[k]];
-        corner[k] = Eigen::Vector3f(p.x, p.y, p.z);
+        corner[k] = Eigen::Vector3d(p.x, p.y, p.z);
       }
-      const PlanarMap map = planarMap((corner[1] - corner[0]).cross(corner[2] - corner[0]));
+      const PlanarMap map = planarMap((corner[1] - corner[0]).cross(corner[2] - corner[0]).cast<float>());
       for (unsigned k = 0; k < 3; ++k) {
         const aiVector3D& n = m->mNormals[face.mIndices[k]];
         vertices.push_back({corner[k], Eigen::Vector3f(n.x, n.y, n.z), index,
-                            Eigen::Vector2f(corner[k][map.u], corner[k][map.v]),
+                            Eigen::Vector2d(corner[k][map.u], corner[k][map.v]),
                             Eigen::Vector3f::Unit(map.u)});
         max_x = std::max(max_x, corner[k].x());
       }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tunnelsim::render {
@@ -108,13 +109,15 @@ struct SceneOptions {
   FogOptions fog;                             ///< the air
 };
 
+/// Positions and surface coordinates are doubles: a sewer is kilometres long, and a float
+/// there is half a millimetre coarse, a quarter of what one PX4Flow pixel sees.
 struct Vertex {
-  Eigen::Vector3f p_world;
+  Eigen::Vector3d p_world;
   Eigen::Vector3f normal_world;  ///< points into the tunnel (towards the viewer)
   int material = 0;
   /// The surface's own 2-D coordinates (m), where its textures live: along the tunnel axis and
   /// around the cross-section for a procedural tunnel, a planar projection for a mesh.
-  Eigen::Vector2f surface_m = Eigen::Vector2f::Zero();
+  Eigen::Vector2d surface_m = Eigen::Vector2d::Zero();
   Eigen::Vector3f tangent_world = Eigen::Vector3f::UnitX();  ///< direction of growing surface_m.x
 };
 
@@ -124,7 +127,32 @@ struct RayHit {
   int material;
 };
 
-/// Triangles (three vertices each) and the materials they index.
+/// Where the scene lies: the box around every vertex.
+struct Bounds {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
+};
+
+/// One material's triangles, contiguous in the scene's vertices and in order of their least x,
+/// so that the ones overlapping a stretch of tunnel are one contiguous run of them.
+struct MaterialSpan {
+  int material;
+  size_t first;              ///< first triangle
+  size_t count;              ///< triangles
+  double longest_x_m;        ///< the largest x extent of one of them
+};
+
+/// Finds the triangles along a stretch of tunnel without looking at the others: what lets a
+/// ray or a frame cost the same in a 60 m tunnel and in a 40 km sewer.
+struct TriangleIndex {
+  std::vector<MaterialSpan> spans;
+  std::vector<double> least_x;  ///< per triangle
+  /// The triangles [first, last) of `span` that may overlap x in [x0, x1]: a few more at the
+  /// ends, never fewer.
+  std::pair<size_t, size_t> along(const MaterialSpan& span, double x0, double x1) const;
+};
+
+/// Triangles (three vertices each) and the materials they index, grouped by material and
+/// ordered along the tunnel within each.
 class Scene {
  public:
   Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
@@ -139,11 +167,16 @@ class Scene {
   const LampOptions& lamps() const { return lamps_; }
   const FogOptions& fog() const { return fog_; }
 
+  const Bounds& bounds() const { return bounds_; }
+  const TriangleIndex& index() const { return index_; }
+
   /// Nearest surface along a ray (direction need not be unit length), if any.
   std::optional<RayHit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
 
  private:
   std::vector<Vertex> vertices_;
+  TriangleIndex index_;
+  Bounds bounds_;
   std::vector<Material> materials_;
   std::vector<std::string> material_names_;
   double axis_height_m_;

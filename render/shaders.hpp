@@ -5,29 +5,33 @@
 
 namespace tunnelsim::render::shaders {
 
+// Expects CHUNK_M before it. Positions arrive as a chunk index along x (an exact integer) and
+// an offset within the chunk, and leave relative to the camera: a float is then as fine 40 km
+// down the sewer as at its start.
 inline constexpr const char* kVertex = R"(
-layout(location = 0) in vec3 a_position;
+layout(location = 0) in vec3 a_position;  // x within its chunk, y, z
 layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec2 a_surface;
+layout(location = 2) in vec2 a_surface;   // u within its chunk, v
 layout(location = 3) in vec3 a_tangent;
-uniform vec3 u_camera_world;
+layout(location = 4) in ivec2 a_chunk;    // the chunks of x and of u
+uniform int u_camera_chunk;
+uniform vec3 u_camera_local;    // the camera: x within its chunk, y, z
 uniform mat3 u_R_camera_world;
 uniform vec4 u_intrinsics;      // fx, fy, cx, cy
 uniform vec2 u_size;
 uniform vec2 u_near_far;
-uniform vec2 u_surface_shift;   // how far a moving surface has carried its texture
-out vec3 v_world;
+out vec3 v_offset;   // from the camera, along the world's axes
 out vec3 v_normal;
 out vec3 v_camera;
-out vec2 v_surface;
+out vec2 v_surface;  // from the camera's x along u, and v
 out vec3 v_tangent;
 void main() {
-  // Camera-relative first, so that float precision is spent near the camera.
-  vec3 pc = u_R_camera_world * (a_position - u_camera_world);
-  v_world = a_position;
+  v_offset = a_position - u_camera_local;
+  v_offset.x += float(a_chunk.x - u_camera_chunk) * CHUNK_M;
+  vec3 pc = u_R_camera_world * v_offset;
   v_normal = a_normal;
   v_camera = pc;
-  v_surface = a_surface - u_surface_shift;
+  v_surface = vec2(a_surface.x - u_camera_local.x + float(a_chunk.y - u_camera_chunk) * CHUNK_M, a_surface.y);
   v_tangent = a_tangent;
   float n = u_near_far.x, f = u_near_far.y;
   // Image y (down) maps to window y, so glReadPixels' first row is the image's top row.
@@ -40,8 +44,11 @@ void main() {
 
 // Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, WORN, SPECULAR, WET_LAYER, WORN_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
 // LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER,
-// FOG before it. Loop counts are
-// defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
+// FOG, and the noise fields' indices (see NoiseField in renderer.cpp) before it. Loop counts
+// are defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
+// Lights and surface points are relative to the camera (v_offset); a noise field's lattice is
+// placed by where the view's origin falls on its finest octave (u_lattice_cell, u_lattice_frac,
+// along u), worked out in double precision on the CPU.
 inline constexpr const char* kFragment = R"(
 const float PI = 3.14159265358979;
 // Std of one octave of the 2-D value noise below (lattice uniform in [-1, 1], quintic fade):
@@ -58,13 +65,15 @@ uniform vec3 u_lamp_pos[9];      // the nearest LAMPS_NEAR, shaded in full
 uniform vec3 u_far_lamp_pos[9];  // LAMPS_FAR more: diffuse only, summed as one irradiance vector
 uniform float u_lamp_intensity;  // W/sr, isotropic
 uniform float u_ambient;
-uniform vec3 u_camera_world;
 uniform mat3 u_sl_R;             // world -> projector
 uniform vec3 u_sl_pos;
 uniform vec4 u_sl_shape;         // pitch, sigma, tan(half fov), peak intensity
 uniform vec4 u_sl_extra;         // zero-order peak intensity, speckle cell, speckle contrast, -
 uniform float u_fog;             // extinction per metre of air
-in vec3 v_world;
+uniform int u_lattice_cell[NOISE_FIELDS];    // the finest lattice's cell the view's origin is in
+uniform float u_lattice_frac[NOISE_FIELDS];  // and where in it
+uniform vec2 u_tile_phase;       // the view's origin within its tile (m)
+in vec3 v_offset;
 in vec3 v_normal;
 in vec3 v_camera;
 in vec2 v_surface;
@@ -86,9 +95,10 @@ float lattice(ivec2 c, uint layer) { return unit(hash(uvec3(uvec2(c), layer))) *
 
 // 2-D value noise in the surface's own coordinates with quintic fade, and its gradient:
 // (value, d/du, d/dv). One call replaces the three finite-difference calls a relief needs.
-vec3 valueNoise(vec2 p, uint layer) {
+// p is in lattice cells from the corner of cell `origin`.
+vec3 valueNoise(vec2 p, ivec2 origin, uint layer) {
   vec2 fl = floor(p);
-  ivec2 i = ivec2(fl);
+  ivec2 i = ivec2(fl) + origin;
   vec2 f = p - fl;
   vec2 u = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
   vec2 du = 30.0 * f * f * (f * (f - 2.0) + 1.0);
@@ -101,14 +111,18 @@ vec3 valueNoise(vec2 p, uint layer) {
 // Multi-octave noise with unit std at full resolution, and its gradient per metre. Octaves
 // finer than about two pixel footprints fade out, as the pixel's own area would average them
 // away (no aliasing).
-vec3 fbm(vec2 p, float finest, int octaves, float footprint, uint layer) {
+vec3 fbm(vec2 r, float finest, int octaves, float footprint, uint layer, int field) {
   vec3 sum = vec3(0.0);
   float lambda = finest;
+  int cell = u_lattice_cell[field];
+  float frac = u_lattice_frac[field];
   for (int k = 0; k < octaves; ++k) {  // constant bounds: llvmpipe unrolls it
     float keep = smoothstep(1.0, 2.0, lambda / footprint);
-    vec3 n = valueNoise(p / lambda, layer + uint(k));  // each octave its own lattice
+    vec3 n = valueNoise(vec2(frac, 0.0) + r / lambda, ivec2(cell, 0), layer + uint(k));  // each octave its own lattice
     sum += keep * vec3(n.x, n.yz / lambda);
     lambda *= 2.0;
+    frac = 0.5 * (frac + float(cell & 1));  // the next octave's cells are twice as long
+    cell >>= 1;
   }
   return sum / (sqrt(float(max(octaves, 1))) * NOISE_STD);
 }
@@ -139,26 +153,26 @@ struct Surface {
 
 // A patch field: 1 inside the patches that cover the share of the surface whose threshold is
 // `level`, 0 outside, with soft edges.
-float patches(vec2 uv, float level, float scale, float footprint, uint layer) {
-  return smoothstep(level - 0.1, level + 0.1, fbm(uv, scale, 2, footprint, layer).x);
+float patches(vec2 uv, float level, float scale, float footprint, uint layer, int field) {
+  return smoothstep(level - 0.1, level + 0.1, fbm(uv, scale, 2, footprint, layer, field).x);
 }
 
 Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   Surface s;
   float texture_strength = 1.0;
 #if WORN  // worn smooth in patches: the texture's contrast and relief mostly gone
-  texture_strength = mix(1.0, u_m4.z, patches(uv, u_m4.x, u_m4.y, footprint, WORN_LAYER));
+  texture_strength = mix(1.0, u_m4.z, patches(uv, u_m4.x, u_m4.y, footprint, WORN_LAYER, WORN_FIELD));
 #endif
   s.rho = u_m0.x;
 #if TEXTURE_OCTAVES > 0
-  s.rho *= 1.0 + texture_strength * u_m0.y * fbm(uv, u_m0.z, TEXTURE_OCTAVES, footprint, 0u).x;
+  s.rho *= 1.0 + texture_strength * u_m0.y * fbm(uv, u_m0.z, TEXTURE_OCTAVES, footprint, 0u, TEXTURE_FIELD).x;
 #endif
   s.f0 = u_m1.z;
   s.alpha = max(u_m1.w, 0.01);
   s.n = n;
   float relief = u_m1.x * texture_strength;
 #if TILES  // matte grout lines between glazed faces
-  vec2 cell = uv / u_m2.x;
+  vec2 cell = (uv + u_tile_phase) / u_m2.x;
   vec2 edge = min(fract(cell), 1.0 - fract(cell)) * u_m2.x;  // distance to the nearest grout centre line
   float half_w = 0.5 * u_m2.y;
   float grout = 1.0 - smoothstep(half_w - footprint, half_w + footprint, min(edge.x, edge.y));
@@ -166,7 +180,7 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   s.f0 = mix(s.f0, 0.0, grout);
 #endif
 #if WET  // water film in patches: darker, a near-perfect mirror, relief drowned
-  float wet = patches(uv, u_m2.w, u_m3.x, footprint, WET_LAYER);
+  float wet = patches(uv, u_m2.w, u_m3.x, footprint, WET_LAYER, WET_FIELD);
   s.rho *= 1.0 - u_m3.y * wet;
   s.f0 = mix(s.f0, 0.02, wet);
   s.alpha = mix(s.alpha, 0.02, wet);
@@ -174,7 +188,7 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
 #endif
 #if RELIEF  // height field -> tilted normal, from the analytic gradient along the surface
   vec3 t_v = cross(n, t_u);
-  vec2 slope = relief * fbm(uv, u_m1.y, 3, max(footprint, 1e-6), 20u).yz;
+  vec2 slope = relief * fbm(uv, u_m1.y, 3, max(footprint, 1e-6), 20u, RELIEF_FIELD).yz;
   s.n = normalize(n - slope.x * t_u - slope.y * t_v);
 #endif
   s.rho = clamp(s.rho, 0.0, 1.0);
@@ -215,9 +229,9 @@ float projectorPattern(vec2 t) {
 #endif
 
 void main() {
-  float footprint = max(length(dFdx(v_world)), length(dFdy(v_world)));
+  float footprint = max(length(dFdx(v_offset)), length(dFdy(v_offset)));
   vec3 n = normalize(v_normal);
-  vec3 view = normalize(u_camera_world - v_world);
+  vec3 view = normalize(-v_offset);
   if (dot(n, view) < 0.0) n = -n;  // meshes may face either way
   vec3 t_u = normalize(v_tangent - dot(v_tangent, n) * n);
   Surface s = surfaceAt(v_surface, n, t_u, footprint);
@@ -231,7 +245,7 @@ void main() {
   float radiance = s.rho / PI * u_ambient;
 #if SPOTS > 0
   for (int i = 0; i < SPOTS; ++i) {
-    vec3 to_light = u_spot_pos[i] - v_world;
+    vec3 to_light = u_spot_pos[i] - v_offset;
     float d2 = dot(to_light, to_light);
     vec3 l = to_light * inversesqrt(d2);
 #if BEAM_COSINE  // bare dies: cos¹, no pow (two transcendentals a light a pixel)
@@ -244,7 +258,7 @@ void main() {
 #endif
 #if LAMPS
   for (int k = 0; k < LAMPS_NEAR; ++k) {
-    vec3 to_light = u_lamp_pos[k] - v_world;
+    vec3 to_light = u_lamp_pos[k] - v_offset;
     float d2 = dot(to_light, to_light);
     radiance += shade(s, view, to_light * inversesqrt(d2), u_lamp_intensity / d2) * PATH_LOSS(d2);
   }
@@ -253,7 +267,7 @@ void main() {
   // surface square on.
   vec3 far = vec3(0.0);
   for (int k = 0; k < LAMPS_FAR; ++k) {
-    vec3 to_light = u_far_lamp_pos[k] - v_world;
+    vec3 to_light = u_far_lamp_pos[k] - v_offset;
     float inv = inversesqrt(dot(to_light, to_light));
     far += to_light * (inv * inv * inv);
   }
@@ -262,17 +276,18 @@ void main() {
 #if PROJECTOR >= 0
   o_laser_irradiance = 0.0;
   o_laser_response = 0.0;
-  vec3 q = u_sl_R * (v_world - u_sl_pos);
+  vec3 q = u_sl_R * (v_offset - u_sl_pos);
   if (q.z > 0.0) {
     vec2 t = q.xy / q.z;
     if (abs(t.x) <= u_sl_shape.z && abs(t.y) <= u_sl_shape.z) {
-      vec3 to_light = u_sl_pos - v_world;
+      vec3 to_light = u_sl_pos - v_offset;
       float d2 = dot(to_light, to_light);
       float sigma = u_sl_shape.y;
       float laser = u_sl_shape.w * projectorPattern(t) + u_sl_extra.x * exp(-dot(t, t) / (2.0 * sigma * sigma));
       float response = shade(s, view, to_light * inversesqrt(d2), 1.0);
 #if LASER_SPECKLE  // coherent light on a rough surface: a grain fixed to the surface
-      response *= max(0.0, 1.0 + u_sl_extra.z / NOISE_STD * valueNoise(v_surface / u_sl_extra.y, SPECKLE_LAYER).x);
+      response *= max(0.0, 1.0 + u_sl_extra.z / NOISE_STD * valueNoise(vec2(u_lattice_frac[SPECKLE_FIELD], 0.0) + v_surface / u_sl_extra.y,
+                                                               ivec2(u_lattice_cell[SPECKLE_FIELD], 0), SPECKLE_LAYER).x);
 #endif
       o_laser_irradiance = laser / d2 * PATH_LOSS(d2);
 #if FOG
