@@ -44,14 +44,16 @@ double valueNoise(double px, double py, uint32_t layer) {
   return a + (b - a) * u + (c - a) * v + (a - b - c + d) * u * v;
 }
 
+double patchField(double u_m, double v_m, double scale_m, uint32_t layer) {
+  const double x = u_m / scale_m, y = v_m / scale_m;
+  return (valueNoise(x, y, layer) + valueNoise(x / 2, y / 2, layer + 1)) / (std::sqrt(2.0) * kNoiseStd);
+}
+
 double patchThreshold(double share, uint32_t layer) {
   if (share <= 0) return 1e9;
   if (share >= 1) return -1e9;
   std::vector<double> field;
-  forSamplePoints([&](double x, double y) {
-    const double sum = valueNoise(x, y, layer) + valueNoise(x / 2, y / 2, layer + 1);
-    field.push_back(sum / (std::sqrt(2.0) * kNoiseStd));
-  });
+  forSamplePoints([&](double x, double y) { field.push_back(patchField(x, y, 1.0, layer)); });
   const size_t k = std::min(field.size() - 1, size_t((1.0 - share) * field.size()));
   std::nth_element(field.begin(), field.begin() + k, field.end());
   return field[k];

@@ -8,10 +8,15 @@ namespace tunnelsim::render {
 
 // Lattice layers of the patch and speckle fields (each octave k of a field uses layer + k):
 // apart from the texture's (0..15) and the relief's (20..22), so the fields are independent.
-inline constexpr uint32_t kWetLayer = 40, kWornLayer = 60, kSpeckleLayer = 80;
+inline constexpr uint32_t kWetLayer = 40, kWornLayer = 60, kSpeckleLayer = 80, kFoamLayer = 100;
 
 /// One octave of the shader's value noise at p (lattice units), without its gradient.
 double valueNoise(double px, double py, uint32_t layer);
+
+/// The shader's two-octave patch field (unit σ) at surface point (u, v) for patches of `scale_m`,
+/// as a point sees it (no footprint filtering): inside the patches where it exceeds their
+/// threshold (patchThreshold).
+double patchField(double u_m, double v_m, double scale_m, uint32_t layer);
 
 /// The level of the shader's two-octave patch field (unit σ) that `share` of a surface lies
 /// above: the field's own quantile from 2¹⁶ samples (value noise is not Gaussian).

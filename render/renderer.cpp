@@ -125,7 +125,7 @@ Chunked chunked(double x) {
 
 /// The noise fields whose lattices the fragment shader places by the view's origin (it gets
 /// these indices as defines).
-enum NoiseField : int { kTextureField, kReliefField, kWetField, kWornField, kSpeckleField, kNoiseFields };
+enum NoiseField : int { kTextureField, kReliefField, kWetField, kWornField, kFoamField, kSpeckleField, kNoiseFields };
 
 /// Where the view's origin `origin_m` along u falls on each field's finest lattice: its cell
 /// and the fraction of that cell before it. The shader halves both per coarser octave, exact
@@ -136,7 +136,8 @@ struct Lattices {
 };
 Lattices lattices(const Material& m, double speckle_cell_m, double origin_m) {
   Lattices out;
-  const double finest_m[kNoiseFields] = {m.grain_m, m.relief_scale_m, m.wet_scale_m, m.worn_scale_m, speckle_cell_m};
+  const double finest_m[kNoiseFields] = {m.grain_m,      m.relief_scale_m, m.wet_scale_m,
+                                         m.worn_scale_m, m.foam_scale_m,   speckle_cell_m};
   for (int f = 0; f < kNoiseFields; ++f) {
     if (!(finest_m[f] > 0)) continue;
     const double cells = origin_m / finest_m[f], whole = std::floor(cells);
@@ -187,21 +188,38 @@ std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, c
 /// The specialisation of the fragment shader for one material under one set of lights.
 std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far,
                           double fog_per_m) {
-  const bool lamps = lamps_near + lamps_far > 0;
   const bool wet = m.wet_fraction > 0;
-  const bool worn = m.worn_fraction > 0;
-  return fmt::format(
-      "#define TEXTURE_OCTAVES {}\n#define RELIEF {}\n#define TILES {}\n#define WET {}\n#define WORN {}\n"
-      "#define SPECULAR {}\n#define WET_LAYER {}u\n#define WORN_LAYER {}u\n"
-      "#define SPOTS {}\n#define BEAM_COSINE {}\n#define LAMPS {}\n#define LAMPS_NEAR {}\n#define LAMPS_FAR {}\n"
-      "#define PROJECTOR {}\n#define LASER_SPECKLE {}\n#define SPECKLE_LAYER {}u\n#define FOG {}\n"
-      "#define TEXTURE_FIELD {}\n#define RELIEF_FIELD {}\n#define WET_FIELD {}\n#define WORN_FIELD {}\n"
-      "#define SPECKLE_FIELD {}\n#define NOISE_FIELDS {}\n",
-      m.contrast != 0 ? m.octaves : 0, int(m.relief_m > 0), int(m.tile_size_m > 0), int(wet),
-      int(worn), int(m.specular > 0 || wet), kWetLayer, kWornLayer, lighting.spots.size(),
-      int(cosineBeams(lighting)), int(lamps), lamps_near, lamps_far, projectorPattern(lighting),
-      int(laserSpeckle(lighting)), kSpeckleLayer, int(fog_per_m > 0), int(kTextureField), int(kReliefField),
-      int(kWetField), int(kWornField), int(kSpeckleField), int(kNoiseFields));
+  const std::pair<const char*, std::string> defines[] = {
+      {"TEXTURE_OCTAVES", std::to_string(m.contrast != 0 ? m.octaves : 0)},
+      {"RELIEF", std::to_string(int(m.relief_m > 0))},
+      {"TILES", std::to_string(int(m.tile_size_m > 0))},
+      {"WET", std::to_string(int(wet))},
+      {"WORN", std::to_string(int(m.worn_fraction > 0))},
+      {"FOAM", std::to_string(int(m.foam_fraction > 0))},
+      {"SPECULAR", std::to_string(int(m.specular > 0 || wet))},
+      {"SPOTS", std::to_string(lighting.spots.size())},
+      {"BEAM_COSINE", std::to_string(int(cosineBeams(lighting)))},
+      {"LAMPS", std::to_string(int(lamps_near + lamps_far > 0))},
+      {"LAMPS_NEAR", std::to_string(lamps_near)},
+      {"LAMPS_FAR", std::to_string(lamps_far)},
+      {"PROJECTOR", std::to_string(projectorPattern(lighting))},
+      {"LASER_SPECKLE", std::to_string(int(laserSpeckle(lighting)))},
+      {"FOG", std::to_string(int(fog_per_m > 0))},
+      {"WET_LAYER", std::to_string(kWetLayer) + "u"},
+      {"WORN_LAYER", std::to_string(kWornLayer) + "u"},
+      {"FOAM_LAYER", std::to_string(kFoamLayer) + "u"},
+      {"SPECKLE_LAYER", std::to_string(kSpeckleLayer) + "u"},
+      {"TEXTURE_FIELD", std::to_string(kTextureField)},
+      {"RELIEF_FIELD", std::to_string(kReliefField)},
+      {"WET_FIELD", std::to_string(kWetField)},
+      {"WORN_FIELD", std::to_string(kWornField)},
+      {"FOAM_FIELD", std::to_string(kFoamField)},
+      {"SPECKLE_FIELD", std::to_string(kSpeckleField)},
+      {"NOISE_FIELDS", std::to_string(kNoiseFields)},
+  };
+  std::string out;
+  for (const auto& [name, value] : defines) out += fmt::format("#define {} {}\n", name, value);
+  return out;
 }
 
 }  // namespace
@@ -253,6 +271,8 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   gl.Uniform4f(u("u_m3"), float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f);
   gl.Uniform4f(u("u_m4"), float(patchThreshold(m.worn_fraction, kWornLayer)), float(m.worn_scale_m),
               float(m.worn_texture), 0.f);
+  gl.Uniform4f(u("u_m5"), float(patchThreshold(m.foam_fraction, kFoamLayer)), float(m.foam_scale_m),
+              float(m.foam_albedo), 0.f);
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
   gl.Uniform1f(u("u_fog"), float(gl_->fog_per_m));
   gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),

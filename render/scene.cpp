@@ -22,6 +22,7 @@ struct Section {
   Eigen::Vector2d a, b;
   Eigen::Vector2d normal_a, normal_b;
   std::string material;
+  bool submerged = false;  ///< under the water: the lidar's, not the camera's
 };
 
 Eigen::Vector2d inwardNormal(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -81,6 +82,12 @@ std::vector<Section> crossSection(const TunnelOptions& t, const SurfaceMaterials
       addArc(out, {0, hw}, hw, level, M_PI - level, 2 * t.arch_segments, m);
       const double bank = hw * std::cos(level);
       addFlat(out, {-bank, depth}, {bank, depth}, m.water);
+      // The invert under it, which only the lidar's pulse reaches through the water.
+      const size_t first = out.size();
+      SurfaceMaterials under = m;
+      under.floor = under.walls = under.ceiling = m.invert.empty() ? m.floor : m.invert;
+      addArc(out, {0, hw}, hw, M_PI - level, 2 * M_PI + level, t.arch_segments, under);
+      for (size_t i = first; i < out.size(); ++i) out[i].submerged = true;
       break;
     }
   }
@@ -152,34 +159,37 @@ std::pair<double, double> slabs(const Bounds& b, const Eigen::Vector3d& origin, 
 
 }  // namespace
 
+Scene::Layer::Layer(const std::vector<Vertex>& unordered) : vertices(sortedAlongTunnel(unordered)) {
+  if (vertices.empty()) return;
+  bounds = {vertices[0].p_world, vertices[0].p_world};
+  for (const Vertex& v : vertices) {
+    bounds.min = bounds.min.cwiseMin(v.p_world);
+    bounds.max = bounds.max.cwiseMax(v.p_world);
+  }
+  index.least_x.resize(vertices.size() / 3);
+  for (size_t t = 0; t < index.least_x.size(); ++t) {
+    const Vertex* tri = &vertices[3 * t];
+    index.least_x[t] = leastX(tri);
+    if (index.spans.empty() || index.spans.back().material != tri->material) {
+      index.spans.push_back({tri->material, t, 0, 0.0});
+    }
+    MaterialSpan& span = index.spans.back();
+    ++span.count;
+    span.longest_x_m = std::max(span.longest_x_m, mostX(tri) - index.least_x[t]);
+  }
+}
+
 Scene::Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
              std::vector<std::string> material_names, double axis_height_m, double length_m,
-             LampOptions lamps, FogOptions fog)
-    : vertices_(sortedAlongTunnel(vertices)),
+             LampOptions lamps, FogOptions fog, std::vector<Vertex> submerged)
+    : visible_(vertices),
+      submerged_(submerged),
       materials_(std::move(materials)),
       material_names_(std::move(material_names)),
       axis_height_m_(axis_height_m),
       length_m_(length_m),
       lamps_(lamps),
-      fog_(fog) {
-  if (vertices_.empty()) return;
-  bounds_ = {vertices_[0].p_world, vertices_[0].p_world};
-  for (const Vertex& v : vertices_) {
-    bounds_.min = bounds_.min.cwiseMin(v.p_world);
-    bounds_.max = bounds_.max.cwiseMax(v.p_world);
-  }
-  std::vector<double>& least_x = index_.least_x;
-  std::vector<MaterialSpan>& spans = index_.spans;
-  least_x.resize(vertices_.size() / 3);
-  for (size_t t = 0; t < least_x.size(); ++t) {
-    const Vertex* tri = &vertices_[3 * t];
-    least_x[t] = leastX(tri);
-    if (spans.empty() || spans.back().material != tri->material) spans.push_back({tri->material, t, 0, 0.0});
-    MaterialSpan& span = spans.back();
-    ++span.count;
-    span.longest_x_m = std::max(span.longest_x_m, mostX(tri) - least_x[t]);
-  }
-}
+      fog_(fog) {}
 
 std::pair<size_t, size_t> TriangleIndex::along(const MaterialSpan& span, double x0, double x1) const {
   const auto begin = least_x.begin() + span.first, end = begin + span.count;
@@ -189,22 +199,29 @@ std::pair<size_t, size_t> TriangleIndex::along(const MaterialSpan& span, double 
   return {size_t(first - least_x.begin()), size_t(last - least_x.begin())};
 }
 
-std::optional<RayHit> Scene::raycast(const Eigen::Vector3d& origin,
-                                     const Eigen::Vector3d& direction) const {
+std::optional<RayHit> Scene::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {
+  return visible_.raycast(origin, direction);
+}
+
+std::optional<RayHit> Scene::raycastSubmerged(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {
+  return submerged_.raycast(origin, direction);
+}
+
+std::optional<RayHit> Scene::Layer::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {
   const Eigen::Vector3d d = direction.normalized();
-  const auto [t_in, t_out] = slabs(bounds_, origin, d);
-  if (vertices_.empty() || t_in > t_out) return std::nullopt;
+  const auto [t_in, t_out] = slabs(bounds, origin, d);
+  if (vertices.empty() || t_in > t_out) return std::nullopt;
   const double xa = origin.x() + t_in * d.x();
   const double xb = std::isfinite(t_out) ? origin.x() + t_out * d.x() : xa;
   std::optional<RayHit> best;
-  for (const MaterialSpan& span : index_.spans) {
+  for (const MaterialSpan& span : index.spans) {
     constexpr double kSlack = 1e-6;  // a hit on a triangle's edge rounds to either side of it
-    const auto [first, last] = index_.along(span, std::min(xa, xb) - kSlack, std::max(xa, xb) + kSlack);
+    const auto [first, last] = index.along(span, std::min(xa, xb) - kSlack, std::max(xa, xb) + kSlack);
     for (size_t i = 3 * first; i < 3 * last; i += 3) {
       // Möller–Trumbore ray/triangle intersection.
-      const Eigen::Vector3d& v0 = vertices_[i].p_world;
-      const Eigen::Vector3d e1 = vertices_[i + 1].p_world - v0;
-      const Eigen::Vector3d e2 = vertices_[i + 2].p_world - v0;
+      const Eigen::Vector3d& v0 = vertices[i].p_world;
+      const Eigen::Vector3d e1 = vertices[i + 1].p_world - v0;
+      const Eigen::Vector3d e2 = vertices[i + 2].p_world - v0;
       const Eigen::Vector3d p = d.cross(e2);
       const double det = e1.dot(p);
       if (std::abs(det) < 1e-12) continue;
@@ -218,7 +235,9 @@ std::optional<RayHit> Scene::raycast(const Eigen::Vector3d& origin,
       if (t <= 1e-9 || (best && t >= best->distance_m)) continue;
       Eigen::Vector3d n = e1.cross(e2).normalized();
       if (n.dot(d) > 0) n = -n;
-      best = RayHit{t, n, vertices_[i].material};
+      const Eigen::Vector2d surface =
+          (1 - u - v) * vertices[i].surface_m + u * vertices[i + 1].surface_m + v * vertices[i + 2].surface_m;
+      best = RayHit{t, n, vertices[i].material, surface};
     }
   }
   return best;
@@ -231,7 +250,7 @@ Scene makeProceduralTunnel(const SceneOptions& options) {
   }
   std::vector<Material> materials;
   std::vector<std::string> names;
-  std::vector<Vertex> vertices;
+  std::vector<Vertex> vertices, submerged;
   const int steps = std::max(1, static_cast<int>(std::ceil(t.length_m / t.segment_m)));
   double around_m = 0;  // arc length along the cross-section outline: the surface's v
   for (const Section& s : crossSection(t, options.surfaces)) {
@@ -247,14 +266,15 @@ Scene makeProceduralTunnel(const SceneOptions& options) {
       const double x0 = t.length_m * k / steps, x1 = t.length_m * (k + 1) / steps;
       const Vertex a0 = vertex(x0, s.a, na, va), b0 = vertex(x0, s.b, nb, vb);
       const Vertex a1 = vertex(x1, s.a, na, va), b1 = vertex(x1, s.b, nb, vb);
-      vertices.insert(vertices.end(), {a0, b0, b1, a0, b1, a1});
+      std::vector<Vertex>& into = s.submerged ? submerged : vertices;
+      into.insert(into.end(), {a0, b0, b1, a0, b1, a1});
     }
   }
   const double axis = t.shape == TunnelShape::Rectangular ? 0.5 * t.height_m
                       : t.shape == TunnelShape::Horseshoe  ? t.height_m - 0.5 * t.width_m
                                                            : 0.5 * t.width_m;
   return Scene(std::move(vertices), std::move(materials), std::move(names), axis, t.length_m, options.lamps,
-               options.fog);
+               options.fog, std::move(submerged));
 }
 
 }  // namespace tunnelsim::render

@@ -43,6 +43,15 @@ struct Material {
   /// Diffuse reflectance at the lidar's 905 nm (−1: the albedo). Water absorbs there
   /// (a ≈ 6.8 /m), so little comes back from under its surface.
   double lidar_reflectance = -1.0;
+  /// A surface the lidar's pulse goes into (water): its refractive index (0: opaque) and the
+  /// pulse's loss per metre inside it at 905 nm (absorption plus turbidity's scattering).
+  double refractive_index = 0.0;
+  double attenuation_per_m = 0.0;
+  /// Foam floating in patches (carried by a moving surface): matte, bright, opaque to the lidar.
+  double foam_fraction = 0.0;       ///< share of the surface under foam (0..1)
+  double foam_scale_m = 0.1;        ///< size of the foam patches
+  double foam_albedo = 0.6;         ///< visible
+  double foam_lidar_reflectance = 0.5;  ///< at 905 nm
 };
 
 /// A row of tunnel lamps along the axis: isotropic point lights every `spacing_m`.
@@ -79,6 +88,7 @@ struct SurfaceMaterials {
   std::string walls = "concrete";    ///< material name of both side walls
   std::string ceiling = "concrete";  ///< material name of the ceiling (or arch crown)
   std::string water = "water";       ///< material name of the water's surface (circular, water_depth_m > 0)
+  std::string invert;                ///< the pipe under the water, which only the lidar reaches (empty: floor)
 };
 
 /// A mesh loaded through assimp (OBJ, glTF, PLY, ...), in metres, tunnel axis along x.
@@ -125,6 +135,7 @@ struct RayHit {
   double distance_m;
   Eigen::Vector3d normal_world;
   int material;
+  Eigen::Vector2d surface_m;  ///< where on the surface's own coordinates
 };
 
 /// Where the scene lies: the box around every vertex.
@@ -155,11 +166,13 @@ struct TriangleIndex {
 /// ordered along the tunnel within each.
 class Scene {
  public:
+  /// `submerged`: surfaces under a transparent one (the invert under the water), which the
+  /// lidar's pulse reaches and the camera does not see.
   Scene(std::vector<Vertex> vertices, std::vector<Material> materials,
         std::vector<std::string> material_names, double axis_height_m, double length_m,
-        LampOptions lamps = {}, FogOptions fog = {});
+        LampOptions lamps = {}, FogOptions fog = {}, std::vector<Vertex> submerged = {});
 
-  const std::vector<Vertex>& vertices() const { return vertices_; }
+  const std::vector<Vertex>& vertices() const { return visible_.vertices; }
   const std::vector<Material>& materials() const { return materials_; }
   const std::vector<std::string>& materialNames() const { return material_names_; }
   double axisHeight() const { return axis_height_m_; }
@@ -167,16 +180,24 @@ class Scene {
   const LampOptions& lamps() const { return lamps_; }
   const FogOptions& fog() const { return fog_; }
 
-  const Bounds& bounds() const { return bounds_; }
-  const TriangleIndex& index() const { return index_; }
+  const Bounds& bounds() const { return visible_.bounds; }
+  const TriangleIndex& index() const { return visible_.index; }
 
-  /// Nearest surface along a ray (direction need not be unit length), if any.
+  /// Nearest visible surface along a ray (direction need not be unit length), if any.
   std::optional<RayHit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  /// Nearest submerged surface along a ray, if any.
+  std::optional<RayHit> raycastSubmerged(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
 
  private:
-  std::vector<Vertex> vertices_;
-  TriangleIndex index_;
-  Bounds bounds_;
+  /// Triangles, ordered along the tunnel and indexed.
+  struct Layer {
+    std::vector<Vertex> vertices;
+    TriangleIndex index;
+    Bounds bounds;
+    explicit Layer(const std::vector<Vertex>& unordered);
+    std::optional<RayHit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  };
+  Layer visible_, submerged_;
   std::vector<Material> materials_;
   std::vector<std::string> material_names_;
   double axis_height_m_;

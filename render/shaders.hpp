@@ -42,7 +42,7 @@ void main() {
 }
 )";
 
-// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, WORN, SPECULAR, WET_LAYER, WORN_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
+// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, WORN, FOAM, SPECULAR, WET_LAYER, WORN_LAYER, FOAM_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
 // LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER,
 // FOG, and the noise fields' indices (see NoiseField in renderer.cpp) before it. Loop counts
 // are defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
@@ -56,8 +56,8 @@ const float PI = 3.14159265358979;
 const float NOISE_STD = 0.45238;
 // (albedo, contrast, grain, octaves), (relief, relief scale, specular, roughness),
 // (tile size, grout width, grout albedo, wet threshold), (wet scale, wet darkening, -, -),
-// (worn threshold, worn scale, worn texture, -).
-uniform vec4 u_m0, u_m1, u_m2, u_m3, u_m4;
+// (worn threshold, worn scale, worn texture, -), (foam threshold, foam scale, foam albedo, -).
+uniform vec4 u_m0, u_m1, u_m2, u_m3, u_m4, u_m5;
 uniform vec3 u_spot_pos[4];
 uniform vec3 u_spot_axis[4];
 uniform vec2 u_spot_beam[4];   // intensity W/sr, cos exponent
@@ -185,6 +185,12 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   s.f0 = mix(s.f0, 0.02, wet);
   s.alpha = mix(s.alpha, 0.02, wet);
   relief *= 1.0 - wet;
+#endif
+#if FOAM  // foam floating in patches: matte and bright (its bubbles keep the texture), the ripples under it hidden
+  float foam = patches(uv, u_m5.x, u_m5.y, footprint, FOAM_LAYER, FOAM_FIELD);
+  s.rho = mix(s.rho, s.rho * u_m5.z / max(u_m0.x, 1e-3), foam);
+  s.f0 = mix(s.f0, 0.0, foam);
+  relief *= 1.0 - foam;
 #endif
 #if RELIEF  // height field -> tilted normal, from the analytic gradient along the surface
   vec3 t_v = cross(n, t_u);

@@ -13,6 +13,7 @@ surfaces:
   walls: hdpe_liner
   ceiling: hdpe_liner
   water: used_water
+  invert: concrete_invert  # under the water, out of the camera's sight; the lidar may reach it
 materials:
   hdpe_liner:
     # Smooth extruded HDPE: little texture, semi-glossy (n ≈ 1.53, so F0 ≈ 0.044), soiled
@@ -43,4 +44,20 @@ materials:
     # At the lidar's 905 nm water absorbs (a ≈ 6.8 /m): volume reflectance ≈ 0.33·b_b/a, with
     # b_b ≈ 0.06 /m of back-scatter for moderately turbid water, is about 0.003.
     lidar_reflectance: 0.003
+    # The pulse goes in (n = 1.33) and loses a ≈ 6.8 /m to absorption plus ~3 /m to the
+    # suspended solids' scattering: through 0.6 m and back, e^-12, so no echo from the invert.
+    refractive_index: 1.33
+    attenuation_per_m: 10.0
+    # Foam from the drop shafts' turbulence and the detergents in used water, in patches
+    # drifting with it: a few per cent of the surface, bright and matte.
+    foam_fraction: 0.03
+    foam_scale_m: 0.15
+    foam_albedo: 0.6
+    foam_lidar_reflectance: 0.5
+  concrete_invert:
+    # The unlined concrete invert under the used water (only its 905 nm reflectance matters:
+    # wet concrete, darker than dry's ~0.35).
+    albedo: 0.25
+    contrast: 0.2
+    lidar_reflectance: 0.25
 ambient_irradiance_w_m2: 0.0

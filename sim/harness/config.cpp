@@ -94,6 +94,12 @@ void bind(sim::Binder& b, Material& m) {
   b.field("worn_texture", m.worn_texture, sim::Bounds::between(0, 1));
   b.field("flow_mps", m.flow_mps, sim::Bounds::between(-20, 20));
   b.field("lidar_reflectance", m.lidar_reflectance, sim::Bounds::between(-1, 1));
+  b.field("refractive_index", m.refractive_index, sim::Bounds::between(0, 3));
+  b.field("attenuation_per_m", m.attenuation_per_m, sim::Bounds::between(0, 1e4));
+  b.field("foam_fraction", m.foam_fraction, sim::Bounds::between(0, 1));
+  b.field("foam_scale_m", m.foam_scale_m, sim::Bounds::positive());
+  b.field("foam_albedo", m.foam_albedo, sim::Bounds::between(0, 1));
+  b.field("foam_lidar_reflectance", m.foam_lidar_reflectance, sim::Bounds::between(0, 1));
 }
 
 void bind(sim::Binder& b, FogOptions& f) {
@@ -127,6 +133,7 @@ void bind(sim::Binder& b, SurfaceMaterials& s) {
   b.field("walls", s.walls);
   b.field("ceiling", s.ceiling);
   b.field("water", s.water);
+  b.field("invert", s.invert);
 }
 
 void bind(sim::Binder& b, MeshOptions& m) {

@@ -32,7 +32,9 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
                {"valid_readout_fraction", result.flow.valid_readout_fraction},
                {"valid_frame_fraction", result.flow.valid_frame_fraction},
                {"rotation_share", result.flow.rotation_share}};
-  j["lidar"] = {{"pulses", result.lidar.pulses}, {"no_return_fraction", result.lidar.no_return_fraction}};
+  j["lidar"] = {{"pulses", result.lidar.pulses},
+                {"no_return_fraction", result.lidar.no_return_fraction},
+                {"mean_excess_m", result.lidar.mean_excess_m}};
   j["view"] = {{"mean_speed_mps", result.mean_speed_mps}, {"surface_speed_mps", result.surface_speed_mps}};
   j["seed"] = config.seed;
   j["readouts"] = result.log.size();

@@ -63,6 +63,9 @@ Scenario::Scenario(ScenarioConfig config)
                                     t.start_x_m, end_x, scene_.length()));
   }
   renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics());
+  for (const render::Material& m : scene_.materials()) {
+    foam_levels_.push_back(render::patchThreshold(m.foam_fraction, render::kFoamLayer));
+  }
   // Its statistics cost a few million noise samples: only for runs whose laser is on.
   if (config_.module.structured_light.laser_speckle && lightsOn().structured_light) speckle_ = laserSpeckle();
 }
@@ -288,16 +291,45 @@ void Scenario::exposeByImageBlur(double t_s) {
 }
 
 double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
-  return lidarTarget(T, offset).range_m;  // infinite when nothing is hit
+  const auto hit = scene_.raycast(T * offset, T.linear().col(2));
+  return hit ? hit->distance_m : std::numeric_limits<double>::infinity();
 }
 
-LidarTarget Scenario::lidarTarget(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset) const {
-  const Eigen::Vector3d axis = T.linear().col(2);
-  const auto hit = scene_.raycast(T * offset, axis);
+bool Scenario::onFoam(int material, const Eigen::Vector2d& surface_m, double t_s) const {
+  const render::Material& m = scene_.materials()[material];
+  if (m.foam_fraction <= 0) return false;
+  // The foam drifts with the surface: what is at u now was at u − v·t.
+  return render::patchField(surface_m.x() - m.flow_mps * t_s, surface_m.y(), m.foam_scale_m, render::kFoamLayer) >
+         foam_levels_[material];
+}
+
+namespace {
+double lidarReflectance(const render::Material& m) { return m.lidar_reflectance >= 0 ? m.lidar_reflectance : m.albedo; }
+}  // namespace
+
+LidarTarget Scenario::lidarTarget(const Eigen::Isometry3d& T, const Eigen::Vector3d& offset, double t_s) const {
+  const Eigen::Vector3d from = T * offset, axis = T.linear().col(2);
+  const auto hit = scene_.raycast(from, axis);
   if (!hit) return {};
   const render::Material& m = scene_.materials()[hit->material];
-  return {hit->distance_m, std::abs(hit->normal_world.dot(axis)),
-          m.lidar_reflectance >= 0 ? m.lidar_reflectance : m.albedo, m.specular, m.roughness};
+  const double cos_i = std::abs(hit->normal_world.dot(axis));
+  if (onFoam(hit->material, hit->surface_m, t_s)) return {hit->distance_m, cos_i, m.foam_lidar_reflectance, 0.0};
+  LidarTarget target{hit->distance_m, cos_i, lidarReflectance(m), m.specular, m.roughness};
+  if (m.refractive_index <= 0) return target;
+  // Into the water by Snell's law, on to the invert under it, and back.
+  const double eta = 1.0 / m.refractive_index, sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+  const Eigen::Vector3d& n = hit->normal_world;  // faces the lidar
+  const Eigen::Vector3d into = (eta * axis + (eta * cos_i - std::sqrt(1.0 - sin2_t)) * n).normalized();
+  const Eigen::Vector3d at = from + hit->distance_m * axis;
+  const auto bottom = scene_.raycastSubmerged(at, into);
+  if (!bottom) return target;
+  const double path = bottom->distance_m;
+  target.beneath = {LidarLite::twoWayTransmission(cos_i, m.refractive_index, path, m.attenuation_per_m),
+                    hit->distance_m + path / m.refractive_index,  // the invert seen through the water
+                    hit->distance_m + m.refractive_index * path,  // light is n times slower there
+                    std::abs(bottom->normal_world.dot(into)),
+                    lidarReflectance(scene_.materials()[bottom->material])};
+  return target;
 }
 
 Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
@@ -373,7 +405,8 @@ struct Scenario::ModuleRun {
   std::bernoulli_distribution dropped;
   const int64_t transfer_us, lidar_us;
   int64_t next_lidar_us = 0;
-  int64_t lidar_pulses = 0, lidar_zeros = 0;
+  int64_t lidar_pulses = 0, lidar_zeros = 0, lidar_echoes = 0;
+  double lidar_excess_m = 0;  ///< Σ over the echoes of how much farther than the surface they said
   Accelerometer accelerometer;
   const int64_t imu_us;       ///< 0: no accelerometer
   int64_t next_imu_us;        ///< the first sample one period in
@@ -407,6 +440,7 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
   summariseFlow(result, module.valid_frames);
   result.lidar.pulses = module.lidar_pulses;
   if (module.lidar_pulses > 0) result.lidar.no_return_fraction = double(module.lidar_zeros) / module.lidar_pulses;
+  if (module.lidar_echoes > 0) result.lidar.mean_excess_m = module.lidar_excess_m / module.lidar_echoes;
   result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
   result.mean_speed_mps = result.truth_distance_m / trajectory_->duration_s();
   result.surface_speed_mps = faced_flow_mps_;
@@ -446,9 +480,14 @@ void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result)
     module.reads.advance();
     for (; module.next_lidar_us <= read.t_us; module.next_lidar_us += module.lidar_us) {
       const double tl = module.next_lidar_us * 1e-6;
-      module.range_raw_cm = module.lidar.measure(tl, lidarTarget(trajectory_->T_world_camera(tl), m.lidar_offset_m));
+      const LidarTarget target = lidarTarget(trajectory_->T_world_camera(tl), m.lidar_offset_m, tl);
+      module.range_raw_cm = module.lidar.measure(tl, target);
       ++module.lidar_pulses;
       module.lidar_zeros += module.range_raw_cm == 0;
+      if (module.lidar.lastEchoRange() > 0) {
+        ++module.lidar_echoes;
+        module.lidar_excess_m += module.lidar.lastEchoRange() - target.range_m;
+      }
     }
     sumAccelerometer(read.t_us, module);
     if (read.missed || !module.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing

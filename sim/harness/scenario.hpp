@@ -113,6 +113,9 @@ struct FlowStats {
 struct LidarStats {
   int64_t pulses = 0;
   double no_return_fraction = 0;  ///< pulses that read 0: too weak a return, out of range, or a fault
+  /// How much farther than the surface it faces the lidar's echoes said it was, on average over
+  /// the pulses that returned (through water, the invert's echo pulls them deeper).
+  double mean_excess_m = 0;
 };
 
 /// Wall time spent in each stage, summed over frames (seconds).
@@ -199,8 +202,11 @@ class Scenario {
   double cameraEquivalentLaserShare() const;
   /// Laser speckle at the render samples: (contrast, surface cell), from λ, F# and the pixel.
   std::pair<double, double> laserSpeckle() const;
-  /// What the lidar's pulse meets along the camera's axis from `offset` (camera frame).
-  LidarTarget lidarTarget(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
+  /// What the lidar's pulse meets along the camera's axis from `offset` (camera frame) at t:
+  /// the surface, foam floating on it, or through water the invert under it.
+  LidarTarget lidarTarget(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset, double t_s) const;
+  /// Whether foam covers the point `surface_m` of material m at t (the renderer's foam field).
+  bool onFoam(int material, const Eigen::Vector2d& surface_m, double t_s) const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
   static void summariseFlow(RunResult& result, int64_t valid_frames);
   struct ModuleRun;
@@ -216,6 +222,7 @@ class Scenario {
   CameraSensor camera_;
   std::unique_ptr<Trajectory> trajectory_;
   double faced_flow_mps_ = 0;  ///< the faced surface's own motion along the tunnel (water)
+  std::vector<double> foam_levels_;  ///< per material: its foam field's threshold
   std::unique_ptr<render::Renderer> renderer_;
   render::RenderedView exposed_, sub_exposure_;  ///< kept between frames: no per-frame allocation
   render::Lighting lighting_;

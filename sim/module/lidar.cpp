@@ -45,22 +45,48 @@ std::pair<LidarTarget, LidarTarget> parts(const LidarTarget& t) {
 }
 }  // namespace
 
+double LidarLite::twoWayTransmission(double cos_incidence, double n, double path_m, double attenuation_per_m) {
+  const double f0 = (n - 1) * (n - 1) / ((n + 1) * (n + 1));
+  const double m = 1.0 - std::clamp(cos_incidence, 0.0, 1.0);
+  const double t = 1.0 - (f0 + (1.0 - f0) * m * m * m * m * m);
+  return t * t * std::exp(-2.0 * attenuation_per_m * path_m);
+}
+
+double LidarLite::beneathSignal(const LidarTarget& t, double max_range_m) {
+  const LidarTarget::Beneath& b = t.beneath;
+  if (b.transmission <= 0) return 0.0;
+  LidarTarget under;
+  under.range_m = b.apparent_range_m;
+  under.cos_incidence = b.cos_incidence;
+  under.diffuse_reflectance = b.diffuse_reflectance * b.transmission;
+  return meanSignal(under, max_range_m);
+}
+
 double LidarLite::noReturnProbability(const LidarTarget& t, double max_range_m) {
   const auto [diffuse, specular] = parts(t);
-  const double s_d = meanSignal(diffuse, max_range_m), s_s = meanSignal(specular, max_range_m);
+  const double s_d = meanSignal(diffuse, max_range_m) + beneathSignal(t, max_range_m);
+  const double s_s = meanSignal(specular, max_range_m);
   if (s_d >= 1.0) return 0.0;
   return s_s > 0 ? 1.0 - std::exp(-(1.0 - s_d) / s_s) : 1.0;
 }
 
-bool LidarLite::returns(const LidarTarget& t) {
-  if (t.specular_f0 <= 0) return meanSignal(t, o_.max_range_m) >= 1.0;
+double LidarLite::echo(const LidarTarget& t) {
   const auto [diffuse, specular] = parts(t);
-  const double glints = std::exponential_distribution<double>(1.0)(glint_rng_);
-  return meanSignal(diffuse, o_.max_range_m) + glints * meanSignal(specular, o_.max_range_m) >= 1.0;
+  double surface = meanSignal(diffuse, o_.max_range_m);
+  if (t.specular_f0 > 0) {
+    surface += std::exponential_distribution<double>(1.0)(glint_rng_) * meanSignal(specular, o_.max_range_m);
+  }
+  const double beneath = beneathSignal(t, o_.max_range_m);
+  if (surface + beneath < 1.0) return std::numeric_limits<double>::infinity();
+  if (beneath <= 0) return t.range_m;
+  return (surface * t.range_m + beneath * t.beneath.time_range_m) / (surface + beneath);
 }
 
 int LidarLite::measure(double t_s, const LidarTarget& target) {
-  const double true_range_m = target.range_m;
+  // An echo too weak is no return; the noise stream is drawn for every pulse all the same.
+  const double echo_m = std::isfinite(target.range_m) ? echo(target) : target.range_m;
+  last_echo_m_ = std::isfinite(echo_m) ? echo_m : 0.0;
+  const double true_range_m = std::isfinite(echo_m) ? echo_m : std::numeric_limits<double>::infinity();
   const LidarFaults& f = faults_;
   // The pulse travels what the faults make of the true range; the noise stream is drawn for
   // every reading, so a fault leaves the healthy readings' noise as it was.
@@ -69,7 +95,6 @@ int LidarLite::measure(double t_s, const LidarTarget& target) {
     range_m += std::uniform_real_distribution<double>(0.0, f.spike_extra_m)(fault_rng_);
   }
   int raw_cm = healthy(range_m);
-  if (raw_cm > 0 && !returns(target)) raw_cm = 0;
   if (dropouts_.active(t_s)) raw_cm = 0;
   if (inWindow(t_s, f.stuck_at_s, f.stuck_for_s)) raw_cm = last_raw_cm_;
   last_raw_cm_ = raw_cm;

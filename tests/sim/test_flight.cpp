@@ -211,6 +211,64 @@ TEST(QuadrotorFlight, LidarDropoutsOverTiltedWaterLeaveTheEstimatorsFinite) {
   }
 }
 
+TEST(QuadrotorFlight, ThroughShallowClearWaterTheLidarReadsTowardsTheInvert) {
+  // 0.15 m of clear water (a = 0.5 /m) and a 20° lean into a draught: the surface's glints
+  // fade, the invert's echo through the water is as strong, and the two merge deeper than the
+  // surface but short of the invert's own time of flight, n·path ≈ 0.21 m further. In the
+  // sewer's 0.6 m of turbid used water (a = 10 /m) the invert's echo is lost.
+  ScenarioConfig c = overTheWater(0.5, 0.0);
+  c.scene.tunnel.water_depth_m = 0.15;
+  render::Material& w = c.scene.materials.at("used_water");
+  w.attenuation_per_m = 0.5;
+  w.foam_fraction = 0;
+  c.trajectory.flight.draught_mps2 = kGravity_mps2 * std::tan(20 * M_PI / 180);
+  const RunResult clear = Scenario(c).run();
+  const double full = 1.33 * 0.15 / std::cos(std::asin(std::sin(20 * M_PI / 180) / 1.33));
+  EXPECT_GT(clear.lidar.mean_excess_m, 0.3 * full);
+  EXPECT_LT(clear.lidar.mean_excess_m, full);
+  EXPECT_LT(clear.lidar.no_return_fraction, 0.02);
+  for (const auto& [name, score] : clear.scores) EXPECT_TRUE(std::isfinite(score.distance_m)) << name;
+  const RunResult sewer = Scenario(overTheWater(0.5, 0.0)).run();
+  EXPECT_LT(std::abs(sewer.lidar.mean_excess_m), 0.005);
+}
+
+TEST(QuadrotorFlight, FoamCarriesTheLidarWhereBareWaterDropsItsPulses) {
+  // Leaning 27° over the water most pulses find no return (the test above); where foam
+  // floats, a matt and bright surface, every pulse returns from it.
+  ScenarioConfig c = overTheWater(0.5, 0.0);
+  c.trajectory.standoff_m = 2.3;
+  c.trajectory.flight.draught_mps2 = 5.0;
+  c.scene.materials.at("used_water").foam_fraction = 0;
+  const double bare = Scenario(c).run().lidar.no_return_fraction;
+  EXPECT_GT(bare, 0.1);
+  c.scene.materials.at("used_water").foam_fraction = 1.0;
+  EXPECT_EQ(Scenario(c).run().lidar.no_return_fraction, 0.0);
+}
+
+TEST(QuadrotorFlight, TheCameraSeesFoamOnTheShareOfTheWaterItCovers) {
+  // A wide view (2 m of water) with foam on a fifth of it, against the same view without: the
+  // pixels that brighten are the foam's, and they cover about that fifth.
+  ScenarioConfig c = overTheWater(0.5, 0.0);
+  render::Material& w = c.scene.materials.at("used_water");
+  const render::Scene scene = render::buildScene(c.scene);
+  w.foam_fraction = 0.2;
+  const render::Scene foamy = render::buildScene(c.scene);
+  const render::Intrinsics wide = render::Intrinsics::centred(256, 180.0);
+  render::Renderer a(scene, wide), b(foamy, wide);
+  double covered = 0;
+  int views = 0;
+  for (double x = 10; x < 50; x += 4, ++views) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Trajectory::restRotation(Facing::Floor);
+    T.translation() = Eigen::Vector3d(x, 0, 2.1);
+    const render::Lighting ambient{1.0, {}, std::nullopt};
+    const cv::Mat bare = a.render(T, ambient).radiance, with = b.render(T, ambient).radiance;
+    cv::Mat brighter = with > 2.0 * bare;
+    covered += cv::countNonZero(brighter) / double(brighter.total());
+  }
+  EXPECT_NEAR(covered / views, 0.2, 0.05);
+}
+
 /// The radiance's mean and std over the view, at t = 1 s of the lit floor's hover.
 std::pair<double, double> viewStatistics(const ScenarioConfig& c) {
   const cv::Mat radiance = Scenario(c).view(1.0, 0).native.radiance;

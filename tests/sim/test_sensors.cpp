@@ -56,6 +56,29 @@ TEST(LidarLite, WaterReturnsSquareOnAndDropsObliquePulsesAsItsGlintsFade) {
   EXPECT_EQ(noReturnShare(lidar, {3.0, std::cos(M_PI / 6), 0.45, 0.044, 0.25}), 0.0);
 }
 
+TEST(LidarLite, AnEchoFromUnderTheWaterMergesWithTheSurfacesAtTheirSignalWeightedRange) {
+  // A matt surface (no glints: the echo is steady) over an invert seen through the water.
+  LidarOptions o;
+  o.noise_m = 0.0;
+  LidarLite lidar(o, 1);
+  LidarTarget t{2.0, 1.0, 0.02, 0.0, 0.3};
+  t.beneath = {0.5, 2.1, 2.2, 1.0, 0.3};
+  LidarTarget surface = t, under = t;
+  surface.beneath = {};
+  under.diffuse_reflectance = 0.0;
+  const double s_surface = LidarLite::meanSignal(surface, o.max_range_m), s_under = LidarLite::beneathSignal(t, o.max_range_m);
+  ASSERT_GT(s_under, s_surface);  // the invert outshines the water's volume
+  lidar.measure(0.0, t);
+  EXPECT_NEAR(lidar.lastEchoRange(), (s_surface * 2.0 + s_under * 2.2) / (s_surface + s_under), 1e-12);
+  EXPECT_DOUBLE_EQ(s_under, LidarLite::meanSignal({2.1, 1.0, 0.3 * 0.5, 0.0, 0.3}, o.max_range_m));
+  // Too weak together: no return; the water's transmission is the Fresnel loss both ways
+  // and e^(−2·a·path).
+  t.range_m = 35.0, t.beneath.apparent_range_m = 35.1;
+  EXPECT_EQ(lidar.measure(0.02, t), 0);
+  const double fresnel = 1 - 0.02006;  // (0.33/2.33)² at normal incidence
+  EXPECT_NEAR(LidarLite::twoWayTransmission(1.0, 1.33, 0.3, 2.0), fresnel * fresnel * std::exp(-1.2), 1e-4);
+}
+
 TEST(LidarLite, NoiseHasTheConfiguredSpread) {
   LidarOptions o;
   o.noise_m = 0.05;
