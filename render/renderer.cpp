@@ -75,7 +75,7 @@ GLuint link(const GlApi& gl, const char* vertex, const char* fragment) {
 struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
-      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, tile_phase;
+      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase;
 };
 
 constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
@@ -147,6 +147,11 @@ Lattices lattices(const Material& m, double speckle_cell_m, double origin_m) {
   return out;
 }
 
+/// Where `origin_m` falls within a period (0: no period).
+double phaseIn(double origin_m, double period_m) {
+  return period_m > 0 ? origin_m - period_m * std::floor(origin_m / period_m) : 0.0;
+}
+
 /// The x the camera can see of a tunnel inside `bounds`: its view pyramid (to the far plane)
 /// clipped to the box across the tunnel (y, z); empty (x0 > x1) when none of it is inside.
 std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, const Intrinsics& k, double far_m,
@@ -193,6 +198,7 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
       {"TEXTURE_OCTAVES", std::to_string(m.contrast != 0 ? m.octaves : 0)},
       {"RELIEF", std::to_string(int(m.relief_m > 0))},
       {"TILES", std::to_string(int(m.tile_size_m > 0))},
+      {"SEAMS", std::to_string(int(m.seam_pitch_m > 0 || m.seam_pitch_around_m > 0))},
       {"WET", std::to_string(int(wet))},
       {"WORN", std::to_string(int(m.worn_fraction > 0))},
       {"FOAM", std::to_string(int(m.foam_fraction > 0))},
@@ -261,7 +267,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.sl_extra = u("u_sl_extra");
   p.lattice_cell = u("u_lattice_cell");
   p.lattice_frac = u("u_lattice_frac");
-  p.tile_phase = u("u_tile_phase");
+  p.phase = u("u_phase");
 
   gl.UseProgram(p.id);
   gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
@@ -273,6 +279,9 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
               float(m.worn_texture), 0.f);
   gl.Uniform4f(u("u_m5"), float(patchThreshold(m.foam_fraction, kFoamLayer)), float(m.foam_scale_m),
               float(m.foam_albedo), 0.f);
+  gl.Uniform4f(u("u_m6"), float(m.seam_pitch_m), float(m.seam_pitch_around_m), float(m.seam_width_m),
+              float(m.seam_height_m));
+  gl.Uniform4f(u("u_m7"), float(m.seam_albedo), 0.f, 0.f, 0.f);
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
   gl.Uniform1f(u("u_fog"), float(gl_->fog_per_m));
   gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
@@ -458,8 +467,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     const Lattices anchored = lattices(m, speckle_cell_m, origin_m);
     gl.Uniform1iv(p.lattice_cell, kNoiseFields, anchored.cell);
     gl.Uniform1fv(p.lattice_frac, kNoiseFields, anchored.frac);
-    const double tile_phase = m.tile_size_m > 0 ? origin_m - m.tile_size_m * std::floor(origin_m / m.tile_size_m) : 0;
-    gl.Uniform2f(p.tile_phase, float(tile_phase), 0.f);
+    gl.Uniform2f(p.phase, float(phaseIn(origin_m, m.tile_size_m)), float(phaseIn(origin_m, m.seam_pitch_m)));
     gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
   }
 

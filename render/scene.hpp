@@ -31,6 +31,13 @@ struct Material {
   double tile_size_m = 0.0;     ///< square tiles of this side (0: no tiles)
   double grout_width_m = 0.003; ///< grout line width between tiles
   double grout_albedo = 0.3;    ///< reflectance of the (matte) grout
+  /// Welded sheets (a liner): raised, rounded weld beads along the sheets' edges, every
+  /// `seam_pitch_m` along the surface's u and every `seam_pitch_around_m` along its v (0: none).
+  double seam_pitch_m = 0.0;
+  double seam_pitch_around_m = 0.0;
+  double seam_width_m = 0.03;   ///< of the bead
+  double seam_height_m = 0.003; ///< of the bead at its crown
+  double seam_albedo = 0.5;     ///< the bead's mean reflectance
   double wet_fraction = 0.0;    ///< share of the surface under a water film (0..1)
   double wet_scale_m = 0.3;     ///< size of the wet patches
   double wet_darkening = 0.5;   ///< fraction of the albedo lost under water

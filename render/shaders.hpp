@@ -42,7 +42,7 @@ void main() {
 }
 )";
 
-// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, WET, WORN, FOAM, SPECULAR, WET_LAYER, WORN_LAYER, FOAM_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
+// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, SEAMS, WET, WORN, FOAM, SPECULAR, WET_LAYER, WORN_LAYER, FOAM_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
 // LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER,
 // FOG, and the noise fields' indices (see NoiseField in renderer.cpp) before it. Loop counts
 // are defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
@@ -56,8 +56,9 @@ const float PI = 3.14159265358979;
 const float NOISE_STD = 0.45238;
 // (albedo, contrast, grain, octaves), (relief, relief scale, specular, roughness),
 // (tile size, grout width, grout albedo, wet threshold), (wet scale, wet darkening, -, -),
-// (worn threshold, worn scale, worn texture, -), (foam threshold, foam scale, foam albedo, -).
-uniform vec4 u_m0, u_m1, u_m2, u_m3, u_m4, u_m5;
+// (worn threshold, worn scale, worn texture, -), (foam threshold, foam scale, foam albedo, -),
+// (seam pitch along u, along v, bead width, bead height), (seam albedo, -, -, -).
+uniform vec4 u_m0, u_m1, u_m2, u_m3, u_m4, u_m5, u_m6, u_m7;
 uniform vec3 u_spot_pos[4];
 uniform vec3 u_spot_axis[4];
 uniform vec2 u_spot_beam[4];   // intensity W/sr, cos exponent
@@ -72,7 +73,7 @@ uniform vec4 u_sl_extra;         // zero-order peak intensity, speckle cell, spe
 uniform float u_fog;             // extinction per metre of air
 uniform int u_lattice_cell[NOISE_FIELDS];    // the finest lattice's cell the view's origin is in
 uniform float u_lattice_frac[NOISE_FIELDS];  // and where in it
-uniform vec2 u_tile_phase;       // the view's origin within its tile (m)
+uniform vec2 u_phase;            // the view's origin within its tile and within its sheet (m, along u)
 in vec3 v_offset;
 in vec3 v_normal;
 in vec3 v_camera;
@@ -172,7 +173,7 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   s.n = n;
   float relief = u_m1.x * texture_strength;
 #if TILES  // matte grout lines between glazed faces
-  vec2 cell = (uv + u_tile_phase) / u_m2.x;
+  vec2 cell = (uv + vec2(u_phase.x, 0.0)) / u_m2.x;
   vec2 edge = min(fract(cell), 1.0 - fract(cell)) * u_m2.x;  // distance to the nearest grout centre line
   float half_w = 0.5 * u_m2.y;
   float grout = 1.0 - smoothstep(half_w - footprint, half_w + footprint, min(edge.x, edge.y));
@@ -192,10 +193,20 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   s.f0 = mix(s.f0, 0.0, foam);
   relief *= 1.0 - foam;
 #endif
+  vec2 slope = vec2(0.0);  // of the height field along (u, v)
 #if RELIEF  // height field -> tilted normal, from the analytic gradient along the surface
-  vec3 t_v = cross(n, t_u);
-  vec2 slope = relief * fbm(uv, u_m1.y, 3, max(footprint, 1e-6), 20u, RELIEF_FIELD).yz;
-  s.n = normalize(n - slope.x * t_u - slope.y * t_v);
+  slope += relief * fbm(uv, u_m1.y, 3, max(footprint, 1e-6), 20u, RELIEF_FIELD).yz;
+#endif
+#if SEAMS  // weld beads: h = H·cos(π·d/w) across a bead of width w, d from its centre line
+  vec2 pitch = u_m6.xy, half_w = vec2(0.5 * u_m6.z);
+  vec2 along = uv + vec2(u_phase.y, 0.0);
+  vec2 d = along - pitch * floor(along / max(pitch, vec2(1e-9)) + 0.5);
+  vec2 on = (1.0 - smoothstep(half_w - footprint, half_w + footprint, abs(d))) * step(1e-9, pitch);
+  slope -= on * u_m6.w * PI / u_m6.z * sin(PI * clamp(d / u_m6.z, -0.5, 0.5));
+  s.rho = mix(s.rho, s.rho * u_m7.x / max(u_m0.x, 1e-3), max(on.x, on.y));
+#endif
+#if RELIEF || SEAMS
+  s.n = normalize(n - slope.x * t_u - slope.y * cross(n, t_u));
 #endif
   s.rho = clamp(s.rho, 0.0, 1.0);
   return s;

@@ -86,6 +86,11 @@ void bind(sim::Binder& b, Material& m) {
   b.field("tile_size_m", m.tile_size_m, sim::Bounds::atLeast(0));
   b.field("grout_width_m", m.grout_width_m, sim::Bounds::atLeast(0));
   b.field("grout_albedo", m.grout_albedo, sim::Bounds::between(0, 1));
+  b.field("seam_pitch_m", m.seam_pitch_m, sim::Bounds::atLeast(0));
+  b.field("seam_pitch_around_m", m.seam_pitch_around_m, sim::Bounds::atLeast(0));
+  b.field("seam_width_m", m.seam_width_m, sim::Bounds::positive());
+  b.field("seam_height_m", m.seam_height_m, sim::Bounds::atLeast(0));
+  b.field("seam_albedo", m.seam_albedo, sim::Bounds::between(0, 1));
   b.field("wet_fraction", m.wet_fraction, sim::Bounds::between(0, 1));
   b.field("wet_scale_m", m.wet_scale_m, sim::Bounds::positive());
   b.field("wet_darkening", m.wet_darkening, sim::Bounds::between(0, 1));

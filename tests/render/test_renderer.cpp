@@ -120,6 +120,43 @@ TEST(Renderer, TextureHasTheConfiguredContrastAndDoesNotRepeat) {
   EXPECT_GT(cv::mean(diff)[0], 0.1 * mean[0]);
 }
 
+TEST(Renderer, WeldSeamsRaiseARoundedBeadWhereTheSheetsMeet) {
+  // A liner welded every 2 m along the tunnel: a 3 cm bead, 3 mm high, of a lighter albedo.
+  SceneOptions o = uniformTunnel();
+  Material& liner = o.materials["plain"];
+  liner.seam_pitch_m = 2.0;
+  liner.seam_albedo = 0.6;
+  const Scene scene = buildScene(o);
+  Renderer renderer(scene, Intrinsics::centred(256, 1000.0));
+  const Eigen::Isometry3d T = lookingAt(sim::Facing::Floor, {4.0, 0.0, 0.5});  // over the seam at x = 4
+  // The radiance along the image axis that runs along the tunnel, averaged across it.
+  const bool x_along_columns = std::abs(T.linear().col(0).x()) > 0.5;
+  auto alongTunnel = [&](const cv::Mat& image) {
+    cv::Mat profile;
+    cv::reduce(image, profile, x_along_columns ? 0 : 1, cv::REDUCE_AVG);
+    return x_along_columns ? profile : cv::Mat(profile.t());
+  };
+  // Under uniform light the bead is its albedo across its width: 3 cm is 60 px from 0.5 m.
+  const cv::Mat profile = alongTunnel(renderer.render(T, {1.0, {}}).radiance);
+  const float flat = profile.at<float>(0, 5), bead = profile.at<float>(0, 128);
+  EXPECT_NEAR(bead / flat, 0.6 / 0.5, 0.01);
+  const int width = cv::countNonZero(profile > 0.5f * (flat + bead));
+  EXPECT_NEAR(width, 60, 3);
+  // A lamp low along the tunnel lights the bead's flank that faces it and shades the other: the
+  // slope h·π/w at the flanks' middle (d = ±w/4) is 0.22, a 12.5° tilt.
+  SpotLight lamp;
+  lamp.p_world = {4.0 + 3.0, 0.0, 3.0 * std::tan(M_PI / 6)};  // 30° above the floor
+  lamp.axis_world = (Eigen::Vector3d(4.0, 0, 0) - lamp.p_world).normalized();
+  const cv::Mat row = alongTunnel(renderer.render(T, {0.0, {lamp}}).radiance);
+  const double a = row.at<float>(0, 128 - 15), b = row.at<float>(0, 128 + 15);
+  const double flat_lit = 0.5 * (row.at<float>(0, 128 - 45) + row.at<float>(0, 128 + 45));
+  const double tilt = std::atan(0.003 * M_PI / 0.03 * std::sin(M_PI / 4));
+  const double brighter = std::max(a, b) / flat_lit, darker = std::min(a, b) / flat_lit;
+  // Lambert at 60° from the normal: cos(60° − tilt)/cos 60° and cos(60° + tilt)/cos 60°, times the albedo.
+  EXPECT_NEAR(brighter, 1.2 * std::cos(M_PI / 3 - tilt) / std::cos(M_PI / 3), 0.08);
+  EXPECT_NEAR(darker, 1.2 * std::cos(M_PI / 3 + tilt) / std::cos(M_PI / 3), 0.08);
+}
+
 TEST(Scene, LoadsAMeshThroughAssimp) {
   const std::filesystem::path obj = std::filesystem::temp_directory_path() / "tunnelsim_floor.obj";
   std::ofstream(obj) << "o FloorMesh\nusemtl Floor\nv 0 -2 0\nv 20 -2 0\nv 20 2 0\nv 0 2 0\nf 1 2 3\nf 1 3 4\n";
