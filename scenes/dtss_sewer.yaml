@@ -29,6 +29,13 @@ materials:
     wet_fraction: 0.25
     wet_scale_m: 0.3
     wet_darkening: 0.3
+    # Sheets joined by extrusion welds: a rounded bead 3 cm wide and 3 mm high along every
+    # edge, every 2.5 m along the pipe and every 3 m around it (sheet sizes assumed).
+    seam_pitch_m: 2.5
+    seam_pitch_around_m: 3.0
+    seam_width_m: 0.03
+    seam_height_m: 0.003
+    seam_albedo: 0.5
   used_water:
     # Turbid used water: dark, its texture the suspended matter and foam it carries, ripples of
     # a few centimetres, water's Fresnel F0 of 0.02 on a smooth surface; all of it flowing.

@@ -9,14 +9,9 @@
 namespace tunnelsim::sim {
 namespace {
 
-TEST(EndToEnd, FlowRateTimesRangeIsTheTrueSpeedOnALitFloor) {
-  // 0.6 m/s at 1 m is exactly one binned pixel per 2.5 ms frame. At that speed the firmware's
-  // half-pixel quantisation (pinned in Px4Flow tests) is exact, so what remains to check is the
-  // geometry: focal length, axis swap, rad×10000 units, range calibration.
-  ScenarioConfig c = test::floorLeds(3.0);
-  c.trajectory.speed_mps = 0.6;
-  Scenario scenario(c);
-  const RunResult r = scenario.run();
+/// The mean of θ·r / integration timespan over a lit floor walk's steady readouts (m/s).
+double meanFlowSpeed(const ScenarioConfig& c) {
+  const RunResult r = Scenario(c).run();
   estimator::Measurement measure;
   double speed_sum = 0;
   int n = 0;
@@ -26,9 +21,32 @@ TEST(EndToEnd, FlowRateTimesRangeIsTheTrueSpeedOnALitFloor) {
     speed_sum += measure.angleRad(row) * range / (row.integration_timespan_us * 1e-6);
     ++n;
   }
-  ASSERT_GT(n, 40);
-  EXPECT_NEAR(speed_sum / n, 0.6, 0.6 * 0.02);
-  EXPECT_EQ(r.flow.mean_quality > 250, true);
+  EXPECT_GT(n, 40);
+  EXPECT_GT(r.flow.mean_quality, 250);
+  return speed_sum / n;
+}
+
+TEST(EndToEnd, FlowRateTimesRangeIsTheTrueSpeedOnALitFloor) {
+  // 0.6 m/s at 1 m is exactly one binned pixel per 2.5 ms frame. At that speed the firmware's
+  // half-pixel quantisation (pinned in Px4Flow tests) is exact, so what remains to check is the
+  // geometry: focal length, axis swap, rad×10000 units, range calibration.
+  ScenarioConfig c = test::floorLeds(3.0);
+  c.trajectory.speed_mps = 0.6;
+  EXPECT_NEAR(meanFlowSpeed(c), 0.6, 0.6 * 0.02);
+}
+
+TEST(EndToEnd, TheFlowIsAsAccurate5KilometresDownTheTunnel) {
+  // The same walk at the start of a 5 km tunnel and at its far end: the same speed to 0.5 %.
+  ScenarioConfig c = test::floorLeds(3.0);
+  c.trajectory.speed_mps = 0.6;
+  c.scene.tunnel.length_m = 5010;
+  c.scene.tunnel.segment_m = 10;
+  c.trajectory.start_x_m = 1;
+  const double near = meanFlowSpeed(c);
+  c.trajectory.start_x_m = 5000;
+  const double far = meanFlowSpeed(c);
+  EXPECT_NEAR(far, near, 0.005 * near);
+  EXPECT_NEAR(far, 0.6, 0.6 * 0.02);
 }
 
 TEST(EndToEnd, FloorWithLedsStandardWithinThreePercentOverTenMetres) {
