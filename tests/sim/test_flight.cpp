@@ -191,6 +191,37 @@ TEST(QuadrotorFlight, HoveringOverFlowingWaterReadsTheWatersSpeed) {
   EXPECT_NEAR(hover_mps, 1.0, 0.08);
 }
 
+/// The sensor's own rate over a run: the mean of θ·r over each readout's integration timespan.
+double sensorRate(const RunResult& r) {
+  estimator::Measurement measure;
+  double speed_sum = 0;
+  int n = 0;
+  for (const estimator::Readout& row : r.log) {
+    const double range = measure.updateRange(row);
+    if (row.integration_timespan_us == 0) continue;
+    speed_sum += measure.angleRad(row) * range / (row.integration_timespan_us * 1e-6);
+    ++n;
+  }
+  EXPECT_GT(n, 30);
+  return speed_sum / n;
+}
+
+TEST(QuadrotorFlight, HoveringOverWaterReadsItsSpeedAndTheLedsGlintsPullItDown) {
+  // 0.9 m/s seen from 1.5 m is one binned pixel a frame (16 mm · 0.9 m/s · 2.5 ms over
+  // 1.5 m · 24 µm), where the firmware's half-pixel steps are exact. Over matt water the
+  // sensor's rate is the water's speed within 5 %; the sewer's rippled water glints under the
+  // LEDs, and the glints stay with the module, pulling the rate towards zero.
+  ScenarioConfig c = overTheWater(0.9, 0.0);
+  const double glossy = sensorRate(Scenario(c).run());
+  render::Material& w = c.scene.materials.at("used_water");
+  w.specular = 0;
+  w.relief_m = 0;
+  const double matt = sensorRate(Scenario(c).run());
+  EXPECT_NEAR(matt, 0.9, 0.05 * 0.9);
+  EXPECT_LT(glossy, matt - 0.02 * 0.9);
+  EXPECT_GT(glossy, 0.8 * 0.9);
+}
+
 TEST(QuadrotorFlight, LidarDropoutsOverTiltedWaterLeaveTheEstimatorsFinite) {
   // Leaning 27° into a strong draught 2.3 m over the water, the lidar's pulses meet it
   // obliquely and a share of them, as its model states, return too weakly; every estimator
