@@ -119,7 +119,7 @@ struct Chunked {
   float offset;
 };
 Chunked chunked(double x) {
-  const double chunk = std::floor(x / kChunkM);
+  const double chunk = std::clamp(std::floor(x / kChunkM), -2e9, 2e9);  // 3·10¹⁰ m either way
   return {int(chunk), float(x - chunk * kChunkM)};
 }
 
@@ -141,7 +141,8 @@ Lattices lattices(const Material& m, double speckle_cell_m, double origin_m) {
   for (int f = 0; f < kNoiseFields; ++f) {
     if (!(finest_m[f] > 0)) continue;
     const double cells = origin_m / finest_m[f], whole = std::floor(cells);
-    out.cell[f] = GLint(uint32_t(int64_t(whole)));
+    if (!std::isfinite(whole)) continue;
+    out.cell[f] = GLint(uint32_t(int64_t(std::fmod(whole, 4294967296.0))));  // modulo 2³², as the hash reads it
     out.frac[f] = float(cells - whole);
   }
   return out;

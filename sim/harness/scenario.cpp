@@ -318,6 +318,7 @@ LidarTarget Scenario::lidarTarget(const Eigen::Isometry3d& T, const Eigen::Vecto
   if (m.refractive_index <= 0) return target;
   // Into the water by Snell's law, on to the invert under it, and back.
   const double eta = 1.0 / m.refractive_index, sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+  if (sin2_t >= 1.0) return target;  // reflected whole (only from a surface less dense than air)
   const Eigen::Vector3d& n = hit->normal_world;  // faces the lidar
   const Eigen::Vector3d into = (eta * axis + (eta * cos_i - std::sqrt(1.0 - sin2_t)) * n).normalized();
   const Eigen::Vector3d at = from + hit->distance_m * axis;
