@@ -5,6 +5,7 @@
 
 #include "render/noise.hpp"
 #include "render/shaders.hpp"
+#include "render/water.hpp"
 
 #include <algorithm>
 #include <array>
@@ -75,7 +76,7 @@ GLuint link(const GlApi& gl, const char* vertex, const char* fragment) {
 struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
-      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase;
+      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts;
 };
 
 constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
@@ -203,6 +204,7 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
       {"WET", std::to_string(int(wet))},
       {"WORN", std::to_string(int(m.worn_fraction > 0))},
       {"FOAM", std::to_string(int(m.foam_fraction > 0))},
+      {"SHEAR", std::to_string(int(shears(m)))},
       {"SPECULAR", std::to_string(int(m.specular > 0 || wet))},
       {"SPOTS", std::to_string(lighting.spots.size())},
       {"BEAM_COSINE", std::to_string(int(cosineBeams(lighting)))},
@@ -269,6 +271,8 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.lattice_cell = u("u_lattice_cell");
   p.lattice_frac = u("u_lattice_frac");
   p.phase = u("u_phase");
+  p.flow_phases = u("u_flow_phases");
+  p.flow_shifts = u("u_flow_shifts");
 
   gl.UseProgram(p.id);
   gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
@@ -283,6 +287,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   gl.Uniform4f(u("u_m6"), float(m.seam_pitch_m), float(m.seam_pitch_around_m), float(m.seam_width_m),
               float(m.seam_height_m));
   gl.Uniform4f(u("u_m7"), float(m.seam_albedo), 0.f, 0.f, 0.f);
+  gl.Uniform4f(u("u_flow"), float(m.flow_mps), float(m.flow_bank_share), float(m.flow_half_width_m), 0.f);
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
   gl.Uniform1f(u("u_fog"), float(gl_->fog_per_m));
   gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
@@ -463,8 +468,14 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
       gl.Uniform4f(p.sl_extra, projector_extra[0], projector_extra[1], projector_extra[2], projector_extra[3]);
     }
     // The view's origin (the camera's x) on the surface's texture; a moving surface (water)
-    // carries its texture, so what is at u now was at u − v·t.
+    // carries its texture, so what is at u now was at u − v·t (on its centre line; the
+    // phases carry the rest, render/water.hpp).
     const double origin_m = camera.x() - m.flow_mps * time_s;
+    const auto phases = flowPhases(m, time_s);
+    gl.Uniform4f(p.flow_phases, float(phases[0].age_s), float(phases[1].age_s), float(phases[0].weight),
+                 float(phases[1].weight));
+    gl.Uniform4f(p.flow_shifts, float(phases[0].shift_m.x()), float(phases[0].shift_m.y()),
+                 float(phases[1].shift_m.x()), float(phases[1].shift_m.y()));
     const Lattices anchored = lattices(m, speckle_cell_m, origin_m);
     gl.Uniform1iv(p.lattice_cell, kNoiseFields, anchored.cell);
     gl.Uniform1fv(p.lattice_frac, kNoiseFields, anchored.frac);

@@ -44,9 +44,15 @@ struct Material {
   double worn_fraction = 0.0;   ///< share of the surface worn smooth (traffic, cleaning) (0..1)
   double worn_scale_m = 0.5;    ///< size of the worn patches
   double worn_texture = 0.2;    ///< share of the texture contrast and relief left where worn
-  /// The surface itself moves along the tunnel axis (+x) at this speed (m/s): flowing water,
-  /// whose texture (suspended matter, foam), ripples and patches are carried with it.
+  /// The surface itself moves along the tunnel axis (+x) at this speed (m/s) on the channel's
+  /// centre line: flowing water, whose texture (suspended matter, foam), ripples and patches are
+  /// carried with it. Towards the banks it slows to `flow_bank_share` of that at
+  /// ±`flow_half_width_m` (render/water.hpp), and where it varies its texture lasts
+  /// `flow_renewal_s` before the turbulence renews it.
   double flow_mps = 0.0;
+  double flow_bank_share = 1.0;
+  double flow_half_width_m = 1.0;
+  double flow_renewal_s = 2.0;
   /// Diffuse reflectance at the lidar's 905 nm (−1: the albedo). Water absorbs there
   /// (a ≈ 6.8 /m), so little comes back from under its surface.
   double lidar_reflectance = -1.0;

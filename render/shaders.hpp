@@ -25,7 +25,9 @@ out vec3 v_normal;
 out vec3 v_camera;
 out vec2 v_surface;  // from the camera's x along u, and v
 out vec3 v_tangent;
+out float v_y;       // across the tunnel (world y: small, exact)
 void main() {
+  v_y = a_position.y;
   v_offset = a_position - u_camera_local;
   v_offset.x += float(a_chunk.x - u_camera_chunk) * CHUNK_M;
   vec3 pc = u_R_camera_world * v_offset;
@@ -42,7 +44,7 @@ void main() {
 }
 )";
 
-// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, SEAMS, WET, WORN, FOAM, SPECULAR, WET_LAYER, WORN_LAYER, FOAM_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
+// Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, SEAMS, WET, WORN, FOAM, SHEAR, SPECULAR, WET_LAYER, WORN_LAYER, FOAM_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
 // LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER,
 // FOG, and the noise fields' indices (see NoiseField in renderer.cpp) before it. Loop counts
 // are defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
@@ -74,11 +76,15 @@ uniform float u_fog;             // extinction per metre of air
 uniform int u_lattice_cell[NOISE_FIELDS];    // the finest lattice's cell the view's origin is in
 uniform float u_lattice_frac[NOISE_FIELDS];  // and where in it
 uniform vec2 u_phase;            // the view's origin within its tile and within its sheet (m, along u)
+uniform vec4 u_flow;             // centre-line speed, bank share, half width (render/water.hpp)
+uniform vec4 u_flow_phases;      // the two phases' ages (s) and weights
+uniform vec4 u_flow_shifts;      // the two phases' lattice patches (u, v each)
 in vec3 v_offset;
 in vec3 v_normal;
 in vec3 v_camera;
 in vec2 v_surface;
 in vec3 v_tangent;
+in float v_y;
 layout(location = 0) out float o_radiance;
 layout(location = 1) out float o_depth;
 #if PROJECTOR >= 0
@@ -251,7 +257,21 @@ void main() {
   vec3 view = normalize(-v_offset);
   if (dot(n, view) < 0.0) n = -n;  // meshes may face either way
   vec3 t_u = normalize(v_tangent - dot(v_tangent, n) * n);
+#if SHEAR  // the water slows towards the banks: two phases of its texture, cross-faded
+  float xi = min(1.0, abs(v_y) / u_flow.z);
+  float deviation = -u_flow.x * (1.0 - u_flow.y) * xi * xi;  // from the centre line's speed
+  Surface a = surfaceAt(v_surface + u_flow_shifts.xy - vec2(deviation * u_flow_phases.x, 0.0), n, t_u, footprint);
+  Surface b = surfaceAt(v_surface + u_flow_shifts.zw - vec2(deviation * u_flow_phases.y, 0.0), n, t_u, footprint);
+  float wa = u_flow_phases.z, wb = u_flow_phases.w;
+  Surface s;
+  // Two independent textures blended keep their contrast only if rescaled: σ·√(wa² + wb²).
+  s.rho = clamp(u_m0.x + (wa * (a.rho - u_m0.x) + wb * (b.rho - u_m0.x)) / sqrt(wa * wa + wb * wb), 0.0, 1.0);
+  s.f0 = wa * a.f0 + wb * b.f0;
+  s.alpha = wa * a.alpha + wb * b.alpha;
+  s.n = normalize(wa * a.n + wb * b.n);
+#else
   Surface s = surfaceAt(v_surface, n, t_u, footprint);
+#endif
 #if FOG  // Beer–Lambert: every light dims over its path to the surface, and then over the view's
   float view_loss = exp(-u_fog * length(v_camera));
 #define PATH_LOSS(d2) exp(-u_fog * sqrt(d2))

@@ -48,6 +48,11 @@ materials:
     specular: 0.02
     roughness: 0.08
     flow_mps: 1.0
+    # On the centre line; slower towards the banks (0.6 of it at the water's edge, 1.8 m out),
+    # its surface features renewed by the turbulence within about 2 s.
+    flow_bank_share: 0.6
+    flow_half_width_m: 1.8
+    flow_renewal_s: 2.0
     # At the lidar's 905 nm water absorbs (a ≈ 6.8 /m): volume reflectance ≈ 0.33·b_b/a, with
     # b_b ≈ 0.06 /m of back-scatter for moderately turbid water, is about 0.003.
     lidar_reflectance: 0.003

@@ -98,6 +98,9 @@ void bind(sim::Binder& b, Material& m) {
   b.field("worn_scale_m", m.worn_scale_m, sim::Bounds::positive());
   b.field("worn_texture", m.worn_texture, sim::Bounds::between(0, 1));
   b.field("flow_mps", m.flow_mps, sim::Bounds::between(-20, 20));
+  b.field("flow_bank_share", m.flow_bank_share, sim::Bounds::between(0, 1));
+  b.field("flow_half_width_m", m.flow_half_width_m, sim::Bounds::between(0.01, 1000));
+  b.field("flow_renewal_s", m.flow_renewal_s, sim::Bounds::between(0.01, 1000));
   b.field("lidar_reflectance", m.lidar_reflectance, sim::Bounds::between(-1, 1));
   b.field("refractive_index", m.refractive_index, sim::Bounds::between(0, 3));
   b.field("attenuation_per_m", m.attenuation_per_m, sim::Bounds::between(0, 1e4));
@@ -211,6 +214,7 @@ void bind(Binder& b, TrajectoryOptions& t) {
   b.field("standoff_m", t.standoff_m, Bounds::positive());
   b.section("standoff_by_facing_m", t.standoff_by_facing_m);
   b.field("start_x_m", t.start_x_m, Bounds::atLeast(0));
+  b.field("lateral_offset_m", t.lateral_offset_m, Bounds::between(-1000, 1000));
   b.field("distance_m", t.distance_m, Bounds::atLeast(0));
   b.field("speed_mps", t.speed_mps, Bounds::positive());
   b.choice("profile", t.profile, {{"constant", SpeedProfile::Constant}, {"trapezoid", SpeedProfile::Trapezoid}});

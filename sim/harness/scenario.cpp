@@ -11,6 +11,7 @@
 #include "render/fog.hpp"
 #include "render/motion_blur.hpp"
 #include "render/noise.hpp"
+#include "render/water.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 #include "sim/module/read_schedule.hpp"
 #include "sim/random.hpp"
@@ -25,16 +26,22 @@ double seconds(Clock::time_point a, Clock::time_point b) {
 
 int64_t periodUs(double rate_hz) { return static_cast<int64_t>(std::llround(1e6 / rate_hz)); }
 
-/// The faced surface, from the tunnel axis at start_x; throws when there is none.
+/// Where the path starts from before it moves towards the faced surface: the tunnel's axis at
+/// start_x, offset across it.
+Eigen::Vector3d axisPoint(const render::Scene& scene, const TrajectoryOptions& t) {
+  return {t.start_x_m, t.lateral_offset_m, scene.axisHeight()};
+}
+
+/// The faced surface, from the axis point; throws when there is none.
 render::RayHit facedSurface(const render::Scene& scene, const TrajectoryOptions& t) {
-  const Eigen::Vector3d axis_point(t.start_x_m, 0.0, scene.axisHeight());
+  const Eigen::Vector3d axis_point = axisPoint(scene, t);
   const auto hit = scene.raycast(axis_point, Trajectory::facingDirection(t.facing));
   if (!hit) throw ScenarioError("scenario: no surface in the facing direction from the tunnel axis");
   return *hit;
 }
 
-/// Camera centre at t = 0: on the tunnel axis at start_x, moved towards the faced surface
-/// until it is the standoff away from it.
+/// Camera centre at t = 0: the axis point moved towards the faced surface until it is the
+/// standoff away from it.
 Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOptions& t, const render::RayHit& faced) {
   const double standoff = t.standoff();
   if (standoff >= faced.distance_m) {
@@ -42,8 +49,7 @@ Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOption
         "scenario: a standoff of {} m (trajectory.standoff_m or standoff_by_facing_m) puts the module "
         "beyond the tunnel axis (the faced surface is {:.3f} m from it)", standoff, faced.distance_m));
   }
-  const Eigen::Vector3d axis_point(t.start_x_m, 0.0, scene.axisHeight());
-  return axis_point + (faced.distance_m - standoff) * Trajectory::facingDirection(t.facing);
+  return axisPoint(scene, t) + (faced.distance_m - standoff) * Trajectory::facingDirection(t.facing);
 }
 
 }  // namespace
@@ -56,7 +62,8 @@ Scenario::Scenario(ScenarioConfig config)
   const render::RayHit faced = facedSurface(scene_, t);
   trajectory_ = makeTrajectory(t, startPosition(scene_, t, faced), config_.seed);
   // Along the tunnel a procedural surface is one material: the one faced at the start.
-  faced_flow_mps_ = scene_.materials()[faced.material].flow_mps;
+  faced_flow_mps_ = render::surfaceSpeed(scene_.materials()[faced.material],
+                                         trajectory_->T_world_camera(0).translation().y());
   const double end_x = t.start_x_m + t.distance_m;
   if (t.start_x_m < 0 || end_x > scene_.length()) {
     throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
@@ -295,12 +302,17 @@ double Scenario::rangeAlong(const Eigen::Isometry3d& T, const Eigen::Vector3d& o
   return hit ? hit->distance_m : std::numeric_limits<double>::infinity();
 }
 
-bool Scenario::onFoam(int material, const Eigen::Vector2d& surface_m, double t_s) const {
+bool Scenario::onFoam(int material, const Eigen::Vector2d& surface_m, double y_m, double t_s) const {
   const render::Material& m = scene_.materials()[material];
   if (m.foam_fraction <= 0) return false;
-  // The foam drifts with the surface: what is at u now was at u − v·t.
-  return render::patchField(surface_m.x() - m.flow_mps * t_s, surface_m.y(), m.foam_scale_m, render::kFoamLayer) >
-         foam_levels_[material];
+  // The foam drifts with the surface, in the renderer's phases: foam where they blend to more
+  // than half of it.
+  double foam = 0;
+  for (const render::FlowPhase& p : render::flowPhases(m, t_s)) {
+    const Eigen::Vector2d at = render::carriedCoordinate(m, p, surface_m, y_m, t_s);
+    foam += p.weight * (render::patchField(at.x(), at.y(), m.foam_scale_m, render::kFoamLayer) > foam_levels_[material]);
+  }
+  return foam > 0.5;
 }
 
 namespace {
@@ -313,7 +325,8 @@ LidarTarget Scenario::lidarTarget(const Eigen::Isometry3d& T, const Eigen::Vecto
   if (!hit) return {};
   const render::Material& m = scene_.materials()[hit->material];
   const double cos_i = std::abs(hit->normal_world.dot(axis));
-  if (onFoam(hit->material, hit->surface_m, t_s)) return {hit->distance_m, cos_i, m.foam_lidar_reflectance, 0.0};
+  const Eigen::Vector3d at = from + hit->distance_m * axis;
+  if (onFoam(hit->material, hit->surface_m, at.y(), t_s)) return {hit->distance_m, cos_i, m.foam_lidar_reflectance, 0.0};
   LidarTarget target{hit->distance_m, cos_i, lidarReflectance(m), m.specular, m.roughness};
   if (m.refractive_index <= 0) return target;
   // Into the water by Snell's law, on to the invert under it, and back.
@@ -321,7 +334,6 @@ LidarTarget Scenario::lidarTarget(const Eigen::Isometry3d& T, const Eigen::Vecto
   if (sin2_t >= 1.0) return target;  // reflected whole (only from a surface less dense than air)
   const Eigen::Vector3d& n = hit->normal_world;  // faces the lidar
   const Eigen::Vector3d into = (eta * axis + (eta * cos_i - std::sqrt(1.0 - sin2_t)) * n).normalized();
-  const Eigen::Vector3d at = from + hit->distance_m * axis;
   const auto bottom = scene_.raycastSubmerged(at, into);
   if (!bottom) return target;
   const double path = bottom->distance_m;

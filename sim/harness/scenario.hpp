@@ -205,8 +205,9 @@ class Scenario {
   /// What the lidar's pulse meets along the camera's axis from `offset` (camera frame) at t:
   /// the surface, foam floating on it, or through water the invert under it.
   LidarTarget lidarTarget(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset, double t_s) const;
-  /// Whether foam covers the point `surface_m` of material m at t (the renderer's foam field).
-  bool onFoam(int material, const Eigen::Vector2d& surface_m, double t_s) const;
+  /// Whether foam covers the point `surface_m` (lateral position y) of material m at t (the
+  /// renderer's foam field).
+  bool onFoam(int material, const Eigen::Vector2d& surface_m, double y_m, double t_s) const;
   double rangeAlong(const Eigen::Isometry3d& T_world_camera, const Eigen::Vector3d& offset) const;
   static void summariseFlow(RunResult& result, int64_t valid_frames);
   struct ModuleRun;

@@ -55,6 +55,7 @@ struct TrajectoryOptions {
   double standoff_m = 1.0;                   ///< camera to that surface, along the optical axis
   FacingStandoffs standoff_by_facing_m;      ///< overrides standoff_m for the surfaces it names
   double start_x_m = 2.0;                    ///< start position along the tunnel
+  double lateral_offset_m = 0.0;             ///< the path's offset across the tunnel (world y) from its axis
   double distance_m = 50.0;                  ///< travelled along the tunnel axis
   double speed_mps = 0.5;                    ///< constant or cruise speed
   SpeedProfile profile = SpeedProfile::Constant;  ///< speed over time

@@ -222,6 +222,25 @@ TEST(QuadrotorFlight, HoveringOverWaterReadsItsSpeedAndTheLedsGlintsPullItDown) 
   EXPECT_GT(glossy, 0.8 * 0.9);
 }
 
+TEST(QuadrotorFlight, WaterSlowerTowardsTheBanksIsReadAtTheSpeedUnderTheView) {
+  // Centre-line 0.9 m/s, half of it at ±1.8 m: hovering 1.2 m off the centre line the sensor
+  // reads 0.9·(1 − 0.5·(1.2/1.8)²) = 0.70 m/s. The texture there is renewed every 2 s (it
+  // would otherwise shear without end), which the flow rides through.
+  ScenarioConfig c = overTheWater(0.9, 0.0);
+  render::Material& w = c.scene.materials.at("used_water");
+  w.specular = 0;  // matt: the glints' pull is the test above's
+  w.relief_m = 0;
+  w.flow_bank_share = 0.5;
+  w.flow_half_width_m = 1.8;
+  const double centre = sensorRate(Scenario(c).run());
+  EXPECT_NEAR(centre, 0.9, 0.05 * 0.9);
+  c.trajectory.lateral_offset_m = 1.2;
+  const RunResult off = Scenario(c).run();
+  EXPECT_NEAR(off.surface_speed_mps, 0.9 * (1 - 0.5 * 4.0 / 9.0), 1e-9);
+  EXPECT_NEAR(sensorRate(off) / centre, 1 - 0.5 * 4.0 / 9.0, 0.05);
+  EXPECT_GT(off.flow.valid_frame_fraction, 0.9);
+}
+
 TEST(QuadrotorFlight, LidarDropoutsOverTiltedWaterLeaveTheEstimatorsFinite) {
   // Leaning 27° into a strong draught 2.3 m over the water, the lidar's pulses meet it
   // obliquely and a share of them, as its model states, return too weakly; every estimator
