@@ -154,6 +154,26 @@ double phaseIn(double origin_m, double period_m) {
   return period_m > 0 ? origin_m - period_m * std::floor(origin_m / period_m) : 0.0;
 }
 
+/// A convex polygon of at most 12 corners, on the stack: clipping runs every frame.
+struct Polygon {
+  std::array<Eigen::Vector3d, 12> p;
+  int n = 0;
+  void add(const Eigen::Vector3d& v) { p[n++] = v; }
+};
+
+/// The part of `face` where sign·(p[axis] − limit) ≤ 0 (Sutherland–Hodgman; one plane adds
+/// at most one corner).
+Polygon clip(const Polygon& face, int axis, double sign, double limit) {
+  Polygon kept;
+  for (int i = 0; i < face.n; ++i) {
+    const Eigen::Vector3d &a = face.p[i], &b = face.p[(i + 1) % face.n];
+    const double da = sign * (a[axis] - limit), db = sign * (b[axis] - limit);
+    if (da <= 0) kept.add(a);
+    if ((da < 0) != (db < 0) && da != db) kept.add(a + (b - a) * (da / (da - db)));
+  }
+  return kept;
+}
+
 /// The x the camera can see of a tunnel inside `bounds`: its view pyramid (to the far plane)
 /// clipped to the box across the tunnel (y, z); empty (x0 > x1) when none of it is inside.
 std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, const Intrinsics& k, double far_m,
@@ -164,29 +184,25 @@ std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, c
   for (int i = 0; i < 4; ++i) {
     corners[i] = T_world_camera * (far_m * Eigen::Vector3d((px[i] - k.cx) / k.fx, (py[i] - k.cy) / k.fy, 1.0));
   }
-  std::vector<std::vector<Eigen::Vector3d>> faces = {{corners[0], corners[1], corners[2], corners[3]}};
-  for (int i = 0; i < 4; ++i) faces.push_back({apex, corners[i], corners[(i + 1) % 4]});
+  std::array<Polygon, 5> faces;
+  for (const Eigen::Vector3d& c : corners) faces[0].add(c);
+  for (int i = 0; i < 4; ++i) {
+    faces[i + 1].add(apex);
+    faces[i + 1].add(corners[i]);
+    faces[i + 1].add(corners[(i + 1) % 4]);
+  }
   // Every vertex of the clipped pyramid lies on one of its own faces (the box's sides are all
   // parallel to x, so no three of them meet), so clipping each face finds them all.
   constexpr double kSlack = 1e-3;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
-  for (auto& face : faces) {
+  for (Polygon& face : faces) {
     for (int axis : {1, 2}) {
-      for (double sign : {1.0, -1.0}) {  // keep sign·p[axis] <= sign·limit
-        const double limit = sign > 0 ? bounds.max[axis] + kSlack : bounds.min[axis] - kSlack;
-        std::vector<Eigen::Vector3d> kept;
-        for (size_t i = 0; i < face.size(); ++i) {
-          const Eigen::Vector3d &a = face[i], &b = face[(i + 1) % face.size()];
-          const double da = sign * (a[axis] - limit), db = sign * (b[axis] - limit);
-          if (da <= 0) kept.push_back(a);
-          if ((da < 0) != (db < 0) && da != db) kept.push_back(a + (b - a) * (da / (da - db)));
-        }
-        face = std::move(kept);
-      }
+      face = clip(face, axis, 1.0, bounds.max[axis] + kSlack);
+      face = clip(face, axis, -1.0, bounds.min[axis] - kSlack);
     }
-    for (const Eigen::Vector3d& p : face) {
-      x0 = std::min(x0, p.x());
-      x1 = std::max(x1, p.x());
+    for (int i = 0; i < face.n; ++i) {
+      x0 = std::min(x0, face.p[i].x());
+      x1 = std::max(x1, face.p[i].x());
     }
   }
   return {x0 - kSlack, x1 + kSlack};
