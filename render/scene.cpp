@@ -120,10 +120,6 @@ PlanarMap planarMap(const Eigen::Vector3f& face_normal) {
 
 Eigen::Vector3d at(double x, const Eigen::Vector2d& yz) { return {x, yz.x(), yz.y()}; }
 
-}  // namespace
-
-namespace {
-
 double leastX(const Vertex* t) { return std::min({t[0].p_world.x(), t[1].p_world.x(), t[2].p_world.x()}); }
 double mostX(const Vertex* t) { return std::max({t[0].p_world.x(), t[1].p_world.x(), t[2].p_world.x()}); }
 

@@ -164,6 +164,10 @@ float patches(vec2 uv, float level, float scale, float footprint, uint layer, in
   return smoothstep(level - 0.1, level + 0.1, fbm(uv, scale, 2, footprint, layer, field).x);
 }
 
+// A reflectance `rho` of the material's texture moved to a patch of mean `albedo` (foam, a
+// weld bead): its relative texture kept.
+float withMeanAlbedo(float rho, float albedo) { return rho * albedo / max(u_m0.x, 1e-3); }
+
 Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   Surface s;
   float texture_strength = 1.0;
@@ -195,7 +199,7 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
 #endif
 #if FOAM  // foam floating in patches: matte and bright (its bubbles keep the texture), the ripples under it hidden
   float foam = patches(uv, u_m5.x, u_m5.y, footprint, FOAM_LAYER, FOAM_FIELD);
-  s.rho = mix(s.rho, s.rho * u_m5.z / max(u_m0.x, 1e-3), foam);
+  s.rho = mix(s.rho, withMeanAlbedo(s.rho, u_m5.z), foam);
   s.f0 = mix(s.f0, 0.0, foam);
   relief *= 1.0 - foam;
 #endif
@@ -209,7 +213,7 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   vec2 d = along - pitch * floor(along / max(pitch, vec2(1e-9)) + 0.5);
   vec2 on = (1.0 - smoothstep(half_w - footprint, half_w + footprint, abs(d))) * step(1e-9, pitch);
   slope -= on * u_m6.w * PI / u_m6.z * sin(PI * clamp(d / u_m6.z, -0.5, 0.5));
-  s.rho = mix(s.rho, s.rho * u_m7.x / max(u_m0.x, 1e-3), max(on.x, on.y));
+  s.rho = mix(s.rho, withMeanAlbedo(s.rho, u_m7.x), max(on.x, on.y));
 #endif
 #if RELIEF || SEAMS
   s.n = normalize(n - slope.x * t_u - slope.y * cross(n, t_u));

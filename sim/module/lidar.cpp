@@ -84,9 +84,8 @@ double LidarLite::echo(const LidarTarget& t) {
 
 int LidarLite::measure(double t_s, const LidarTarget& target) {
   // An echo too weak is no return; the noise stream is drawn for every pulse all the same.
-  const double echo_m = std::isfinite(target.range_m) ? echo(target) : target.range_m;
-  last_echo_m_ = std::isfinite(echo_m) ? echo_m : 0.0;
-  const double true_range_m = std::isfinite(echo_m) ? echo_m : std::numeric_limits<double>::infinity();
+  const double true_range_m = std::isfinite(target.range_m) ? echo(target) : target.range_m;
+  last_echo_m_ = std::isfinite(true_range_m) ? true_range_m : 0.0;
   const LidarFaults& f = faults_;
   // The pulse travels what the faults make of the true range; the noise stream is drawn for
   // every reading, so a fault leaves the healthy readings' noise as it was.
