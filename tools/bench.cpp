@@ -183,7 +183,11 @@ void BM_TuneEvaluation(benchmark::State& state, const std::string& name) {
 class Recorder : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) times_us[r.benchmark_name()] = r.GetAdjustedRealTime() * unitToUs(r.time_unit);
+    // With --benchmark_repetitions a stage's time is its median (reported after its repetitions).
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
+      times_us[r.run_name.str()] = r.GetAdjustedRealTime() * unitToUs(r.time_unit);
+    }
     ConsoleReporter::ReportRuns(runs);
   }
   std::map<std::string, double> times_us;
