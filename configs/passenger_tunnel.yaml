@@ -23,8 +23,9 @@ module:
     power_mw: 8.0
     pitch_deg: 0.7
   camera:
-    # Batch speed: one rendered sample per 2×2 native pixels (4× less shading than native;
-    # one per binned pixel loses fine texture the dark floor depends on: README, "Speed"),
-    # motion blur in image space (the default).
-    render_samples_per_binned_px: 2
+    # Batch speed: one rendered sample per binned pixel, the static surfaces drawn from a
+    # surface cache (their noise baked once as the view passes, each pixel the mean of its
+    # footprint: README, "Speed"), motion blur in image space (the default).
+    render_samples_per_binned_px: 1
+    surface_cache: true
     motion_blur_px_per_sample: 4

@@ -6,6 +6,7 @@ add_library(tunnelsim_render
   motion_blur.cpp
   fog.cpp
   noise.cpp
+  surface_cache.cpp
   water.cpp
   scene_export.cpp
 )

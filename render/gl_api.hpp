@@ -37,7 +37,8 @@ namespace tunnelsim::render {
   X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv) X(PFNGLUSEPROGRAMPROC, UseProgram)     \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) X(PFNGLVIEWPORTPROC, Viewport)   \
   X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer) X(PFNGLUNIFORM1IPROC, Uniform1i) \
-  X(PFNGLUNIFORM1IVPROC, Uniform1iv) X(PFNGLUNIFORM1FVPROC, Uniform1fv)
+  X(PFNGLUNIFORM1IVPROC, Uniform1iv) X(PFNGLUNIFORM1FVPROC, Uniform1fv)                 \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri)
 
 /// One pointer per function, named without the `gl` prefix: `gl.DrawArrays(...)`.
 struct GlApi {

@@ -5,6 +5,7 @@
 
 #include "render/noise.hpp"
 #include "render/shaders.hpp"
+#include "render/surface_cache.hpp"
 #include "render/water.hpp"
 
 #include <algorithm>
@@ -76,14 +77,19 @@ GLuint link(const GlApi& gl, const char* vertex, const char* fragment) {
 struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
-      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts;
+      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts,
+      cache_map, cache_texels;
 };
 
 constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
                                GL_COLOR_ATTACHMENT3};
 
-/// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off), speckle.
-using ProgramKey = std::array<int, 7>;
+/// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off), speckle,
+/// drawn from a surface cache.
+using ProgramKey = std::array<int, 8>;
+
+/// The probe the surface cache reads the view from: this many pixels a side.
+constexpr int kProbeSide = 16;
 
 struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, laser_irradiance = 0, laser_response = 0, depth = 0;
@@ -94,6 +100,19 @@ struct Renderer::Gl {
   double fog_per_m = 0;  ///< the air's extinction (0: clear, no FOG in the shaders)
   double scene_length = 0;
   std::map<ProgramKey, Program> programs;
+
+  /// A material's surface cache: the fine grid the bake samples and its box means.
+  struct CacheSlot {
+    std::optional<CacheRegion> region;  ///< what the textures hold (none: nothing baked yet)
+    double baked_at_v = 0, swing_m = 0;   ///< the view's centre along v at the bake, and how far it strayed since
+    GLuint fine = 0, filtered = 0, fbo_fine = 0, fbo_filtered = 0, bake_program = 0;
+    GLint bake_params = -1, lattice_cell = -1, lattice_frac = -1;
+  };
+  std::array<CacheSlot, kMaxMaterials> caches;
+  SurfaceCacheShape cache_shape;
+  GLuint probe_fbo = 0, probe_color = 0, probe_depth = 0, probe_program = 0, filter_program = 0;
+  GLint probe_R = -1, probe_chunk = -1, probe_local = -1, probe_material = -1;
+  std::array<float, 4 * kProbeSide * kProbeSide> probe{};
 };
 
 namespace {
@@ -210,9 +229,11 @@ std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, c
 
 /// The specialisation of the fragment shader for one material under one set of lights.
 std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far,
-                          double fog_per_m) {
+                          double fog_per_m, bool cached = false, bool bake = false) {
   const bool wet = m.wet_fraction > 0;
   const std::pair<const char*, std::string> defines[] = {
+      {"SURFACE_CACHE", std::to_string(int(cached))},
+      {"BAKE", std::to_string(int(bake))},
       {"TEXTURE_OCTAVES", std::to_string(m.contrast != 0 ? m.octaves : 0)},
       {"RELIEF", std::to_string(int(m.relief_m > 0))},
       {"TILES", std::to_string(int(m.tile_size_m > 0))},
@@ -247,9 +268,52 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
   return out;
 }
 
+/// The material's own uniforms (what the fragment shader reads as u_m0 … u_m7, u_flow).
+void setMaterialUniforms(const GlApi& gl, GLuint program, const Material& m) {
+  auto u = [&](const char* name) { return gl.GetUniformLocation(program, name); };
+  gl.UseProgram(program);
+  gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
+  gl.Uniform4f(u("u_m1"), float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness));
+  gl.Uniform4f(u("u_m2"), float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo),
+              float(patchThreshold(m.wet_fraction, kWetLayer)));
+  gl.Uniform4f(u("u_m3"), float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f);
+  gl.Uniform4f(u("u_m4"), float(patchThreshold(m.worn_fraction, kWornLayer)), float(m.worn_scale_m),
+              float(m.worn_texture), 0.f);
+  gl.Uniform4f(u("u_m5"), float(patchThreshold(m.foam_fraction, kFoamLayer)), float(m.foam_scale_m),
+              float(m.foam_albedo), 0.f);
+  gl.Uniform4f(u("u_m6"), float(m.seam_pitch_m), float(m.seam_pitch_around_m), float(m.seam_width_m),
+              float(m.seam_height_m));
+  gl.Uniform4f(u("u_m7"), float(m.seam_albedo), 0.f, 0.f, 0.f);
+  gl.Uniform4f(u("u_flow"), float(m.flow_mps), float(m.flow_bank_share), float(m.flow_half_width_m), 0.f);
+}
+
+/// A material worth a surface cache: it stays put, and it has noise to bake.
+bool cacheable(const Material& m) {
+  return m.flow_mps == 0 && ((m.contrast != 0 && m.octaves > 0) || m.relief_m > 0);
+}
+
+/// A float texture of `width` × `height` texels, filtered bilinearly, with a framebuffer
+/// drawing into it.
+void floatTarget(const GlApi& gl, int width, int height, GLuint& texture, GLuint& fbo) {
+  gl.GenTextures(1, &texture);
+  gl.BindTexture(GL_TEXTURE_2D, texture);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.GenFramebuffers(1, &fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+  gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw GlError("Renderer: a surface cache's framebuffer is incomplete");
+  }
+}
+
 }  // namespace
 
-Renderer::Program& Renderer::program(int material, const Lighting& lighting, int lamps_near, int lamps_far) {
+Renderer::Program& Renderer::program(int material, const Lighting& lighting, int lamps_near, int lamps_far,
+                                     bool cached) {
   const GlApi& gl = context_->api();
   const Material& m = gl_->materials[material];
   if (gl_->lamps.intensity_w_sr <= 0) lamps_near = lamps_far = 0;
@@ -260,10 +324,11 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
                        lamps_near,
                        lamps_far,
                        projectorPattern(lighting),
-                       int(laserSpeckle(lighting))};
+                       int(laserSpeckle(lighting)),
+                       int(cached)};
   auto it = gl_->programs.find(key);
   if (it != gl_->programs.end()) return it->second;
-  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far, gl_->fog_per_m);
+  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far, gl_->fog_per_m, cached);
 
   const std::string vertex = fmt::format("#version 330 core\n#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex;
   const std::string fragment = "#version 330 core\n" + defines + shaders::kFragment;
@@ -289,21 +354,11 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.phase = u("u_phase");
   p.flow_phases = u("u_flow_phases");
   p.flow_shifts = u("u_flow_shifts");
+  p.cache_map = u("u_cache_map");
+  p.cache_texels = u("u_cache_texels");
 
-  gl.UseProgram(p.id);
-  gl.Uniform4f(u("u_m0"), float(m.albedo), float(m.contrast), float(m.grain_m), float(m.octaves));
-  gl.Uniform4f(u("u_m1"), float(m.relief_m), float(m.relief_scale_m), float(m.specular), float(m.roughness));
-  gl.Uniform4f(u("u_m2"), float(m.tile_size_m), float(m.grout_width_m), float(m.grout_albedo),
-              float(patchThreshold(m.wet_fraction, kWetLayer)));
-  gl.Uniform4f(u("u_m3"), float(m.wet_scale_m), float(m.wet_darkening), 0.f, 0.f);
-  gl.Uniform4f(u("u_m4"), float(patchThreshold(m.worn_fraction, kWornLayer)), float(m.worn_scale_m),
-              float(m.worn_texture), 0.f);
-  gl.Uniform4f(u("u_m5"), float(patchThreshold(m.foam_fraction, kFoamLayer)), float(m.foam_scale_m),
-              float(m.foam_albedo), 0.f);
-  gl.Uniform4f(u("u_m6"), float(m.seam_pitch_m), float(m.seam_pitch_around_m), float(m.seam_width_m),
-              float(m.seam_height_m));
-  gl.Uniform4f(u("u_m7"), float(m.seam_albedo), 0.f, 0.f, 0.f);
-  gl.Uniform4f(u("u_flow"), float(m.flow_mps), float(m.flow_bank_share), float(m.flow_half_width_m), 0.f);
+  setMaterialUniforms(gl, p.id, m);
+  gl.Uniform1i(u("u_cache"), 0);  // texture unit 0 (-1 location when not cached: ignored)
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
   gl.Uniform1f(u("u_fog"), float(gl_->fog_per_m));
   gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
@@ -313,9 +368,10 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   return gl_->programs.emplace(key, p).first->second;
 }
 
-Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, double far_m, GlBackend backend)
+Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, double far_m, GlBackend backend,
+                   bool surface_cache)
     : context_(createHeadlessContext(backend)), gl_(std::make_unique<Gl>()), intrinsics_(intrinsics),
-      near_m_(near_m), far_m_(far_m) {
+      near_m_(near_m), far_m_(far_m), surface_cache_(surface_cache) {
   const GlApi& gl = context_->api();
   if (scene.materials().size() > kMaxMaterials) {
     throw SceneError(fmt::format("Renderer: at most {} materials per scene", kMaxMaterials));
@@ -385,6 +441,20 @@ Renderer::~Renderer() {
   const GlApi& gl = context_->api();
   context_->makeCurrent();
   for (auto& [key, p] : gl_->programs) gl.DeleteProgram(p.id);
+  for (Gl::CacheSlot& c : gl_->caches) {
+    if (c.bake_program) gl.DeleteProgram(c.bake_program);
+    if (!c.fine) continue;
+    const GLuint textures[] = {c.fine, c.filtered}, fbos[] = {c.fbo_fine, c.fbo_filtered};
+    gl.DeleteTextures(2, textures);
+    gl.DeleteFramebuffers(2, fbos);
+  }
+  if (gl_->probe_program) {
+    gl.DeleteProgram(gl_->probe_program);
+    gl.DeleteProgram(gl_->filter_program);
+    gl.DeleteFramebuffers(1, &gl_->probe_fbo);
+    gl.DeleteTextures(1, &gl_->probe_color);
+    gl.DeleteRenderbuffers(1, &gl_->probe_depth);
+  }
   gl.DeleteFramebuffers(1, &gl_->fbo);
   gl.DeleteRenderbuffers(1, &gl_->depth);
   gl.DeleteTextures(1, &gl_->radiance);
@@ -407,6 +477,9 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
   }
+  const auto [view_x0, view_x1] = xSpanInView(T_world_camera, intrinsics_, far_m_, gl_->bounds);
+  std::array<bool, kMaxMaterials> cached{};
+  if (surface_cache_) cached = prepareCaches(T_world_camera, view_x0, view_x1);
   beginFrame(lighting.projector.has_value());
   gl.BindVertexArray(gl_->vao);
 
@@ -458,12 +531,11 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     if (pr.speckle_contrast > 0) speckle_cell_m = pr.speckle_cell_m;
   }
 
-  const auto [view_x0, view_x1] = xSpanInView(T_world_camera, intrinsics_, far_m_, gl_->bounds);
   for (const MaterialSpan& span : gl_->triangles.spans) {
     const auto [first, last] = gl_->triangles.along(span, view_x0, view_x1);
     if (first >= last) continue;
     const Material& m = gl_->materials[span.material];
-    const Program& p = program(span.material, lighting, lamp_count, far_lamp_count);
+    const Program& p = program(span.material, lighting, lamp_count, far_lamp_count, cached[span.material]);
     gl.UseProgram(p.id);
     gl.UniformMatrix3fv(p.R_camera_world, 1, GL_FALSE, R_camera_world.data());
     gl.Uniform1i(p.camera_chunk, camera_x.chunk);
@@ -496,10 +568,129 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     gl.Uniform1iv(p.lattice_cell, kNoiseFields, anchored.cell);
     gl.Uniform1fv(p.lattice_frac, kNoiseFields, anchored.frac);
     gl.Uniform2f(p.phase, float(phaseIn(origin_m, m.tile_size_m)), float(phaseIn(origin_m, m.seam_pitch_m)));
+    if (cached[span.material]) {
+      const Gl::CacheSlot& c = gl_->caches[span.material];
+      const double tau = texelPitch(c.region->bucket);
+      gl.BindTexture(GL_TEXTURE_2D, c.filtered);
+      gl.Uniform4f(p.cache_map, float(c.region->i0 * tau - camera.x()), float(c.region->j0 * tau), float(1.0 / tau), 0.f);
+      gl.Uniform2f(p.cache_texels, float(gl_->cache_shape.width), float(gl_->cache_shape.height));
+    }
     gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
   }
 
   readTargets(into, lighting.projector.has_value());
+}
+
+std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Eigen::Isometry3d& T_world_camera,
+                                                                  double view_x0, double view_x1) {
+  const GlApi& gl = context_->api();
+  context_->makeCurrent();
+  if (!gl_->probe_program) {
+    const std::string vertex = fmt::format("#version 330 core\n#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex;
+    gl_->probe_program = link(gl, vertex.c_str(), (std::string("#version 330 core\n") + shaders::kProbe).c_str());
+    auto u = [&](const char* name) { return gl.GetUniformLocation(gl_->probe_program, name); };
+    gl_->probe_R = u("u_R_camera_world");
+    gl_->probe_chunk = u("u_camera_chunk");
+    gl_->probe_local = u("u_camera_local");
+    gl_->probe_material = u("u_material");
+    gl.UseProgram(gl_->probe_program);
+    gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
+                float(intrinsics_.cy));
+    gl.Uniform2f(u("u_size"), float(intrinsics_.width), float(intrinsics_.height));
+    gl.Uniform2f(u("u_near_far"), float(near_m_), float(far_m_));
+    floatTarget(gl, kProbeSide, kProbeSide, gl_->probe_color, gl_->probe_fbo);
+    gl.GenRenderbuffers(1, &gl_->probe_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, gl_->probe_depth);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, kProbeSide, kProbeSide);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->probe_depth);
+    const std::string fill = std::string("#version 330 core\n") + shaders::kFullScreen;
+    gl_->filter_program = link(gl, fill.c_str(), (std::string("#version 330 core\n") + shaders::kBoxFilter).c_str());
+  }
+  // The probe: the same view, 16 × 16 pixels, each its surface coordinates and material.
+  gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->probe_fbo);
+  gl.DrawBuffers(1, kOutputs);
+  gl.Viewport(0, 0, kProbeSide, kProbeSide);
+  const float nothing[4] = {0.f, 0.f, 0.f, 0.f};
+  gl.ClearBufferfv(GL_COLOR, 0, nothing);
+  gl.Clear(GL_DEPTH_BUFFER_BIT);
+  gl.BindVertexArray(gl_->vao);
+  gl.UseProgram(gl_->probe_program);
+  const Eigen::Vector3d camera = T_world_camera.translation();
+  const Chunked camera_x = chunked(camera.x());
+  const float camera_local[3] = {camera_x.offset, float(camera.y()), float(camera.z())};
+  const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
+  gl.UniformMatrix3fv(gl_->probe_R, 1, GL_FALSE, R_camera_world.data());
+  gl.Uniform1i(gl_->probe_chunk, camera_x.chunk);
+  gl.Uniform3fv(gl_->probe_local, 1, camera_local);
+  for (const MaterialSpan& span : gl_->triangles.spans) {
+    const auto [first, last] = gl_->triangles.along(span, view_x0, view_x1);
+    if (first >= last) continue;
+    gl.Uniform1f(gl_->probe_material, float(span.material));
+    gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
+  }
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl.ReadPixels(0, 0, kProbeSide, kProbeSide, GL_RGBA, GL_FLOAT, gl_->probe.data());
+
+  std::array<bool, kMaxMaterials> cached{};
+  const double render_px = double(intrinsics_.width) / kProbeSide;
+  for (size_t m = 0; m < gl_->materials.size(); ++m) {
+    if (!cacheable(gl_->materials[m])) continue;
+    const auto view = viewFromProbe(gl_->probe.data(), kProbeSide, int(m), camera.x(), render_px);
+    if (!view) continue;
+    Gl::CacheSlot& slot = gl_->caches[m];
+    const double v_centre = 0.5 * (view->v_min + view->v_max);
+    slot.swing_m = std::max(slot.swing_m, std::abs(v_centre - slot.baked_at_v));
+    if (!slot.region || !covers(*slot.region, *view, gl_->cache_shape)) {
+      const auto region = regionFor(*view, gl_->cache_shape, slot.region, slot.region ? slot.swing_m : 0.0);
+      if (!region) continue;
+      slot.region = region;
+      slot.baked_at_v = v_centre;
+      slot.swing_m = 0;
+      bake(int(m));
+    }
+    cached[m] = true;
+  }
+  return cached;
+}
+
+void Renderer::bake(int material) {
+  const GlApi& gl = context_->api();
+  const Material& m = gl_->materials[material];
+  Gl::CacheSlot& c = gl_->caches[material];
+  const SurfaceCacheShape& shape = gl_->cache_shape;
+  if (!c.fine) {
+    floatTarget(gl, shape.width, shape.height, c.fine, c.fbo_fine);
+    floatTarget(gl, shape.width, shape.height, c.filtered, c.fbo_filtered);
+    const std::string fill = std::string("#version 330 core\n") + shaders::kFullScreen;
+    const std::string fields =
+        "#version 330 core\n" + shaderDefines(m, Lighting{}, 0, 0, 0.0, false, true) + shaders::kFragment;
+    c.bake_program = link(gl, fill.c_str(), fields.c_str());
+    setMaterialUniforms(gl, c.bake_program, m);
+    c.bake_params = gl.GetUniformLocation(c.bake_program, "u_bake");
+    c.lattice_cell = gl.GetUniformLocation(c.bake_program, "u_lattice_cell");
+    c.lattice_frac = gl.GetUniformLocation(c.bake_program, "u_lattice_frac");
+  }
+  const int bucket = c.region->bucket;
+  const double tau = texelPitch(bucket), u0 = c.region->i0 * tau, v0 = c.region->j0 * tau;
+  gl.Disable(GL_DEPTH_TEST);
+  gl.Viewport(0, 0, shape.width, c.region->rows);
+  // The fine grid, its noise band-limited to half a pixel (as a render of twice the
+  // resolution would draw it) ...
+  gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_fine);
+  gl.DrawBuffers(1, kOutputs);
+  gl.UseProgram(c.bake_program);
+  const Lattices anchored = lattices(m, 0.0, u0);
+  gl.Uniform1iv(c.lattice_cell, kNoiseFields, anchored.cell);
+  gl.Uniform1fv(c.lattice_frac, kNoiseFields, anchored.frac);
+  gl.Uniform4f(c.bake_params, float(tau), float(v0), float(0.5 * bucketFootprint(bucket)), 0.f);
+  gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  // ... then its means over each pixel-sized box.
+  gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_filtered);
+  gl.DrawBuffers(1, kOutputs);
+  gl.UseProgram(gl_->filter_program);
+  gl.BindTexture(GL_TEXTURE_2D, c.fine);
+  gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl.Enable(GL_DEPTH_TEST);
 }
 
 void Renderer::clearAndRead(RenderedView& into) {

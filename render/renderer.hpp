@@ -2,6 +2,7 @@
 // Draws what a pinhole camera sees of a scene: linear radiance (W·m⁻²·sr⁻¹) and depth, as floats.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <optional>
 #include <opencv2/core.hpp>
@@ -81,8 +82,12 @@ class Renderer {
   static constexpr int kLampsEachSide = 4;  ///< tunnel lamps drawn on either side of the nearest
 
   /// Creates its own headless GL context and uploads the scene; throws GlError / SceneError.
+  /// `surface_cache`: a static material seen square on is baked into a texture in its own
+  /// coordinates as the view passes (render/surface_cache.hpp) and each pixel fetches the
+  /// means of its footprint from it, instead of evaluating the noise: what lets one sample per
+  /// binned pixel keep the fine texture.
   Renderer(const Scene& scene, Intrinsics intrinsics, double near_m = 0.02, double far_m = 500.0,
-           GlBackend backend = GlBackend::Auto);
+           GlBackend backend = GlBackend::Auto, bool surface_cache = false);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -101,7 +106,11 @@ class Renderer {
  private:
   struct Gl;
   struct Program;
-  Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far);
+  Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far, bool cached);
+  /// What the view sees of each material, for the surface cache: a coarse render of surface
+  /// coordinates. Bakes each material that needs it; returns the materials drawn from a cache.
+  std::array<bool, kMaxMaterials> prepareCaches(const Eigen::Isometry3d& T_world_camera, double view_x0, double view_x1);
+  void bake(int material);
   /// Binds the context and targets and clears them.
   void beginFrame(bool laser_targets);
   void readTargets(RenderedView& into, bool laser_targets);
@@ -109,6 +118,7 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
   Intrinsics intrinsics_;
   double near_m_, far_m_;
+  bool surface_cache_;
 };
 
 }  // namespace tunnelsim::render

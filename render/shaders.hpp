@@ -85,11 +85,15 @@ in vec3 v_camera;
 in vec2 v_surface;
 in vec3 v_tangent;
 in float v_y;
+#if BAKE
+layout(location = 0) out vec4 o_fields;
+#else
 layout(location = 0) out float o_radiance;
 layout(location = 1) out float o_depth;
 #if PROJECTOR >= 0
 layout(location = 2) out float o_laser_irradiance;  // moves with the module
 layout(location = 3) out float o_laser_response;    // moves with the surface
+#endif
 #endif
 
 uint hash(uvec3 q) {
@@ -156,6 +160,7 @@ struct Surface {
   float f0;        // specular reflectance at normal incidence
   float alpha;     // specular roughness
   vec3 n;          // shading normal
+  float slope_var; // variance of the relief's slope within the pixel (a surface cache's; else 0)
 };
 
 // A patch field: 1 inside the patches that cover the share of the surface whose threshold is
@@ -168,20 +173,45 @@ float patches(vec2 uv, float level, float scale, float footprint, uint layer, in
 // weld bead): its relative texture kept.
 float withMeanAlbedo(float rho, float albedo) { return rho * albedo / max(u_m0.x, 1e-3); }
 
+// What of the surface a surface cache bakes: the share of its texture left (worn patches), its
+// reflectance with the texture, and the relief's noise gradient.
+float textureStrength(vec2 uv, float footprint) {
+#if WORN  // worn smooth in patches: the texture's contrast and relief mostly gone
+  return mix(1.0, u_m4.z, patches(uv, u_m4.x, u_m4.y, footprint, WORN_LAYER, WORN_FIELD));
+#else
+  return 1.0;
+#endif
+}
+float textureReflectance(vec2 uv, float footprint, float texture_strength) {
+  float rho = u_m0.x;
+#if TEXTURE_OCTAVES > 0
+  rho *= 1.0 + texture_strength * u_m0.y * fbm(uv, u_m0.z, TEXTURE_OCTAVES, footprint, 0u, TEXTURE_FIELD).x;
+#endif
+  return rho;
+}
+vec2 reliefNoise(vec2 uv, float footprint) { return fbm(uv, u_m1.y, 3, max(footprint, 1e-6), 20u, RELIEF_FIELD).yz; }
+
+#if SURFACE_CACHE
+uniform sampler2D u_cache;   // per texel: box means of reflectance, slope (u, v) and slope²
+uniform vec4 u_cache_map;    // texel (0, 0) from the camera's u and at v (m), texels per m, -
+uniform vec2 u_cache_texels;
+#endif
+
 Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   Surface s;
-  float texture_strength = 1.0;
-#if WORN  // worn smooth in patches: the texture's contrast and relief mostly gone
-  texture_strength = mix(1.0, u_m4.z, patches(uv, u_m4.x, u_m4.y, footprint, WORN_LAYER, WORN_FIELD));
-#endif
-  s.rho = u_m0.x;
-#if TEXTURE_OCTAVES > 0
-  s.rho *= 1.0 + texture_strength * u_m0.y * fbm(uv, u_m0.z, TEXTURE_OCTAVES, footprint, 0u, TEXTURE_FIELD).x;
+  s.slope_var = 0.0;
+#if SURFACE_CACHE
+  vec4 baked = texture(u_cache, ((uv - u_cache_map.xy) * u_cache_map.z + 0.5) / u_cache_texels);
+  s.rho = baked.x;
+  float relief = 1.0;  // the baked slope has the relief's height in it
+#else
+  float texture_strength = textureStrength(uv, footprint);
+  s.rho = textureReflectance(uv, footprint, texture_strength);
+  float relief = u_m1.x * texture_strength;
 #endif
   s.f0 = u_m1.z;
   s.alpha = max(u_m1.w, 0.01);
   s.n = n;
-  float relief = u_m1.x * texture_strength;
 #if TILES  // matte grout lines between glazed faces
   vec2 cell = (uv + vec2(u_phase.x, 0.0)) / u_m2.x;
   vec2 edge = min(fract(cell), 1.0 - fract(cell)) * u_m2.x;  // distance to the nearest grout centre line
@@ -204,8 +234,11 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   relief *= 1.0 - foam;
 #endif
   vec2 slope = vec2(0.0);  // of the height field along (u, v)
-#if RELIEF  // height field -> tilted normal, from the analytic gradient along the surface
-  slope += relief * fbm(uv, u_m1.y, 3, max(footprint, 1e-6), 20u, RELIEF_FIELD).yz;
+#if SURFACE_CACHE
+  slope += relief * baked.yz;
+  s.slope_var = relief * relief * max(baked.w - dot(baked.yz, baked.yz), 0.0);
+#elif RELIEF  // height field -> tilted normal, from the analytic gradient along the surface
+  slope += relief * reliefNoise(uv, footprint);
 #endif
 #if SEAMS  // weld beads: h = H·cos(π·d/w) across a bead of width w, d from its centre line
   vec2 pitch = u_m6.xy, half_w = vec2(0.5 * u_m6.z);
@@ -215,7 +248,7 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   slope -= on * u_m6.w * PI / u_m6.z * sin(PI * clamp(d / u_m6.z, -0.5, 0.5));
   s.rho = mix(s.rho, withMeanAlbedo(s.rho, u_m7.x), max(on.x, on.y));
 #endif
-#if RELIEF || SEAMS
+#if RELIEF || SEAMS || SURFACE_CACHE
   s.n = normalize(n - slope.x * t_u - slope.y * cross(n, t_u));
 #endif
   s.rho = clamp(s.rho, 0.0, 1.0);
@@ -227,19 +260,30 @@ Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
 float shade(Surface s, vec3 v, vec3 l, float e_normal) {
   float cos_i = dot(s.n, l);
   if (cos_i <= 0.0) return 0.0;
+#if SURFACE_CACHE
+  // The pixel's facets scatter about its mean normal: to second order in their slopes the
+  // diffuse light falls by 1 − var/2, and a glaze's lobe widens as α² + var.
+  float brdf = s.rho / PI * (1.0 - 0.5 * s.slope_var);
+#if SPECULAR
+  brdf += ggx(s.n, v, l, s.f0, sqrt(s.alpha * s.alpha + s.slope_var));
+#endif
+#else
   float brdf = s.rho / PI;
 #if SPECULAR
   brdf += ggx(s.n, v, l, s.f0, s.alpha);
+#endif
 #endif
   return brdf * e_normal * cos_i;
 }
 
 #if PROJECTOR >= 0
-float projectorPattern(vec2 t) {
-  float pitch = u_sl_shape.x, sigma = u_sl_shape.y;
+// The pattern at t (tangent-plane units) as a pixel of `sigma` ≥ the dots' own σ sees it: its
+// light spread over the wider σ, none of it lost.
+float projectorPattern(vec2 t, float sigma) {
+  float pitch = u_sl_shape.x, spread = u_sl_shape.y / sigma;
 #if PROJECTOR == 2  // lines along the projector's y
   float du = t.x - pitch * floor(t.x / pitch + 0.5);
-  return exp(-du * du / (2.0 * sigma * sigma));
+  return spread * exp(-du * du / (2.0 * sigma * sigma));
 #else
   vec2 cell = floor(t / pitch + 0.5);
   vec2 centre = cell * pitch;
@@ -250,11 +294,26 @@ float projectorPattern(vec2 t) {
   brightness = 0.5 + unit(hash(uvec3(h, 3u, 4u)));
 #endif
   vec2 d = t - centre;
-  return brightness * exp(-dot(d, d) / (2.0 * sigma * sigma));
+  return brightness * spread * spread * exp(-dot(d, d) / (2.0 * sigma * sigma));
 #endif
 }
 #endif
 
+#if BAKE
+// A surface cache's fine grid: texel (i, j) samples the surface at ((i + ½)·τ, v0 + (j + ½)·τ)
+// from the region's origin (where the lattices are anchored), its noise band-limited as a
+// render of twice the cache's pixel resolution would have it.
+uniform vec4 u_bake;  // τ (m), v0 (m), the noise's footprint (m), -
+void main() {
+  vec2 uv = vec2(gl_FragCoord.x * u_bake.x, u_bake.y + gl_FragCoord.y * u_bake.x);
+  float texture_strength = textureStrength(uv, u_bake.z);
+  vec2 slope = vec2(0.0);
+#if RELIEF
+  slope = u_m1.x * texture_strength * reliefNoise(uv, u_bake.z);
+#endif
+  o_fields = vec4(textureReflectance(uv, u_bake.z, texture_strength), slope, dot(slope, slope));
+}
+#else
 void main() {
   float footprint = max(length(dFdx(v_offset)), length(dFdy(v_offset)));
   vec3 n = normalize(v_normal);
@@ -273,6 +332,7 @@ void main() {
   s.f0 = wa * a.f0 + wb * b.f0;
   s.alpha = wa * a.alpha + wb * b.alpha;
   s.n = normalize(wa * a.n + wb * b.n);
+  s.slope_var = 0.0;
 #else
   Surface s = surfaceAt(v_surface, n, t_u, footprint);
 #endif
@@ -312,7 +372,7 @@ void main() {
     float inv = inversesqrt(dot(to_light, to_light));
     far += to_light * (inv * inv * inv);
   }
-  radiance += s.rho / PI * u_lamp_intensity * max(dot(s.n, far), 0.0);
+  radiance += s.rho / PI * u_lamp_intensity * max(dot(s.n, far), 0.0) * (1.0 - 0.5 * s.slope_var);
 #endif
 #if PROJECTOR >= 0
   o_laser_irradiance = 0.0;
@@ -324,7 +384,12 @@ void main() {
       vec3 to_light = u_sl_pos - v_offset;
       float d2 = dot(to_light, to_light);
       float sigma = u_sl_shape.y;
-      float laser = u_sl_shape.w * projectorPattern(t) + u_sl_extra.x * exp(-dot(t, t) / (2.0 * sigma * sigma));
+#if SURFACE_CACHE  // a pixel as wide as a dot: the dots' light averaged over it (σ² + side²/12), not sampled at its centre
+      float side = footprint * inversesqrt(d2);
+      sigma = sqrt(sigma * sigma + side * side / 12.0);
+#endif
+      float zero_order = u_sl_extra.x * ((u_sl_shape.y * u_sl_shape.y) / (sigma * sigma));
+      float laser = u_sl_shape.w * projectorPattern(t, sigma) + zero_order * exp(-dot(t, t) / (2.0 * sigma * sigma));
       float response = shade(s, view, to_light * inversesqrt(d2), 1.0);
 #if LASER_SPECKLE  // coherent light on a rough surface: a grain fixed to the surface
       response *= max(0.0, 1.0 + u_sl_extra.z / NOISE_STD * valueNoise(vec2(u_lattice_frac[SPECKLE_FIELD], 0.0) + v_surface / u_sl_extra.y,
@@ -349,6 +414,39 @@ void main() {
   o_radiance = radiance;
   o_depth = v_camera.z;
 }
+#endif
+)";
+
+// A full-screen triangle, for the passes that write a surface cache.
+inline constexpr const char* kFullScreen = R"(
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(2.0 * p - 1.0, 0.0, 1.0);
+}
+)";
+
+// A surface cache's box filter: texel (i, j) the mean of the fine grid's texels i − 2 … i + 1,
+// j − 2 … j + 1 (a pixel's side, centred at (i·τ, j·τ)), as four bilinear fetches at the
+// centres of its 2×2 quads.
+inline constexpr const char* kBoxFilter = R"(
+uniform sampler2D u_fine;
+out vec4 o_mean;
+void main() {
+  vec2 texel = 1.0 / vec2(textureSize(u_fine, 0));
+  vec2 c = gl_FragCoord.xy - 0.5;
+  o_mean = 0.25 * (texture(u_fine, (c + vec2(-1.0, -1.0)) * texel) + texture(u_fine, (c + vec2(1.0, -1.0)) * texel) +
+                   texture(u_fine, (c + vec2(-1.0, 1.0)) * texel) + texture(u_fine, (c + vec2(1.0, 1.0)) * texel));
+}
+)";
+
+// A probe of what a view sees: per pixel its surface coordinates (u from the camera's x, v),
+// depth and material (+1; 0 where nothing).
+inline constexpr const char* kProbe = R"(
+uniform float u_material;
+in vec3 v_camera;
+in vec2 v_surface;
+out vec4 o_probe;
+void main() { o_probe = vec4(v_surface, v_camera.z, u_material + 1.0); }
 )";
 
 }  // namespace tunnelsim::render::shaders

@@ -13,7 +13,7 @@ surfaces:
 materials:
   textured_concrete:
     albedo: 0.30
-    contrast: 0.39
+    contrast: 0.42
     grain_m: 0.0015
     octaves: 7
     relief_m: 0.0003

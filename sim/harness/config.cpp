@@ -257,6 +257,7 @@ void bind(Binder& b, CameraOptions& c) {
   b.field("conversion_gain_dn_per_e", c.conversion_gain_dn_per_e, Bounds::positive());
   b.field("adc_bits", c.adc_bits, Bounds::between(8, 12));
   b.field("render_samples_per_binned_px", c.render_samples_per_binned_px, Bounds::between(1, 16));
+  b.field("surface_cache", c.surface_cache);
   b.choice("motion_blur", c.motion_blur, {{"image", MotionBlurMethod::Image}, {"renders", MotionBlurMethod::Renders}});
   b.field("motion_blur_px_per_sample", c.motion_blur_px_per_sample, Bounds::positive());
   b.field("motion_blur_max_samples", c.motion_blur_max_samples, Bounds::between(1, 64));

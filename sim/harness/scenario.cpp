@@ -69,7 +69,8 @@ Scenario::Scenario(ScenarioConfig config)
     throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
                                     t.start_x_m, end_x, scene_.length()));
   }
-  renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics());
+  renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics(), 0.02, 500.0, render::GlBackend::Auto,
+                                                 config_.module.camera.surface_cache);
   for (const render::Material& m : scene_.materials()) {
     foam_levels_.push_back(render::patchThreshold(m.foam_fraction, render::kFoamLayer));
   }

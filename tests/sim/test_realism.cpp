@@ -252,10 +252,14 @@ namespace tunnelsim::sim {
 namespace {
 
 /// The dark floor of the field test (lamps only, exposure at its 9.5 ms cap): the radiance over
-/// one exposure by the given motion-blur method, and with no blur at all.
+/// one exposure by the given motion-blur method, and with no blur at all. Drawn at 2×2 samples
+/// per binned pixel without a surface cache, or (`cached`) as the batches draw it, one sample
+/// per binned pixel from the cache.
 cv::Mat darkFloorExposure(MotionBlurMethod method, int max_samples = 16,
-                          LightingPreset lighting = LightingPreset::NoLeds) {
+                          LightingPreset lighting = LightingPreset::NoLeds, bool cached = false) {
   ScenarioConfig c = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
+  c.module.camera.render_samples_per_binned_px = cached ? 1 : 2;
+  c.module.camera.surface_cache = cached;
   c.module.lighting = lighting;
   c.module.structured_light.power_mw = 5.0;
   c.trajectory.distance_m = 3.0;
@@ -298,6 +302,17 @@ TEST(Realism, ImageSpaceMotionBlurLeavesTheLaserPatternSharpAndBlursItsSpeckle) 
   EXPECT_GT(no_blur_error, 3 * blur_error);
 }
 
+TEST(Realism, ImageSpaceMotionBlurHoldsAtOneCachedSamplePerBinnedPixel) {
+  // The batches' drawing: the blur spans about two pixels there. Measured: 1.54 % against 4.04 %
+  // without blur (the cache's pixels are box means, smoother than 2×2 point samples: less for
+  // the blur to do, and a two-pixel box is a coarser kernel).
+  const cv::Mat reference = darkFloorExposure(MotionBlurMethod::Renders, 16, LightingPreset::NoLeds, true);
+  const double blur_error = relativeRms(darkFloorExposure(MotionBlurMethod::Image, 16, LightingPreset::NoLeds, true), reference);
+  const double no_blur_error = relativeRms(darkFloorExposure(MotionBlurMethod::Image, 1, LightingPreset::NoLeds, true), reference);
+  EXPECT_LT(blur_error, 0.02);
+  EXPECT_GT(no_blur_error, 2 * blur_error);
+}
+
 }  // namespace
 }  // namespace tunnelsim::sim
 
@@ -305,9 +320,7 @@ namespace tunnelsim::sim {
 namespace {
 
 TEST(ContactSheet, TakesRenderedViewsOfAnyResolution) {
-  // The README's example: the passenger tunnel renders 128² for its 64² sensor.
-  ScenarioConfig c = loadScenario(test::sourcePath("configs/passenger_tunnel.yaml"));
-  ASSERT_EQ(c.module.camera.render_samples_per_binned_px, 2);
+  // The rendered view beside the 64² frame may be drawn at any resolution.
   SheetCell cell;
   cell.surface = "floor";
   cell.lighting = "leds";

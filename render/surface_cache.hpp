@@ -1,0 +1,60 @@
+#pragma once
+// Where a surface cache goes: a static material's texture and relief baked once, in the
+// surface's own coordinates, as the module passes over it, instead of evaluating the noise
+// afresh in every frame (each point of a floor stays in view for ~130 frames of a walk).
+// This part decides what to bake; the renderer bakes it (render/renderer.cpp).
+
+#include <cstdint>
+#include <optional>
+
+namespace tunnelsim::render {
+
+/// What a view sees of one material, from a coarse probe render: its extent in surface
+/// coordinates (m) and the footprint of one rendered pixel on it.
+struct ViewOnSurface {
+  double u_min, u_max, v_min, v_max;
+  double footprint_m;  ///< one pixel's side on the surface (the view square on to it)
+};
+
+/// A baked region: texel (i, j) of the cache holds the surface's fields averaged over a
+/// pixel-sized box centred at u = (i0 + i)·τ, v = (j0 + j)·τ, τ = a quarter of the bucket's
+/// footprint. Footprints are quantised to 2^(1/16) steps, so the fields at a texel are a
+/// function of the texel alone, whenever and from wherever it was baked.
+struct CacheRegion {
+  int bucket = 0;
+  int64_t i0 = 0, j0 = 0;
+  int rows = 0;  ///< baked along v (at most the shape's height)
+};
+
+struct SurfaceCacheShape {
+  int width = 4096, height = 1024;  ///< texels
+  int margin = 4;                   ///< texels kept clear of the view at each edge (the box filter's reach and more)
+  int slack = 32;                   ///< texels at least of room beside the view along v
+};
+
+/// The bucket of a footprint, and the footprint of a bucket.
+int footprintBucket(double footprint_m);
+double bucketFootprint(int bucket);
+/// The texel pitch of a bucket: a quarter of its footprint.
+double texelPitch(int bucket);
+
+/// Whether `region` holds all of `view` (with the shape's margins) at a footprint within one
+/// bucket step of its own.
+bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape);
+
+/// A region for `view` with most of the room ahead along u: three quarters of it ahead of the
+/// view when it left `previous` towards +u, a quarter behind (mirrored towards −u, centred
+/// without a previous). Along v only the rows the view needs, with room beside it for twice
+/// `swing_m`, how far it strayed along v while `previous` held it (a hover's rocking: the
+/// region grows until the swing stays inside). Nothing when the view does not fit.
+std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCacheShape& shape,
+                                     const std::optional<CacheRegion>& previous, double swing_m = 0.0);
+
+/// What a probe render saw of `material`: `probe` holds side × side pixels of (u from the
+/// camera's u, v, depth, material + 1), each probe pixel `render_px` rendered pixels wide.
+/// Nothing unless the material fills enough of the probe to measure its footprint, and is seen
+/// square on: the footprint the same (within 25 %) along u and v and across the view.
+std::optional<ViewOnSurface> viewFromProbe(const float* probe, int side, int material, double camera_u,
+                                           double render_px);
+
+}  // namespace tunnelsim::render

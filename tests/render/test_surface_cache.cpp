@@ -1,0 +1,186 @@
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "render/renderer.hpp"
+#include "render/surface_cache.hpp"
+#include "sim/harness/config.hpp"
+#include "sim/world/trajectory.hpp"
+#include "support.hpp"
+
+namespace tunnelsim::render {
+namespace {
+
+// A surface cache bakes a static surface's noise once, in its own coordinates, and each pixel
+// fetches the means over its footprint. Its one promise: at one sample per binned pixel it
+// draws what the sensor's binned pixel collects of the surface, as rendering every native
+// pixel and binning them does; one plain sample per binned pixel does not.
+
+constexpr double kFocalPx = 2666.67;  // 16 mm over 6 µm pixels
+constexpr double kHeight = 1.45;      // camera over the floor, as the field's carrier held it
+
+Scene passengerTunnel() { return buildScene(sim::loadSceneOptions(test::sourcePath("scenes/passenger_tunnel.yaml"))); }
+
+Eigen::Isometry3d overTheFloor(double x) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = sim::Trajectory::restRotation(sim::Facing::Floor);
+  T.translation() = Eigen::Vector3d(x, 0.1, kHeight);
+  return T;
+}
+
+/// A 64² image of the floor: drawn at `samples` per binned pixel (binned back to 64²).
+cv::Mat binnedFloor(const Scene& scene, int samples, bool cache, const Eigen::Isometry3d& T, const Lighting& light) {
+  const int side = 64 * samples;
+  Renderer renderer(scene, Intrinsics::centred(side, kFocalPx * side / 256.0), 0.02, 500.0, GlBackend::Auto, cache);
+  const cv::Mat radiance = renderer.render(T, light).radiance;
+  cv::Mat binned;
+  cv::resize(radiance, binned, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+  return binned;
+}
+
+/// RMS of the difference against the reference's std: 0 is the same image.
+double relativeRms(const cv::Mat& a, const cv::Mat& reference) {
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(reference, mean, stddev);
+  return cv::norm(a, reference, cv::NORM_L2) / std::sqrt(double(a.total())) / stddev[0];
+}
+
+/// The LEDs beside the lens, and a tunnel lamp 3 m along the ceiling: grazing light on the
+/// relief.
+Lighting ledsAndALamp(const Eigen::Isometry3d& T) {
+  Lighting l;
+  for (double y : {-0.04, 0.04}) {
+    SpotLight s;
+    s.p_world = T * Eigen::Vector3d(0, y, 0);
+    s.axis_world = T.linear().col(2);
+    s.intensity_w_sr = 0.2;
+    l.spots.push_back(s);
+  }
+  SpotLight lamp;
+  lamp.p_world = T.translation() + Eigen::Vector3d(3.0, 0, 1.4);
+  lamp.axis_world = -Eigen::Vector3d::UnitZ();
+  lamp.intensity_w_sr = 5.0;
+  lamp.cos_exponent = 0.0;
+  l.spots.push_back(lamp);
+  return l;
+}
+
+TEST(SurfaceCache, ABinnedPixelOfTheCacheIsWhatEveryNativePixelBinnedGives) {
+  const Scene scene = passengerTunnel();
+  const Eigen::Isometry3d T = overTheFloor(20.0);
+  for (const Lighting& light : {Lighting{1.0, {}, std::nullopt}, ledsAndALamp(T)}) {
+    const cv::Mat reference = binnedFloor(scene, 4, false, T, light);  // every native pixel
+    const double cached = relativeRms(binnedFloor(scene, 1, true, T, light), reference);
+    const double plain = relativeRms(binnedFloor(scene, 1, false, T, light), reference);
+    const double batches_before = relativeRms(binnedFloor(scene, 2, false, T, light), reference);
+    // Measured: 0.197–0.199 cached, 0.395–0.399 plain, 0.203–0.205 with 2×2 samples.
+    EXPECT_LT(cached, 0.25) << "one cached sample per binned pixel against 16 native pixels binned";
+    EXPECT_LT(cached, 0.6 * plain) << "one plain sample per binned pixel: " << plain;
+    EXPECT_LT(cached, batches_before + 0.03) << "2×2 plain samples per binned pixel: " << batches_before;
+    cv::Scalar m_cached = cv::mean(binnedFloor(scene, 1, true, T, light)), m_reference = cv::mean(reference);
+    EXPECT_NEAR(m_cached[0] / m_reference[0], 1.0, 0.01);
+  }
+}
+
+TEST(SurfaceCache, AnObliqueViewIsDrawnWithoutIt) {
+  // Looking along the tunnel the footprint grows with range: no one box fits, so the view is
+  // drawn from the noise itself, exactly as without a cache.
+  const Scene scene = passengerTunnel();
+  const double theta = 1.2;  // from straight down, towards +x: the floor 3.7 m ahead, at 69°
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d x_c(0, 1, 0), z_c(std::sin(theta), 0, -std::cos(theta));
+  T.linear().col(0) = x_c;
+  T.linear().col(1) = z_c.cross(x_c);
+  T.linear().col(2) = z_c;
+  T.translation() = Eigen::Vector3d(20.0, 0.1, kHeight);
+  const Lighting light{1.0, {}, std::nullopt};
+  const Intrinsics k = Intrinsics::centred(64, kFocalPx / 4);
+  Renderer cached(scene, k, 0.02, 500.0, GlBackend::Auto, true), plain(scene, k);
+  const cv::Mat a = cached.render(T, light).radiance, b = plain.render(T, light).radiance;
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+}
+
+TEST(SurfaceCache, FootprintsAreQuantisedToSixteenthsOfAnOctave) {
+  for (double f : {0.9e-3, 1.8e-3, 2.2e-3, 0.05}) {
+    const int b = footprintBucket(f);
+    EXPECT_NEAR(std::log2(bucketFootprint(b) / f), 0.0, 0.5 / 16 + 1e-12);
+    EXPECT_DOUBLE_EQ(texelPitch(b), bucketFootprint(b) / 4);
+  }
+}
+
+TEST(SurfaceCache, ARegionLeavesTheRoomAheadOfAMovingView) {
+  const SurfaceCacheShape shape;
+  ViewOnSurface view{10.0, 10.15, -0.05, 0.1, 2.2e-3};
+  const auto first = regionFor(view, shape, std::nullopt);
+  ASSERT_TRUE(first);
+  EXPECT_TRUE(covers(*first, view, shape));
+  const double tau = texelPitch(first->bucket);
+  // Walking on towards +u the region lasts until the view reaches its far end ...
+  ViewOnSurface ahead = view;
+  ahead.u_min += 0.5;
+  ahead.u_max += 0.5;
+  EXPECT_TRUE(covers(*first, ahead, shape));
+  ahead.u_min += 1.0;
+  ahead.u_max += 1.0;
+  ASSERT_FALSE(covers(*first, ahead, shape));
+  // ... and the next puts three quarters of its room ahead of the view, a quarter behind.
+  const auto next = regionFor(ahead, shape, first);
+  ASSERT_TRUE(next);
+  EXPECT_TRUE(covers(*next, ahead, shape));
+  const double room = (shape.width - 1 - 2 * shape.margin) * tau - (ahead.u_max - ahead.u_min);
+  EXPECT_NEAR(ahead.u_min - (next->i0 + shape.margin) * tau, room / 4, 3 * tau);
+  ViewOnSurface back = ahead;  // a step back (a hover's rocking) stays inside
+  back.u_min -= 0.2;
+  back.u_max -= 0.2;
+  EXPECT_TRUE(covers(*next, back, shape));
+  // A footprint a step off still uses the bucket (no baking afresh at a bucket's edge); two
+  // steps off does not.
+  ViewOnSurface nearer = ahead;
+  nearer.footprint_m *= std::exp2(0.9 / 16);
+  EXPECT_TRUE(covers(*next, nearer, shape));
+  nearer.footprint_m *= std::exp2(1.0 / 16);
+  EXPECT_FALSE(covers(*next, nearer, shape));
+  // A view that strayed 10 cm along v while the last region held it (a hover's rocking) gets
+  // rows for twice that on either side; a walk's view, the least.
+  const auto rocking = regionFor(ahead, shape, next, 0.1);
+  ASSERT_TRUE(rocking);
+  const double view_rows = (ahead.v_max - ahead.v_min) / tau;
+  EXPECT_NEAR(rocking->rows, view_rows + 2 * shape.margin + 2 * (2 * 0.1 / tau), 3.0);
+  EXPECT_NEAR(next->rows, view_rows + 2 * shape.margin + 2 * shape.slack, 3.0);
+  EXPECT_EQ(regionFor(ahead, shape, next, 10.0)->rows, shape.height);
+  // A view wider than the cache has no region.
+  EXPECT_FALSE(regionFor({0.0, 5.0, 0.0, 0.1, 2.2e-3}, shape, std::nullopt));
+}
+
+TEST(SurfaceCache, TheProbeGivesTheViewsExtentAndFootprint) {
+  constexpr int side = 16;
+  const double render_px = 4.0, footprint = 2e-3;
+  std::array<float, 4 * side * side> probe{};
+  auto fill = [&](double slant) {  // a plane seen square on (slant 0) or with a footprint growing across it
+    for (int y = 0; y < side; ++y) {
+      for (int x = 0; x < side; ++x) {
+        float* p = &probe[4 * (y * side + x)];
+        const double stretch = 1.0 + slant * x;
+        p[0] = float((x - 7.5) * render_px * footprint * stretch);
+        p[1] = float(0.3 + (y - 7.5) * render_px * footprint);
+        p[2] = 1.45f;
+        p[3] = 1.0f;  // material 0
+      }
+    }
+  };
+  fill(0.0);
+  const auto view = viewFromProbe(probe.data(), side, 0, 100.0, render_px);
+  ASSERT_TRUE(view);
+  EXPECT_NEAR(view->footprint_m, footprint, 1e-9);
+  EXPECT_NEAR(view->u_min, 100.0 - 8.5 * render_px * footprint, 1e-6);
+  EXPECT_NEAR(view->v_max, 0.3 + 8.5 * render_px * footprint, 1e-6);
+  EXPECT_FALSE(viewFromProbe(probe.data(), side, 1, 100.0, render_px)) << "a material it did not see";
+  fill(0.05);  // the footprint 1.75× wider at one edge than at the other
+  EXPECT_FALSE(viewFromProbe(probe.data(), side, 0, 100.0, render_px));
+}
+
+}  // namespace
+}  // namespace tunnelsim::render
