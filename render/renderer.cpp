@@ -78,7 +78,7 @@ struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
       far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts,
-      cache_map, cache_texels;
+      cache_map;
 };
 
 constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
@@ -90,6 +90,40 @@ using ProgramKey = std::array<int, 8>;
 
 /// The probe the surface cache reads the view from: this many pixels a side.
 constexpr int kProbeSide = 16;
+
+namespace {
+
+/// Vertex positions go to the GPU as a chunk index along x and a float offset within it.
+constexpr double kChunkM = 16.0;
+
+struct Chunked {
+  int chunk;
+  float offset;
+};
+Chunked chunked(double x) {
+  const double chunk = std::clamp(std::floor(x / kChunkM), -2e9, 2e9);  // 3·10¹⁰ m either way
+  return {int(chunk), float(x - chunk * kChunkM)};
+}
+
+}  // namespace
+
+/// Where the vertex shader puts the camera (u_camera_chunk, u_camera_local, u_R_camera_world),
+/// worked out once a frame for every program that draws it.
+struct Renderer::Placement {
+  Eigen::Vector3d position;
+  Chunked x;
+  float local[3];
+  Eigen::Matrix3f R_camera_world;
+  explicit Placement(const Eigen::Isometry3d& T_world_camera)
+      : position(T_world_camera.translation()), x(chunked(position.x())),
+        local{x.offset, float(position.y()), float(position.z())},
+        R_camera_world(T_world_camera.linear().transpose().cast<float>()) {}
+  void set(const GlApi& gl, GLint R, GLint chunk, GLint camera_local) const {
+    gl.UniformMatrix3fv(R, 1, GL_FALSE, R_camera_world.data());
+    gl.Uniform1i(chunk, x.chunk);
+    gl.Uniform3fv(camera_local, 1, local);
+  }
+};
 
 struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, laser_irradiance = 0, laser_response = 0, depth = 0;
@@ -129,18 +163,6 @@ bool laserSpeckle(const Lighting& lighting) { return lighting.projector && light
 /// The projector's pattern, -1 when it is off.
 int projectorPattern(const Lighting& lighting) {
   return lighting.projector ? static_cast<int>(lighting.projector->pattern) : -1;
-}
-
-/// Vertex positions go to the GPU as a chunk index along x and a float offset within it.
-constexpr double kChunkM = 16.0;
-
-struct Chunked {
-  int chunk;
-  float offset;
-};
-Chunked chunked(double x) {
-  const double chunk = std::clamp(std::floor(x / kChunkM), -2e9, 2e9);  // 3·10¹⁰ m either way
-  return {int(chunk), float(x - chunk * kChunkM)};
 }
 
 /// The noise fields whose lattices the fragment shader places by the view's origin (it gets
@@ -287,6 +309,20 @@ void setMaterialUniforms(const GlApi& gl, GLuint program, const Material& m) {
   gl.Uniform4f(u("u_flow"), float(m.flow_mps), float(m.flow_bank_share), float(m.flow_half_width_m), 0.f);
 }
 
+/// A GLSL 3.30 source from its body.
+std::string glsl(const std::string& body) { return "#version 330 core\n" + body; }
+/// The vertex shader every scene-drawing program shares.
+std::string sceneVertexShader() { return glsl(fmt::format("#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex); }
+
+/// The camera's intrinsics and depth range (u_intrinsics, u_size, u_near_far) of a program.
+void setProjection(const GlApi& gl, GLuint program, const Intrinsics& k, double near_m, double far_m) {
+  auto u = [&](const char* name) { return gl.GetUniformLocation(program, name); };
+  gl.UseProgram(program);
+  gl.Uniform4f(u("u_intrinsics"), float(k.fx), float(k.fy), float(k.cx), float(k.cy));
+  gl.Uniform2f(u("u_size"), float(k.width), float(k.height));
+  gl.Uniform2f(u("u_near_far"), float(near_m), float(far_m));
+}
+
 /// A material worth a surface cache: it stays put, and it has noise to bake.
 bool cacheable(const Material& m) {
   return m.flow_mps == 0 && ((m.contrast != 0 && m.octaves > 0) || m.relief_m > 0);
@@ -330,10 +366,8 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   if (it != gl_->programs.end()) return it->second;
   const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far, gl_->fog_per_m, cached);
 
-  const std::string vertex = fmt::format("#version 330 core\n#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex;
-  const std::string fragment = "#version 330 core\n" + defines + shaders::kFragment;
   Program p;
-  p.id = link(gl, vertex.c_str(), fragment.c_str());
+  p.id = link(gl, sceneVertexShader().c_str(), glsl(defines + shaders::kFragment).c_str());
   auto u = [&](const char* name) { return gl.GetUniformLocation(p.id, name); };
   p.R_camera_world = u("u_R_camera_world");
   p.camera_chunk = u("u_camera_chunk");
@@ -355,16 +389,12 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.flow_phases = u("u_flow_phases");
   p.flow_shifts = u("u_flow_shifts");
   p.cache_map = u("u_cache_map");
-  p.cache_texels = u("u_cache_texels");
 
   setMaterialUniforms(gl, p.id, m);
   gl.Uniform1i(u("u_cache"), 0);  // texture unit 0 (-1 location when not cached: ignored)
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
   gl.Uniform1f(u("u_fog"), float(gl_->fog_per_m));
-  gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
-              float(intrinsics_.cy));
-  gl.Uniform2f(u("u_size"), float(intrinsics_.width), float(intrinsics_.height));
-  gl.Uniform2f(u("u_near_far"), float(near_m_), float(far_m_));
+  setProjection(gl, p.id, intrinsics_, near_m_, far_m_);
   return gl_->programs.emplace(key, p).first->second;
 }
 
@@ -477,18 +507,16 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
   }
+  // Everything is placed relative to the camera, in double precision here.
+  const Placement placement(T_world_camera);
+  const Eigen::Vector3d& camera = placement.position;
   const auto [view_x0, view_x1] = xSpanInView(T_world_camera, intrinsics_, far_m_, gl_->bounds);
   std::array<bool, kMaxMaterials> cached{};
-  if (surface_cache_) cached = prepareCaches(T_world_camera, view_x0, view_x1);
+  if (surface_cache_) cached = prepareCaches(placement, view_x0, view_x1);
   beginFrame(lighting.projector.has_value());
   gl.BindVertexArray(gl_->vao);
 
-  // Everything is placed relative to the camera, in double precision here.
-  const Eigen::Vector3d camera = T_world_camera.translation();
   const auto from_camera = [&](const Eigen::Vector3d& p) { return Eigen::Vector3f((p - camera).cast<float>()); };
-  const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
-  const Chunked camera_x = chunked(camera.x());
-  const float camera_local[3] = {camera_x.offset, float(camera.y()), float(camera.z())};
   float spot_pos[kMaxSpots][3], spot_axis[kMaxSpots][3], spot_beam[kMaxSpots][2];
   for (size_t s = 0; s < lighting.spots.size(); ++s) {
     const SpotLight& spot = lighting.spots[s];
@@ -537,9 +565,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     const Material& m = gl_->materials[span.material];
     const Program& p = program(span.material, lighting, lamp_count, far_lamp_count, cached[span.material]);
     gl.UseProgram(p.id);
-    gl.UniformMatrix3fv(p.R_camera_world, 1, GL_FALSE, R_camera_world.data());
-    gl.Uniform1i(p.camera_chunk, camera_x.chunk);
-    gl.Uniform3fv(p.camera_local, 1, camera_local);
+    placement.set(gl, p.R_camera_world, p.camera_chunk, p.camera_local);
     gl.Uniform1f(p.ambient, float(lighting.ambient_irradiance_w_m2));
     const GLsizei spots = GLsizei(lighting.spots.size());
     if (spots > 0) {
@@ -573,7 +599,6 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
       const double tau = texelPitch(c.region->bucket);
       gl.BindTexture(GL_TEXTURE_2D, c.filtered);
       gl.Uniform4f(p.cache_map, float(c.region->i0 * tau - camera.x()), float(c.region->j0 * tau), float(1.0 / tau), 0.f);
-      gl.Uniform2f(p.cache_texels, float(gl_->cache_shape.width), float(gl_->cache_shape.height));
     }
     gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
   }
@@ -581,30 +606,24 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   readTargets(into, lighting.projector.has_value());
 }
 
-std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Eigen::Isometry3d& T_world_camera,
-                                                                  double view_x0, double view_x1) {
+std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placement& placement, double view_x0,
+                                                                  double view_x1) {
   const GlApi& gl = context_->api();
   context_->makeCurrent();
   if (!gl_->probe_program) {
-    const std::string vertex = fmt::format("#version 330 core\n#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex;
-    gl_->probe_program = link(gl, vertex.c_str(), (std::string("#version 330 core\n") + shaders::kProbe).c_str());
+    gl_->probe_program = link(gl, sceneVertexShader().c_str(), glsl(shaders::kProbe).c_str());
     auto u = [&](const char* name) { return gl.GetUniformLocation(gl_->probe_program, name); };
     gl_->probe_R = u("u_R_camera_world");
     gl_->probe_chunk = u("u_camera_chunk");
     gl_->probe_local = u("u_camera_local");
     gl_->probe_material = u("u_material");
-    gl.UseProgram(gl_->probe_program);
-    gl.Uniform4f(u("u_intrinsics"), float(intrinsics_.fx), float(intrinsics_.fy), float(intrinsics_.cx),
-                float(intrinsics_.cy));
-    gl.Uniform2f(u("u_size"), float(intrinsics_.width), float(intrinsics_.height));
-    gl.Uniform2f(u("u_near_far"), float(near_m_), float(far_m_));
+    setProjection(gl, gl_->probe_program, intrinsics_, near_m_, far_m_);
     floatTarget(gl, kProbeSide, kProbeSide, gl_->probe_color, gl_->probe_fbo);
     gl.GenRenderbuffers(1, &gl_->probe_depth);
     gl.BindRenderbuffer(GL_RENDERBUFFER, gl_->probe_depth);
     gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, kProbeSide, kProbeSide);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->probe_depth);
-    const std::string fill = std::string("#version 330 core\n") + shaders::kFullScreen;
-    gl_->filter_program = link(gl, fill.c_str(), (std::string("#version 330 core\n") + shaders::kBoxFilter).c_str());
+    gl_->filter_program = link(gl, glsl(shaders::kFullScreen).c_str(), glsl(shaders::kBoxFilter).c_str());
   }
   // The probe: the same view, 16 × 16 pixels, each its surface coordinates and material.
   gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->probe_fbo);
@@ -615,13 +634,7 @@ std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Eigen::I
   gl.Clear(GL_DEPTH_BUFFER_BIT);
   gl.BindVertexArray(gl_->vao);
   gl.UseProgram(gl_->probe_program);
-  const Eigen::Vector3d camera = T_world_camera.translation();
-  const Chunked camera_x = chunked(camera.x());
-  const float camera_local[3] = {camera_x.offset, float(camera.y()), float(camera.z())};
-  const Eigen::Matrix3f R_camera_world = T_world_camera.linear().transpose().cast<float>();
-  gl.UniformMatrix3fv(gl_->probe_R, 1, GL_FALSE, R_camera_world.data());
-  gl.Uniform1i(gl_->probe_chunk, camera_x.chunk);
-  gl.Uniform3fv(gl_->probe_local, 1, camera_local);
+  placement.set(gl, gl_->probe_R, gl_->probe_chunk, gl_->probe_local);
   for (const MaterialSpan& span : gl_->triangles.spans) {
     const auto [first, last] = gl_->triangles.along(span, view_x0, view_x1);
     if (first >= last) continue;
@@ -635,7 +648,7 @@ std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Eigen::I
   const double render_px = double(intrinsics_.width) / kProbeSide;
   for (size_t m = 0; m < gl_->materials.size(); ++m) {
     if (!cacheable(gl_->materials[m])) continue;
-    const auto view = viewFromProbe(gl_->probe.data(), kProbeSide, int(m), camera.x(), render_px);
+    const auto view = viewFromProbe(gl_->probe.data(), kProbeSide, int(m), placement.position.x(), render_px);
     if (!view) continue;
     Gl::CacheSlot& slot = gl_->caches[m];
     const double v_centre = 0.5 * (view->v_min + view->v_max);
@@ -661,10 +674,8 @@ void Renderer::bake(int material) {
   if (!c.fine) {
     floatTarget(gl, shape.width, shape.height, c.fine, c.fbo_fine);
     floatTarget(gl, shape.width, shape.height, c.filtered, c.fbo_filtered);
-    const std::string fill = std::string("#version 330 core\n") + shaders::kFullScreen;
-    const std::string fields =
-        "#version 330 core\n" + shaderDefines(m, Lighting{}, 0, 0, 0.0, false, true) + shaders::kFragment;
-    c.bake_program = link(gl, fill.c_str(), fields.c_str());
+    c.bake_program = link(gl, glsl(shaders::kFullScreen).c_str(),
+                          glsl(shaderDefines(m, Lighting{}, 0, 0, 0.0, false, true) + shaders::kFragment).c_str());
     setMaterialUniforms(gl, c.bake_program, m);
     c.bake_params = gl.GetUniformLocation(c.bake_program, "u_bake");
     c.lattice_cell = gl.GetUniformLocation(c.bake_program, "u_lattice_cell");

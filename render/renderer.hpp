@@ -106,10 +106,11 @@ class Renderer {
  private:
   struct Gl;
   struct Program;
+  struct Placement;
   Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far, bool cached);
   /// What the view sees of each material, for the surface cache: a coarse render of surface
   /// coordinates. Bakes each material that needs it; returns the materials drawn from a cache.
-  std::array<bool, kMaxMaterials> prepareCaches(const Eigen::Isometry3d& T_world_camera, double view_x0, double view_x1);
+  std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera, double view_x0, double view_x1);
   void bake(int material);
   /// Binds the context and targets and clears them.
   void beginFrame(bool laser_targets);

@@ -194,14 +194,13 @@ vec2 reliefNoise(vec2 uv, float footprint) { return fbm(uv, u_m1.y, 3, max(footp
 #if SURFACE_CACHE
 uniform sampler2D u_cache;   // per texel: box means of reflectance, slope (u, v) and slope²
 uniform vec4 u_cache_map;    // texel (0, 0) from the camera's u and at v (m), texels per m, -
-uniform vec2 u_cache_texels;
 #endif
 
 Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   Surface s;
   s.slope_var = 0.0;
 #if SURFACE_CACHE
-  vec4 baked = texture(u_cache, ((uv - u_cache_map.xy) * u_cache_map.z + 0.5) / u_cache_texels);
+  vec4 baked = texture(u_cache, ((uv - u_cache_map.xy) * u_cache_map.z + 0.5) / vec2(textureSize(u_cache, 0)));
   s.rho = baked.x;
   float relief = 1.0;  // the baked slope has the relief's height in it
 #else

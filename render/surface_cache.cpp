@@ -83,7 +83,7 @@ std::optional<ViewOnSurface> viewFromProbe(const float* probe, int side, int mat
   }
   if (measured < 4 || !(least > 0) || most > 1.25 * least) return std::nullopt;
   view.footprint_m = std::sqrt(least * most);
-  // The view reaches half a probe pixel past the outermost probe samples.
+  // The view reaches half a probe pixel past the outermost probe samples; a whole one is kept.
   const double reach = most * render_px;
   view.u_min -= reach;
   view.u_max += reach;
