@@ -63,7 +63,7 @@ parameters:
     step: 0.03
     affects: {surface: [floor]}
   - key: scene.materials.textured_concrete.contrast        # the concrete's own texture
-    start: 0.39
+    start: 0.42
     min: 0.1
     max: 1.0
     step: 1.05

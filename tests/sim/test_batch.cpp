@@ -4,9 +4,12 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "render/gl_context.hpp"
 #include "sim/harness/batch.hpp"
 #include "sim/harness/check.hpp"
+#include "sim/harness/config.hpp"
 #include "sim/harness/config_binder.hpp"
 #include "sim/harness/fit.hpp"
 #include "support.hpp"
@@ -327,6 +330,21 @@ TEST_F(Batch, ScansOfParametersSeenByDifferentRunsKeepEachRunsOverrides) {
     }
   }
   EXPECT_EQ(records, 6u);  // three no_leds runs, three leds runs (the start point holds one of each)
+}
+
+TEST(Fit, TheShippedFitStartsAtTheCalibratedVenue) {
+  // A fit's starts are overrides: a start left behind by a re-calibration silently runs every
+  // point of a scan or fit from the old value (the concrete's contrast once started at 0.39
+  // after the venue moved to 0.42). Each run with every start applied must be the run as
+  // configured.
+  const FitSpec spec = loadFit(test::sourcePath("configs/table1_fit.yaml"));
+  for (const BatchRun& run : expandBatch(spec.batch)) {
+    BatchRun started = run;
+    for (const FitParameter& p : spec.parameters)
+      started.overrides.emplace_back(p.key, YAML::Node(fmt::format("{:.6g}", p.start)));
+    ASSERT_EQ(dumpScenario(loadRunConfig(spec.batch, started)), dumpScenario(loadRunConfig(spec.batch, run)))
+        << run.id;
+  }
 }
 
 TEST_F(Batch, FitFilesAreCheckedWithLines) {
