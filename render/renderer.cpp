@@ -330,13 +330,13 @@ bool cacheable(const Material& m) {
 
 /// A float texture of `width` × `height` texels, filtered bilinearly, with a framebuffer
 /// drawing into it.
-void floatTarget(const GlApi& gl, int width, int height, GLuint& texture, GLuint& fbo) {
+void floatTarget(const GlApi& gl, int width, int height, GLuint& texture, GLuint& fbo, GLint wrap_s = GL_CLAMP_TO_EDGE) {
   gl.GenTextures(1, &texture);
   gl.BindTexture(GL_TEXTURE_2D, texture);
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_s);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   gl.GenFramebuffers(1, &fbo);
   gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -597,8 +597,11 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     if (cached[span.material]) {
       const Gl::CacheSlot& c = gl_->caches[span.material];
       const double tau = texelPitch(c.region->bucket);
+      // Column i at ring column i mod width: counted from the multiple of the width below i0.
+      const int64_t ring_origin = c.region->i0 - ringColumn(c.region->i0, gl_->cache_shape.width);
       gl.BindTexture(GL_TEXTURE_2D, c.filtered);
-      gl.Uniform4f(p.cache_map, float(c.region->i0 * tau - camera.x()), float(c.region->j0 * tau), float(1.0 / tau), 0.f);
+      gl.Uniform4f(p.cache_map, float(double(ring_origin) * tau - camera.x()), float(c.region->j0 * tau),
+                   float(1.0 / tau), 0.f);
     }
     gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
   }
@@ -656,24 +659,25 @@ std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placemen
     if (!slot.region || !covers(*slot.region, *view, gl_->cache_shape)) {
       const auto region = regionFor(*view, gl_->cache_shape, slot.region, slot.region ? slot.swing_m : 0.0);
       if (!region) continue;
+      const ColumnSpan columns = bakeSpan(slot.region, *region, gl_->cache_shape);
       slot.region = region;
       slot.baked_at_v = v_centre;
       slot.swing_m = 0;
-      bake(int(m));
+      bake(int(m), columns);
     }
     cached[m] = true;
   }
   return cached;
 }
 
-void Renderer::bake(int material) {
+void Renderer::bake(int material, const ColumnSpan& columns) {
   const GlApi& gl = context_->api();
   const Material& m = gl_->materials[material];
   Gl::CacheSlot& c = gl_->caches[material];
   const SurfaceCacheShape& shape = gl_->cache_shape;
   if (!c.fine) {
-    floatTarget(gl, shape.width, shape.height, c.fine, c.fbo_fine);
-    floatTarget(gl, shape.width, shape.height, c.filtered, c.fbo_filtered);
+    floatTarget(gl, shape.width, shape.height, c.fine, c.fbo_fine, GL_REPEAT);
+    floatTarget(gl, shape.width, shape.height, c.filtered, c.fbo_filtered, GL_REPEAT);
     c.bake_program = link(gl, glsl(shaders::kFullScreen).c_str(),
                           glsl(shaderDefines(m, Lighting{}, 0, 0, 0.0, false, true) + shaders::kFragment).c_str());
     setMaterialUniforms(gl, c.bake_program, m);
@@ -681,26 +685,43 @@ void Renderer::bake(int material) {
     c.lattice_cell = gl.GetUniformLocation(c.bake_program, "u_lattice_cell");
     c.lattice_frac = gl.GetUniformLocation(c.bake_program, "u_lattice_frac");
   }
-  const int bucket = c.region->bucket;
-  const double tau = texelPitch(bucket), u0 = c.region->i0 * tau, v0 = c.region->j0 * tau;
+  const int bucket = c.region->bucket, rows = c.region->rows;
+  const double tau = texelPitch(bucket), v0 = c.region->j0 * tau;
+  // The columns as runs of the ring, each drawn with its own anchor: ring column x of a run
+  // that starts at column `first` (ring x0) is column first + x − x0.
+  const auto runs = [&](int64_t begin, int64_t end, auto&& draw) {
+    while (begin < end) {
+      const int x0 = int(ringColumn(begin, shape.width));
+      const int n = int(std::min<int64_t>(end - begin, shape.width - x0));
+      draw(begin, x0, n);
+      begin += n;
+    }
+  };
   gl.Disable(GL_DEPTH_TEST);
-  gl.Viewport(0, 0, shape.width, c.region->rows);
   // The fine grid, its noise band-limited to half a pixel (as a render of twice the
   // resolution would draw it) ...
   gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_fine);
   gl.DrawBuffers(1, kOutputs);
   gl.UseProgram(c.bake_program);
-  const Lattices anchored = lattices(m, 0.0, u0);
-  gl.Uniform1iv(c.lattice_cell, kNoiseFields, anchored.cell);
-  gl.Uniform1fv(c.lattice_frac, kNoiseFields, anchored.frac);
   gl.Uniform4f(c.bake_params, float(tau), float(v0), float(0.5 * bucketFootprint(bucket)), 0.f);
-  gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  // ... then its means over each pixel-sized box.
+  runs(columns.begin, columns.end, [&](int64_t first, int x0, int n) {
+    const Lattices anchored = lattices(m, 0.0, double(first - x0) * tau);
+    gl.Uniform1iv(c.lattice_cell, kNoiseFields, anchored.cell);
+    gl.Uniform1fv(c.lattice_frac, kNoiseFields, anchored.frac);
+    gl.Viewport(x0, 0, n, rows);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  });
+  // ... then its means over each pixel-sized box, which reach two columns back into what was
+  // baked before.
   gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_filtered);
   gl.DrawBuffers(1, kOutputs);
   gl.UseProgram(gl_->filter_program);
   gl.BindTexture(GL_TEXTURE_2D, c.fine);
-  gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  const int64_t reach = columns.end - columns.begin < shape.width ? 2 : 0;
+  runs(columns.begin - reach, columns.end, [&](int64_t, int x0, int n) {
+    gl.Viewport(x0, 0, n, rows);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  });
   gl.Enable(GL_DEPTH_TEST);
 }
 

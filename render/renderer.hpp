@@ -10,6 +10,7 @@
 
 #include "render/gl_context.hpp"
 #include "render/scene.hpp"
+#include "render/surface_cache.hpp"
 
 namespace tunnelsim::render {
 
@@ -111,7 +112,8 @@ class Renderer {
   /// What the view sees of each material, for the surface cache: a coarse render of surface
   /// coordinates. Bakes each material that needs it; returns the materials drawn from a cache.
   std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera, double view_x0, double view_x1);
-  void bake(int material);
+  /// Bakes `columns` of the material's region (its fine grid, then the box means).
+  void bake(int material, const ColumnSpan& columns);
   /// Binds the context and targets and clears them.
   void beginFrame(bool laser_targets);
   void readTargets(RenderedView& into, bool laser_targets);

@@ -44,8 +44,16 @@ std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCac
   const int64_t slack = std::max<int64_t>(shape.slack, int64_t(std::ceil(2 * swing_m / texelPitch(bucket))));
   CacheRegion r;
   r.bucket = bucket;
-  r.rows = int(std::min<int64_t>(shape.height, view_rows + 2 * slack));
-  r.j0 = n.j_min - shape.margin - (r.rows - view_rows) / 2;
+  if (previous && previous->bucket == bucket && n.j_min - slack / 2 >= previous->j0 + shape.margin &&
+      n.j_max + slack / 2 <= previous->j0 + previous->rows - 1 - shape.margin) {
+    // The rows still hold the view with half its slack beside it: keep them, so that only the
+    // columns new to the region need baking (bakeSpan).
+    r.rows = previous->rows;
+    r.j0 = previous->j0;
+  } else {
+    r.rows = int(std::min<int64_t>(shape.height, view_rows + 2 * slack));
+    r.j0 = n.j_min - shape.margin - (r.rows - view_rows) / 2;
+  }
   if (!previous) {
     r.i0 = n.i_min - shape.margin - room_u / 2;
   } else if (0.5 * (view.u_min + view.u_max) >= (previous->i0 + 0.5 * shape.width) * texelPitch(previous->bucket)) {
@@ -55,6 +63,16 @@ std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCac
   }
   return r;
 }
+
+ColumnSpan bakeSpan(const std::optional<CacheRegion>& held, const CacheRegion& next, const SurfaceCacheShape& shape) {
+  const ColumnSpan all{next.i0, next.i0 + shape.width};
+  if (!held || held->bucket != next.bucket || held->j0 != next.j0 || held->rows != next.rows) return all;
+  if (next.i0 >= held->i0 + shape.width || held->i0 >= next.i0 + shape.width) return all;
+  if (next.i0 >= held->i0) return {held->i0 + shape.width, next.i0 + shape.width};
+  return {next.i0, held->i0};
+}
+
+int64_t ringColumn(int64_t i, int width) { return ((i % width) + width) % width; }
 
 std::optional<ViewOnSurface> viewFromProbe(const float* probe, int side, int material, double camera_u,
                                            double render_px) {

@@ -16,10 +16,12 @@ struct ViewOnSurface {
   double footprint_m;  ///< one pixel's side on the surface (the view square on to it)
 };
 
-/// A baked region: texel (i, j) of the cache holds the surface's fields averaged over a
-/// pixel-sized box centred at u = (i0 + i)·τ, v = (j0 + j)·τ, τ = a quarter of the bucket's
-/// footprint. Footprints are quantised to 2^(1/16) steps, so the fields at a texel are a
-/// function of the texel alone, whenever and from wherever it was baked.
+/// A baked region: columns i0 ≤ i < i0 + width and rows j0 ≤ j < j0 + rows of the bucket's
+/// grid, the surface's fields averaged over a pixel-sized box centred at u = i·τ, v = j·τ,
+/// τ = a quarter of the bucket's footprint. The texture is a ring along u (column i at
+/// ringColumn(i)), so a region that moves on along u bakes only the columns new to it.
+/// Footprints are quantised to 2^(1/16) steps, so the fields at a texel are a function of the
+/// texel alone (to float rounding), whenever and from wherever it was baked.
 struct CacheRegion {
   int bucket = 0;
   int64_t i0 = 0, j0 = 0;
@@ -44,11 +46,22 @@ bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceC
 
 /// A region for `view` with most of the room ahead along u: three quarters of it ahead of the
 /// view when it left `previous` towards +u, a quarter behind (mirrored towards −u, centred
-/// without a previous). Along v only the rows the view needs, with room beside it for twice
+/// without a previous). Along v `previous`'s rows while they hold the view with half its
+/// slack beside it; else only the rows the view needs, with room beside it for twice
 /// `swing_m`, how far it strayed along v while `previous` held it (a hover's rocking: the
 /// region grows until the swing stays inside). Nothing when the view does not fit.
 std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCacheShape& shape,
                                      const std::optional<CacheRegion>& previous, double swing_m = 0.0);
+
+/// Columns [begin, end) of the bucket's grid.
+struct ColumnSpan {
+  int64_t begin = 0, end = 0;
+};
+/// What must be baked for `next` when the texture holds `held`: the columns new to it when
+/// both share bucket and rows and overlap, else all of it.
+ColumnSpan bakeSpan(const std::optional<CacheRegion>& held, const CacheRegion& next, const SurfaceCacheShape& shape);
+/// Where column i lives in a ring of `width` columns.
+int64_t ringColumn(int64_t i, int width);
 
 /// What a probe render saw of `material`: `probe` holds side × side pixels of (u from the
 /// camera's u, v, depth, material + 1), each probe pixel `render_px` rendered pixels wide.

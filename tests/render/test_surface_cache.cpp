@@ -103,6 +103,52 @@ TEST(SurfaceCache, AnObliqueViewIsDrawnWithoutIt) {
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
 }
 
+TEST(SurfaceCache, AViewReachedByWalkingIsTheViewBakedAfresh) {
+  // Walking on, the cache bakes only the columns new to each region (its texture a ring along
+  // u); a renderer made on the spot bakes the whole region at once, anchored elsewhere. The
+  // two draw the same floor to float rounding, wherever the view is: over the seam between
+  // columns baked at different times too (the box means there reach into both).
+  const Scene scene = passengerTunnel();
+  const Lighting light{1.0, {}, std::nullopt};
+  const Intrinsics k = Intrinsics::centred(64, kFocalPx / 4);
+  Renderer walked(scene, k, 0.02, 500.0, GlBackend::Auto, true);
+  double worst = 0;
+  int compared = 0;
+  for (int step = 0; step <= 80; ++step) {  // 4 m in 5 cm steps: two regions on
+    const Eigen::Isometry3d T = overTheFloor(20.0 + 0.05 * step);
+    const cv::Mat a = walked.render(T, light).radiance;
+    if (step < 40 || step % 2) continue;  // the second region's whole length, every 10 cm
+    Renderer fresh(scene, k, 0.02, 500.0, GlBackend::Auto, true);
+    worst = std::max(worst, relativeRms(a, fresh.render(T, light).radiance));
+    ++compared;
+  }
+  EXPECT_EQ(compared, 21);
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(SurfaceCache, AMovingRegionBakesOnlyItsNewColumns) {
+  const SurfaceCacheShape shape;
+  const CacheRegion held{-140, 1000, -200, 320};
+  CacheRegion next = held;
+  next.i0 += 3000;  // on along +u: the 3,000 columns past the held ones
+  EXPECT_EQ(bakeSpan(held, next, shape).begin, held.i0 + shape.width);
+  EXPECT_EQ(bakeSpan(held, next, shape).end, next.i0 + shape.width);
+  next.i0 = held.i0 - 500;  // back along −u
+  EXPECT_EQ(bakeSpan(held, next, shape).begin, next.i0);
+  EXPECT_EQ(bakeSpan(held, next, shape).end, held.i0);
+  // Anything else bakes it whole: nothing held, another bucket, other rows, no overlap.
+  for (const auto& [h, n] : std::vector<std::pair<std::optional<CacheRegion>, CacheRegion>>{
+           {std::nullopt, held},
+           {held, {-139, held.i0 + 10, held.j0, held.rows}},
+           {held, {held.bucket, held.i0 + 10, held.j0 + 1, held.rows}},
+           {held, {held.bucket, held.i0 + shape.width, held.j0, held.rows}}}) {
+    EXPECT_EQ(bakeSpan(h, n, shape).begin, n.i0);
+    EXPECT_EQ(bakeSpan(h, n, shape).end, n.i0 + shape.width);
+  }
+  EXPECT_EQ(ringColumn(-1, shape.width), shape.width - 1);
+  EXPECT_EQ(ringColumn(2 * shape.width + 5, shape.width), 5);
+}
+
 TEST(SurfaceCache, FootprintsAreQuantisedToSixteenthsOfAnOctave) {
   for (double f : {0.9e-3, 1.8e-3, 2.2e-3, 0.05}) {
     const int b = footprintBucket(f);
@@ -150,6 +196,17 @@ TEST(SurfaceCache, ARegionLeavesTheRoomAheadOfAMovingView) {
   const double view_rows = (ahead.v_max - ahead.v_min) / tau;
   EXPECT_NEAR(rocking->rows, view_rows + 2 * shape.margin + 2 * (2 * 0.1 / tau), 3.0);
   EXPECT_NEAR(next->rows, view_rows + 2 * shape.margin + 2 * shape.slack, 3.0);
+  // Walking on with the view a little to one side, the next region keeps the rows (so only
+  // its new columns are baked); strayed past half the slack, it centres them afresh.
+  ViewOnSurface beside = ahead;
+  beside.u_min += 1.5;
+  beside.u_max += 1.5;
+  beside.v_min += 10 * tau;
+  beside.v_max += 10 * tau;
+  EXPECT_EQ(regionFor(beside, shape, next)->j0, next->j0);
+  beside.v_min += 10 * tau;
+  beside.v_max += 10 * tau;
+  EXPECT_NE(regionFor(beside, shape, next)->j0, next->j0);
   EXPECT_EQ(regionFor(ahead, shape, next, 10.0)->rows, shape.height);
   // A view wider than the cache has no region.
   EXPECT_FALSE(regionFor({0.0, 5.0, 0.0, 0.1, 2.2e-3}, shape, std::nullopt));
