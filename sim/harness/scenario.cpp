@@ -170,11 +170,14 @@ double Scenario::cameraEquivalentLaserShare() const {
 std::pair<double, double> Scenario::laserSpeckle() const {
   const StructuredLightOptions& sl = config_.module.structured_light;
   const CameraOptions& c = config_.module.camera;
-  // Subjective speckle: a grain of 2.44·λ·F# at the sensor. A binned pixel of side p sums
-  // N = (p / grain)² independent grains, so its contrast is 1/√N = grain/p (at most 1).
-  const double grain_m = 2.44 * sl.wavelength_nm * 1e-9 * c.f_number;
+  // Subjective speckle through the lens's pupil: grains 2.44·λ·F# across (the Airy disc),
+  // whose intensity is correlated over A_c = λ²z²/A_pupil = (4/π)(λ·F#)² (Goodman, Speckle
+  // Phenomena in Optics, §4.6: the correlation area of a circular pupil). A binned pixel of
+  // area p² sums N = p²/A_c independent cells, so its contrast is 1/√N (at most 1).
+  const double lambda_f_m = sl.wavelength_nm * 1e-9 * c.f_number;
+  const double correlation_area_m2 = 4.0 / M_PI * lambda_f_m * lambda_f_m;
   const double binned_m = c.pixel_pitch_um * 1e-6 * c.binning;
-  const double binned_contrast = std::min(1.0, grain_m / binned_m);
+  const double binned_contrast = std::min(1.0, std::sqrt(correlation_area_m2) / binned_m);
   // Rendered as a one-octave field fixed to the surface, one cell per render sample at the
   // nominal standoff, with the amplitude that leaves `binned_contrast` after binning.
   const int k = c.render_samples_per_binned_px;

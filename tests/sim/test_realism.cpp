@@ -124,12 +124,13 @@ TEST(Realism, LaserSpeckleContrastIsTheGrainsPerBinnedPixel) {
   const cv::Mat ratio = binnedSpeckle(1.0, with, without);
   cv::Scalar mean, sd;
   cv::meanStdDev(ratio, mean, sd);
-  // Grain 2.44·λ·F# = 2.44 · 650 nm · 1.4 = 2.22 µm at the sensor; a 24 µm binned pixel sums
-  // (24 / 2.22)² = 117 grains: contrast 1/√117 = 0.092.
+  // The speckle's correlation area through an F1.4 pupil at 650 nm: (4/π)(λ·F#)² = 1.054 µm²;
+  // a 24 µm binned pixel sums 576 / 1.054 = 547 of them: contrast 1/√547 = 0.0428.
   const CameraOptions& cam = with.config().module.camera;
-  const double grain = 2.44 * with.config().module.structured_light.wavelength_nm * 1e-9 * cam.f_number;
-  const double predicted = grain / (cam.pixel_pitch_um * 1e-6 * cam.binning);
-  EXPECT_NEAR(predicted, 0.0925, 0.001);
+  const double lambda_f = with.config().module.structured_light.wavelength_nm * 1e-9 * cam.f_number;
+  const double cells = std::pow(cam.pixel_pitch_um * 1e-6 * cam.binning, 2) / (4.0 / M_PI * lambda_f * lambda_f);
+  const double predicted = 1.0 / std::sqrt(cells);
+  EXPECT_NEAR(predicted, 0.0428, 0.0005);
   EXPECT_NEAR(mean[0], 1.0, 0.03);
   EXPECT_NEAR(sd[0] / mean[0], predicted, 0.2 * predicted);
 }
