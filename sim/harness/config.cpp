@@ -256,6 +256,10 @@ void bind(Binder& b, CameraOptions& c) {
   b.field("dark_current_e_per_s", c.dark_current_e_per_s, Bounds::atLeast(0));
   b.field("conversion_gain_dn_per_e", c.conversion_gain_dn_per_e, Bounds::positive());
   b.field("adc_bits", c.adc_bits, Bounds::between(8, 12));
+  b.field("adc_companding", c.adc_companding);
+  if (c.adc_companding && c.adc_bits != 10) {
+    b.issue(b.raw("adc_companding"), "adc_companding", "expected adc_bits 10 with companding (12 bits into 10)");
+  }
   b.field("render_samples_per_binned_px", c.render_samples_per_binned_px, Bounds::between(1, 16));
   b.field("surface_cache", c.surface_cache);
   b.choice("motion_blur", c.motion_blur, {{"image", MotionBlurMethod::Image}, {"renders", MotionBlurMethod::Renders}});

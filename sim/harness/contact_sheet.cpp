@@ -47,9 +47,12 @@ std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int se
       const double next_t = t_s + camera.framePeriod_us() * 1e-6;
       const Scenario::SensorView second = scenario.view(next_t);
       cell.frame = first.frame;
-      const double scale = camera.electronsPerRadiance() * c.module.camera.conversion_gain_dn_per_e *
-                           camera.gain() / std::pow(2.0, c.module.camera.adc_bits - 8);
-      first.native.radiance.convertTo(cell.native_8bit, CV_8U, scale);
+      // The rendered view through the camera's own transfer (companding included), without noise.
+      const cv::Mat& radiance = first.native.radiance;
+      cell.native_8bit.create(radiance.size(), CV_8U);
+      for (int y = 0; y < radiance.rows; ++y)
+        for (int x = 0; x < radiance.cols; ++x)
+          cell.native_8bit.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(camera.expectedDn8(radiance.at<float>(y, x)));
       cell.quality = px4flowComputeFlow(first.frame.ptr<uint8_t>(), second.frame.ptr<uint8_t>(), {},
                                         uint32_t(next_t * 1e6 - t_s * 1e6), c.module.flow.px4flow)
                          .quality;

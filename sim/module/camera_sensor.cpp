@@ -61,12 +61,25 @@ int64_t CameraSensor::framePeriod_us() const {
 
 double CameraSensor::electronsPerRadiance() const { return electrons_per_radiance_at_1s_ * exposure_s_; }
 
+int adcCompand(int code12) {
+  if (code12 < 256) return code12;
+  if (code12 < 768) return 256 + (code12 - 256) / 2;
+  if (code12 < 1792) return 512 + (code12 - 768) / 4;
+  return std::min(768 + (code12 - 1792) / 8, 1023);
+}
+
+int CameraSensor::adcCode(double electrons) const {
+  const double e = std::clamp(electrons, 0.0, o_.full_well_e);
+  if (!o_.adc_companding) {
+    return int(std::min(std::round(e * o_.conversion_gain_dn_per_e * gain_), std::pow(2.0, o_.adc_bits) - 1));
+  }
+  // The same full scale at 12 bits: four codes for each 10-bit one.
+  return adcCompand(int(std::min(std::round(4.0 * e * o_.conversion_gain_dn_per_e * gain_), 4095.0)));
+}
+
 double CameraSensor::expectedDn8(double radiance) const {
-  const double e = std::min(radiance * electronsPerRadiance() + o_.dark_current_e_per_s * exposure_s_,
-                            o_.full_well_e);
-  const double full_scale = std::pow(2.0, o_.adc_bits) - 1;
-  const double dn = std::min(std::round(e * o_.conversion_gain_dn_per_e * gain_), full_scale);
-  return std::floor(dn / std::pow(2.0, o_.adc_bits - 8));
+  const double e = radiance * electronsPerRadiance() + o_.dark_current_e_per_s * exposure_s_;
+  return std::floor(adcCode(e) / std::pow(2.0, o_.adc_bits - 8));
 }
 
 cv::Mat CameraSensor::capture(const cv::Mat& radiance, cv::RNG& rng) {
@@ -112,8 +125,9 @@ void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
   const float read_var = float(o_.read_noise_e * o_.read_noise_e);
   const float per_sample = 1.0f / float(samples * samples);
   const float per_native = 1.0f / float(o_.binning * o_.binning);
-  const float dn_per_e = float(o_.conversion_gain_dn_per_e * gain_);
-  const float full_scale = float(std::pow(2.0, o_.adc_bits) - 1);
+  const bool companding = o_.adc_companding;
+  const float dn_per_e = float(o_.conversion_gain_dn_per_e * gain_ * (companding ? 4.0 : 1.0));
+  const float full_scale = companding ? 4095.0f : float(std::pow(2.0, o_.adc_bits) - 1);
   const float* noise = k.noise.ptr<float>();
   int32_t* dn = k.dn.ptr<int32_t>();
   for (int by = 0; by < binned; ++by) {
@@ -132,7 +146,8 @@ void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
       const float sigma = std::sqrt(variance * per_sample * per_native);
       const int i = by * binned + bx;
       const float electrons = std::clamp(mean + noise[i] * sigma, 0.0f, full_well);
-      dn[i] = cvRound(std::min(electrons * dn_per_e, full_scale));  // the ADC rounds to nearest
+      const int code = cvRound(std::min(electrons * dn_per_e, full_scale));  // the ADC rounds to nearest
+      dn[i] = companding ? adcCompand(code) : code;
     }
   }
 }

@@ -48,7 +48,11 @@ struct CameraOptions {
   double read_noise_e = 20.0;          ///< temporal dark noise σ per native pixel
   double dark_current_e_per_s = 50.0;  ///< per native pixel
   double conversion_gain_dn_per_e = 0.0512;  ///< 10-bit DN per e⁻ at gain 1: full well fills the ADC
-  int adc_bits = 10;                   ///< ADC resolution; the firmware keeps the top 8 bits
+  int adc_bits = 10;                   ///< ADC output resolution; the firmware keeps the top 8 bits
+  /// The ADC digitises at 12 bits and compands the code into the 10-bit output (R0x1C = 3, which
+  /// the PX4Flow firmware writes: "12 bit adc for low light"): dark signals at 4× the linear
+  /// 10-bit resolution, bright ones compressed (adcCompand). Needs adc_bits 10.
+  bool adc_companding = false;
   /// image: one render at mid-exposure blurred along the image motion (fast); renders: one
   /// render per sub-exposure (the reference: also right for what moves with the module, such
   /// as an LED's highlight).
@@ -57,6 +61,10 @@ struct CameraOptions {
   int motion_blur_max_samples = 16;     ///< at most this many renders per frame (1: no motion blur, either method)
   AutoExposureOptions auto_exposure;   ///< on-chip exposure and gain control
 };
+
+/// The MT9V034's 12- to 10-bit companding: four segments of 256 output codes each, taking 12-bit
+/// codes one, two, four and eight to a step (0–255, 256–767, 768–1791, 1792–3839; above, 1023).
+int adcCompand(int code12);
 
 class CameraSensor {
  public:
@@ -86,6 +94,9 @@ class CameraSensor {
   double maxGain() const { return o_.auto_exposure.gain_max / 16.0; }
   /// Mean 8-bit value for a uniform radiance, without noise (for tests and exposure tools).
   double expectedDn8(double radiance) const;
+  /// The ADC's output code for a pixel's mean electrons (no noise): linear at adc_bits, or
+  /// 12-bit companded into 10 (adc_companding). The firmware's 8 bits are its top bits.
+  int adcCode(double electrons) const;
   /// Exposes, bins and digitises a radiance image drawn with renderIntrinsics() into the 8-bit frame, then
   /// lets AEC/AGC react to it for the next frame.
   cv::Mat capture(const cv::Mat& radiance, cv::RNG& rng);

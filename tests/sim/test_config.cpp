@@ -52,6 +52,13 @@ TEST(Config, APx4FlowWindowMustBinTo64Pixels) {
   EXPECT_TRUE(issuesOf(kScene + "module:\n  camera: {window_px: 752}\n  flow: {method: klt}\n").empty());
 }
 
+TEST(Config, CompandingIsTwelveBitsIntoTheTenBitOutput) {
+  EXPECT_TRUE(fromText(kScene + "module:\n  camera: {adc_companding: true}\n").module.camera.adc_companding);
+  const auto issues = issuesOf(kScene + "module:\n  camera: {adc_companding: true, adc_bits: 12}\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].rfind("s.yaml:3: module.camera.adc_companding: expected adc_bits 10", 0), 0u) << issues[0];
+}
+
 TEST(Config, FaultsAreReadWithTheirBounds) {
   const ScenarioConfig c = fromText(kScene + "faults:\n  lidar: {dropout_rate_hz: 0.5}\n  i2c: {read_jitter_s: 0.01}\n");
   EXPECT_EQ(c.faults.lidar.dropout_rate_hz, 0.5);

@@ -126,6 +126,43 @@ TEST(CameraSensor, MeanLevelFollowsTheModelAndSaturates) {
   EXPECT_LT(cv::mean(dark)[0], 1.0);
 }
 
+TEST(CameraSensor, CompandingKeepsTwelveBitsForDarkSignalsAndCompressesBrightOnes) {
+  // The four segments, one to eight 12-bit codes a step, meeting without a gap.
+  EXPECT_EQ(adcCompand(0), 0);
+  EXPECT_EQ(adcCompand(255), 255);
+  EXPECT_EQ(adcCompand(256), 256);
+  EXPECT_EQ(adcCompand(767), 511);
+  EXPECT_EQ(adcCompand(768), 512);
+  EXPECT_EQ(adcCompand(1791), 767);
+  EXPECT_EQ(adcCompand(1792), 768);
+  EXPECT_EQ(adcCompand(3839), 1023);
+  EXPECT_EQ(adcCompand(4095), 1023);
+  for (int c = 1; c < 4096; ++c) ASSERT_GE(adcCompand(c), adcCompand(c - 1)) << c;
+
+  CameraOptions o;
+  o.read_noise_e = 0;
+  o.dark_current_e_per_s = 0;
+  o.auto_exposure.aec = o.auto_exposure.agc = false;
+  CameraOptions c = o;
+  c.adc_companding = true;
+  const CameraSensor linear(o), companded(c);
+  // A dark signal, 10 of 1023 linear codes (2.5 of the firmware's 8 bits): four times the
+  // output, 40 of 1023 (10 in 8 bits) ...
+  const double dark = 10.0 / (o.conversion_gain_dn_per_e * linear.electronsPerRadiance());
+  EXPECT_EQ(linear.expectedDn8(dark), 2.0);
+  EXPECT_EQ(companded.expectedDn8(dark), 10.0);
+  // ... a bright one compressed: 640 of 1023 linear (160 in 8 bits) is 12-bit 2560, the fourth
+  // segment: 768 + (2560 − 1792) / 8 = 864 of 1023, 216 in 8 bits; full scale still 255.
+  EXPECT_EQ(linear.expectedDn8(64 * dark), 160.0);
+  EXPECT_EQ(companded.expectedDn8(64 * dark), 216.0);
+  EXPECT_EQ(companded.expectedDn8(1e3 * dark), 255.0);
+  // The noisy frame follows the same curve.
+  cv::RNG rng(3);
+  CameraSensor camera(c);
+  const cv::Mat frame = camera.capture(cv::Mat(256, 256, CV_32F, cv::Scalar(64 * dark)), rng);
+  EXPECT_NEAR(cv::mean(frame)[0], 216.0, 1.0);
+}
+
 TEST(CameraSensor, SameGeneratorStateGivesTheSameFrame) {
   CameraOptions o;
   o.auto_exposure.aec = o.auto_exposure.agc = false;
