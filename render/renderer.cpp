@@ -128,6 +128,8 @@ struct Renderer::Placement {
 struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, laser_irradiance = 0, laser_response = 0, depth = 0;
   TriangleIndex triangles;  ///< the vertex buffer holds the scene's vertices in its order
+  std::vector<Eigen::Vector3d> corners;  ///< the vertices' positions, for culling on the CPU
+  std::vector<std::pair<size_t, size_t>> in_view;  ///< per span, this frame's triangles to draw (kept buffer)
   Bounds bounds;
   std::vector<Material> materials;
   LampOptions lamps;
@@ -247,6 +249,30 @@ std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, c
     }
   }
   return {x0 - kSlack, x1 + kSlack};
+}
+
+/// Whether any of triangles [first, last) may have a pixel in the view: none does when all
+/// three corners of each lie beyond one face of the view's pyramid (a pixel of slack on each
+/// side), so leaving such a span undrawn changes no pixel and saves its draw call.
+bool anyInView(const std::vector<Eigen::Vector3d>& corners, size_t first, size_t last,
+               const Eigen::Isometry3d& T_world_camera, const Intrinsics& k, double near_m, double far_m) {
+  const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
+  const double left = (-1.0 - k.cx) / k.fx, right = (k.width + 1.0 - k.cx) / k.fx;
+  const double top = (-1.0 - k.cy) / k.fy, bottom = (k.height + 1.0 - k.cy) / k.fy;
+  for (size_t t = first; t < last; ++t) {
+    int beyond[6] = {};
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d q = T_camera_world * corners[3 * t + c];
+      beyond[0] += q.x() < left * q.z();
+      beyond[1] += q.x() > right * q.z();
+      beyond[2] += q.y() < top * q.z();
+      beyond[3] += q.y() > bottom * q.z();
+      beyond[4] += q.z() < near_m;
+      beyond[5] += q.z() > far_m;
+    }
+    if (std::none_of(beyond, beyond + 6, [](int n) { return n == 3; })) return true;
+  }
+  return false;
 }
 
 /// The specialisation of the fragment shader for one material under one set of lights.
@@ -419,6 +445,8 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   };
   gl_->triangles = scene.index();
   gl_->bounds = scene.bounds();
+  gl_->corners.reserve(scene.vertices().size());
+  for (const Vertex& v : scene.vertices()) gl_->corners.push_back(v.p_world);
   std::vector<Packed> packed;
   packed.reserve(scene.vertices().size());
   for (const Vertex& v : scene.vertices()) {
@@ -511,8 +539,14 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   const Placement placement(T_world_camera);
   const Eigen::Vector3d& camera = placement.position;
   const auto [view_x0, view_x1] = xSpanInView(T_world_camera, intrinsics_, far_m_, gl_->bounds);
+  gl_->in_view.resize(gl_->triangles.spans.size());
+  for (size_t i = 0; i < gl_->triangles.spans.size(); ++i) {
+    const auto range = gl_->triangles.along(gl_->triangles.spans[i], view_x0, view_x1);
+    const bool seen = anyInView(gl_->corners, range.first, range.second, T_world_camera, intrinsics_, near_m_, far_m_);
+    gl_->in_view[i] = seen ? range : std::pair<size_t, size_t>{0, 0};
+  }
   std::array<bool, kMaxMaterials> cached{};
-  if (surface_cache_) cached = prepareCaches(placement, view_x0, view_x1);
+  if (surface_cache_) cached = prepareCaches(placement);
   beginFrame(lighting.projector.has_value());
   gl.BindVertexArray(gl_->vao);
 
@@ -559,8 +593,9 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
     if (pr.speckle_contrast > 0) speckle_cell_m = pr.speckle_cell_m;
   }
 
-  for (const MaterialSpan& span : gl_->triangles.spans) {
-    const auto [first, last] = gl_->triangles.along(span, view_x0, view_x1);
+  for (size_t i = 0; i < gl_->triangles.spans.size(); ++i) {
+    const MaterialSpan& span = gl_->triangles.spans[i];
+    const auto [first, last] = gl_->in_view[i];
     if (first >= last) continue;
     const Material& m = gl_->materials[span.material];
     const Program& p = program(span.material, lighting, lamp_count, far_lamp_count, cached[span.material]);
@@ -609,8 +644,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   readTargets(into, lighting.projector.has_value());
 }
 
-std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placement& placement, double view_x0,
-                                                                  double view_x1) {
+std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placement& placement) {
   const GlApi& gl = context_->api();
   context_->makeCurrent();
   if (!gl_->probe_program) {
@@ -638,10 +672,10 @@ std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placemen
   gl.BindVertexArray(gl_->vao);
   gl.UseProgram(gl_->probe_program);
   placement.set(gl, gl_->probe_R, gl_->probe_chunk, gl_->probe_local);
-  for (const MaterialSpan& span : gl_->triangles.spans) {
-    const auto [first, last] = gl_->triangles.along(span, view_x0, view_x1);
+  for (size_t i = 0; i < gl_->triangles.spans.size(); ++i) {
+    const auto [first, last] = gl_->in_view[i];
     if (first >= last) continue;
-    gl.Uniform1f(gl_->probe_material, float(span.material));
+    gl.Uniform1f(gl_->probe_material, float(gl_->triangles.spans[i].material));
     gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
   }
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
@@ -723,6 +757,10 @@ void Renderer::bake(int material, const ColumnSpan& columns) {
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
   });
   gl.Enable(GL_DEPTH_TEST);
+}
+
+int Renderer::spansDrawn() const {
+  return int(std::count_if(gl_->in_view.begin(), gl_->in_view.end(), [](const auto& r) { return r.first < r.second; }));
 }
 
 void Renderer::clearAndRead(RenderedView& into) {

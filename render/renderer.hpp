@@ -101,6 +101,8 @@ class Renderer {
   /// Clears the targets and reads them back, drawing nothing: the floor a frame cannot beat.
   void clearAndRead(RenderedView& into);
   const Intrinsics& intrinsics() const { return intrinsics_; }
+  /// Material spans the last frame drew: those wholly outside the view are culled on the CPU.
+  int spansDrawn() const;
   std::string description() const { return context_->description(); }
   GlBackend backend() const { return context_->backend(); }
 
@@ -111,7 +113,7 @@ class Renderer {
   Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far, bool cached);
   /// What the view sees of each material, for the surface cache: a coarse render of surface
   /// coordinates. Bakes each material that needs it; returns the materials drawn from a cache.
-  std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera, double view_x0, double view_x1);
+  std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera);
   /// Bakes `columns` of the material's region (its fine grid, then the box means).
   void bake(int material, const ColumnSpan& columns);
   /// Binds the context and targets and clears them.

@@ -126,6 +126,22 @@ TEST(SurfaceCache, AViewReachedByWalkingIsTheViewBakedAfresh) {
   EXPECT_LT(worst, 1e-4);
 }
 
+TEST(Renderer, DrawsOnlyTheSurfacesInView) {
+  // Square on to the floor the walls and the ceiling are metres outside the 5.5° view: their
+  // draws are skipped (which changes no pixel); looking along the tunnel from beside a wall,
+  // the wall (from 10 m on), the floor and the ceiling (from 31 m on) are all drawn.
+  const Scene scene = passengerTunnel();
+  const Lighting light{1.0, {}, std::nullopt};
+  Renderer renderer(scene, Intrinsics::centred(64, kFocalPx / 4), 0.02, 500.0, GlBackend::Auto, true);
+  renderer.render(overTheFloor(20.0), light);
+  EXPECT_EQ(renderer.spansDrawn(), 1);
+  Eigen::Isometry3d along = Eigen::Isometry3d::Identity();
+  along.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // camera z along +x, x to −y, y down
+  along.translation() = Eigen::Vector3d(20.0, 1.5, 1.5);  // half a metre from a wall
+  renderer.render(along, light);
+  EXPECT_EQ(renderer.spansDrawn(), 3);
+}
+
 TEST(SurfaceCache, AMovingRegionBakesOnlyItsNewColumns) {
   const SurfaceCacheShape shape;
   const CacheRegion held{-140, 1000, -200, 320};
