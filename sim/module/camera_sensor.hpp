@@ -64,6 +64,9 @@ struct CameraOptions {
 
 /// The MT9V034's 12- to 10-bit companding: four segments of 256 output codes each, taking 12-bit
 /// codes one, two, four and eight to a step (0–255, 256–767, 768–1791, 1792–3839; above, 1023).
+/// The datasheet's own description ("12-bit resolution companded for 10 bits for small signals")
+/// is what the sources at hand confirm; these break-points are the MT9V0xx family's A-law-like
+/// curve as recalled, to be checked against the datasheet's companding chart.
 int adcCompand(int code12);
 
 class CameraSensor {
