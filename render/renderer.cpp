@@ -255,8 +255,7 @@ std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, c
 /// three corners of each lie beyond one face of the view's pyramid (a pixel of slack on each
 /// side), so leaving such a span undrawn changes no pixel and saves its draw call.
 bool anyInView(const std::vector<Eigen::Vector3d>& corners, size_t first, size_t last,
-               const Eigen::Isometry3d& T_world_camera, const Intrinsics& k, double near_m, double far_m) {
-  const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
+               const Eigen::Isometry3d& T_camera_world, const Intrinsics& k, double near_m, double far_m) {
   const double left = (-1.0 - k.cx) / k.fx, right = (k.width + 1.0 - k.cx) / k.fx;
   const double top = (-1.0 - k.cy) / k.fy, bottom = (k.height + 1.0 - k.cy) / k.fy;
   for (size_t t = first; t < last; ++t) {
@@ -539,10 +538,11 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   const Placement placement(T_world_camera);
   const Eigen::Vector3d& camera = placement.position;
   const auto [view_x0, view_x1] = xSpanInView(T_world_camera, intrinsics_, far_m_, gl_->bounds);
+  const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
   gl_->in_view.resize(gl_->triangles.spans.size());
   for (size_t i = 0; i < gl_->triangles.spans.size(); ++i) {
     const auto range = gl_->triangles.along(gl_->triangles.spans[i], view_x0, view_x1);
-    const bool seen = anyInView(gl_->corners, range.first, range.second, T_world_camera, intrinsics_, near_m_, far_m_);
+    const bool seen = anyInView(gl_->corners, range.first, range.second, T_camera_world, intrinsics_, near_m_, far_m_);
     gl_->in_view[i] = seen ? range : std::pair<size_t, size_t>{0, 0};
   }
   std::array<bool, kMaxMaterials> cached{};

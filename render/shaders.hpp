@@ -299,9 +299,9 @@ float projectorPattern(vec2 t, float sigma) {
 #endif
 
 #if BAKE
-// A surface cache's fine grid: texel (i, j) samples the surface at ((i + ½)·τ, v0 + (j + ½)·τ)
-// from the region's origin (where the lattices are anchored), its noise band-limited as a
-// render of twice the cache's pixel resolution would have it.
+// A surface cache's fine grid: ring column i, row j samples the surface at ((i + ½)·τ,
+// v0 + (j + ½)·τ) from the anchor of the run of columns being baked (where the lattices are
+// anchored), its noise band-limited as a render of twice the cache's pixel resolution would have it.
 uniform vec4 u_bake;  // τ (m), v0 (m), the noise's footprint (m), -
 void main() {
   vec2 uv = vec2(gl_FragCoord.x * u_bake.x, u_bake.y + gl_FragCoord.y * u_bake.x);

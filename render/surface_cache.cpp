@@ -19,6 +19,11 @@ TexelSpan needed(const ViewOnSurface& view, int bucket) {
           int64_t(std::floor(view.v_min / tau)), int64_t(std::ceil(view.v_max / tau))};
 }
 
+/// Whether the region's rows hold the view's with `room` rows to spare on either side.
+bool rowsHold(const CacheRegion& region, const TexelSpan& n, int64_t room) {
+  return n.j_min >= region.j0 + room && n.j_max <= region.j0 + region.rows - 1 - room;
+}
+
 }  // namespace
 
 int footprintBucket(double footprint_m) { return int(std::lround(kStepsPerOctave * std::log2(footprint_m))); }
@@ -31,7 +36,7 @@ bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceC
   if (std::abs(kStepsPerOctave * std::log2(view.footprint_m) - region.bucket) > 1.0) return false;
   const TexelSpan n = needed(view, region.bucket);
   return n.i_min >= region.i0 + shape.margin && n.i_max <= region.i0 + shape.width - 1 - shape.margin &&
-         n.j_min >= region.j0 + shape.margin && n.j_max <= region.j0 + region.rows - 1 - shape.margin;
+         rowsHold(region, n, shape.margin);
 }
 
 std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCacheShape& shape,
@@ -44,8 +49,7 @@ std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCac
   const int64_t slack = std::max<int64_t>(shape.slack, int64_t(std::ceil(2 * swing_m / texelPitch(bucket))));
   CacheRegion r;
   r.bucket = bucket;
-  if (previous && previous->bucket == bucket && n.j_min - slack / 2 >= previous->j0 + shape.margin &&
-      n.j_max + slack / 2 <= previous->j0 + previous->rows - 1 - shape.margin) {
+  if (previous && previous->bucket == bucket && rowsHold(*previous, n, shape.margin + slack / 2)) {
     // The rows still hold the view with half its slack beside it: keep them, so that only the
     // columns new to the region need baking (bakeSpan).
     r.rows = previous->rows;

@@ -68,13 +68,17 @@ int adcCompand(int code12) {
   return std::min(768 + (code12 - 1792) / 8, 1023);
 }
 
+CameraSensor::AdcScale CameraSensor::adcScale() const {
+  // Companding digitises the same full scale at 12 bits: four codes for each 10-bit one.
+  if (o_.adc_companding) return {4.0 * o_.conversion_gain_dn_per_e * gain_, 4095.0};
+  return {o_.conversion_gain_dn_per_e * gain_, std::pow(2.0, o_.adc_bits) - 1};
+}
+
 int CameraSensor::adcCode(double electrons) const {
+  const AdcScale adc = adcScale();
   const double e = std::clamp(electrons, 0.0, o_.full_well_e);
-  if (!o_.adc_companding) {
-    return int(std::min(std::round(e * o_.conversion_gain_dn_per_e * gain_), std::pow(2.0, o_.adc_bits) - 1));
-  }
-  // The same full scale at 12 bits: four codes for each 10-bit one.
-  return adcCompand(int(std::min(std::round(4.0 * e * o_.conversion_gain_dn_per_e * gain_), 4095.0)));
+  const int code = int(std::min(std::round(e * adc.dn_per_e), adc.full_scale));
+  return o_.adc_companding ? adcCompand(code) : code;
 }
 
 double CameraSensor::expectedDn8(double radiance) const {
@@ -125,9 +129,9 @@ void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
   const float read_var = float(o_.read_noise_e * o_.read_noise_e);
   const float per_sample = 1.0f / float(samples * samples);
   const float per_native = 1.0f / float(o_.binning * o_.binning);
-  const bool companding = o_.adc_companding;
-  const float dn_per_e = float(o_.conversion_gain_dn_per_e * gain_ * (companding ? 4.0 : 1.0));
-  const float full_scale = companding ? 4095.0f : float(std::pow(2.0, o_.adc_bits) - 1);
+  const AdcScale adc = adcScale();
+  const float dn_per_e = float(adc.dn_per_e), full_scale = float(adc.full_scale);
+  const bool companding = o_.adc_companding;  // a local: the loop's stores cannot alias it
   const float* noise = k.noise.ptr<float>();
   int32_t* dn = k.dn.ptr<int32_t>();
   for (int by = 0; by < binned; ++by) {

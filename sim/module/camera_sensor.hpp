@@ -117,6 +117,11 @@ class CameraSensor {
   /// One pass over the samples: expose, clip, bin, add noise, digitise into scratch_.dn.
   void digitiseInto(const cv::Mat& radiance, cv::RNG& rng);
   void autoExpose(const cv::Mat& frame);
+  /// ADC codes per electron at the current gain, and the top code, at the ADC's own resolution.
+  struct AdcScale {
+    double dn_per_e, full_scale;
+  };
+  AdcScale adcScale() const;
   CameraOptions o_;
   double electrons_per_radiance_at_1s_;  // per second of exposure
   double exposure_s_, gain_;
