@@ -385,6 +385,10 @@ int reportError(const std::exception& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // llvmpipe rasterises in the calling thread: for the sensor's 64² view its worker threads'
+  // hand-offs cost more than they share (a 10 m run: 5.5–6.8 s wall with them, 4.3 s without).
+  // Batches use the cores by running scenarios side by side instead. The user's value wins.
+  ::setenv("LP_NUM_THREADS", "0", 0);
   CLI::App app{"TunnelSim: optical-flow distance measurement in dark tunnels, simulated"};
   app.require_subcommand(1);
   std::string scenario, out, raw, log_path, truth_path, config_path = "configs/floor_leds.yaml";
