@@ -3,10 +3,13 @@ add_library(tunnelsim_render
   gl_context.cpp
   scene.cpp
   renderer.cpp
+  renderer_gl.cpp
+  surface_cache_gl.cpp
   motion_blur.cpp
   fog.cpp
   noise.cpp
   surface_cache.cpp
+  view_culling.cpp
   water.cpp
   scene_export.cpp
 )

@@ -9,22 +9,11 @@
 #include <vector>
 
 #include "render/gl_context.hpp"
+#include "render/intrinsics.hpp"
 #include "render/scene.hpp"
 #include "render/surface_cache.hpp"
 
 namespace tunnelsim::render {
-
-/// Pinhole intrinsics in pixels; image x right, y down, optical axis +z, pixel centres at i+0.5.
-struct Intrinsics {
-  int width = 256;
-  int height = 256;
-  double fx = 2666.67;
-  double fy = 2666.67;
-  double cx = 128.0;
-  double cy = 128.0;
-  /// A square image of `side` pixels with the principal point at its centre.
-  static Intrinsics centred(int side, double f_px);
-};
 
 /// A point light with a rotationally symmetric beam: I(θ) = intensity · cos^exponent θ.
 /// exponent 1 is a bare Lambertian LED; larger values model a reflector or lens.
@@ -110,7 +99,15 @@ class Renderer {
   struct Gl;
   struct Program;
   struct Placement;
+  struct FrameLights;
   Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far, bool cached);
+  /// Marks the triangles of each material span the view can see (gl_->in_view).
+  void cull(const Eigen::Isometry3d& T_world_camera);
+  FrameLights frameLights(const Lighting& lighting, const Eigen::Vector3d& camera) const;
+  void setLights(const Program& p, const FrameLights& lights) const;
+  /// The material's placement on its surface at the camera's x, and its cache when drawn from one.
+  void setSurface(const Program& p, int material, double camera_x, double time_s, double speckle_cell_m,
+                  bool cached) const;
   /// What the view sees of each material, for the surface cache: a coarse render of surface
   /// coordinates. Bakes each material that needs it; returns the materials drawn from a cache.
   std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera);

@@ -1,0 +1,138 @@
+#pragma once
+// The renderer's GL state and the helpers its units share: renderer.cpp draws the frames,
+// renderer_gl.cpp builds programs and targets, surface_cache_gl.cpp probes and bakes the
+// surface cache. Private to render/.
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "render/gl_api.hpp"
+#include "render/renderer.hpp"
+#include "render/surface_cache.hpp"
+
+namespace tunnelsim::render {
+
+/// A compiled program and the uniform locations it is driven by.
+struct Renderer::Program {
+  GLuint id = 0;
+  GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
+      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts,
+      cache_map;
+};
+
+/// The colour attachments, in the order the fragment shader's outputs are declared.
+inline constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                                      GL_COLOR_ATTACHMENT3};
+
+/// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off), speckle,
+/// drawn from a surface cache.
+using ProgramKey = std::array<int, 8>;
+
+/// The probe the surface cache reads the view from: this many pixels a side.
+constexpr int kProbeSide = 16;
+
+/// Vertex positions go to the GPU as a chunk index along x and a float offset within it.
+constexpr double kChunkM = 16.0;
+
+struct Chunked {
+  int chunk;
+  float offset;
+};
+inline Chunked chunked(double x) {
+  const double chunk = std::clamp(std::floor(x / kChunkM), -2e9, 2e9);  // 3·10¹⁰ m either way
+  return {int(chunk), float(x - chunk * kChunkM)};
+}
+
+/// Where the vertex shader puts the camera (u_camera_chunk, u_camera_local, u_R_camera_world),
+/// worked out once a frame for every program that draws it.
+struct Renderer::Placement {
+  Eigen::Vector3d position;
+  Chunked x;
+  float local[3];
+  Eigen::Matrix3f R_camera_world;
+  explicit Placement(const Eigen::Isometry3d& T_world_camera)
+      : position(T_world_camera.translation()), x(chunked(position.x())),
+        local{x.offset, float(position.y()), float(position.z())},
+        R_camera_world(T_world_camera.linear().transpose().cast<float>()) {}
+  void set(const GlApi& gl, GLint R, GLint chunk, GLint camera_local) const {
+    gl.UniformMatrix3fv(R, 1, GL_FALSE, R_camera_world.data());
+    gl.Uniform1i(chunk, x.chunk);
+    gl.Uniform3fv(camera_local, 1, local);
+  }
+};
+
+struct Renderer::Gl {
+  GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, laser_irradiance = 0, laser_response = 0, depth = 0;
+  TriangleIndex triangles;  ///< the vertex buffer holds the scene's vertices in its order
+  std::vector<Eigen::Vector3d> corners;  ///< the vertices' positions, for culling on the CPU
+  std::vector<std::pair<size_t, size_t>> in_view;  ///< per span, this frame's triangles to draw (kept buffer)
+  Bounds bounds;
+  std::vector<Material> materials;
+  LampOptions lamps;
+  double fog_per_m = 0;  ///< the air's extinction (0: clear, no FOG in the shaders)
+  double scene_length = 0;
+  std::map<ProgramKey, Program> programs;
+
+  /// A material's surface cache: the fine grid the bake samples and its box means.
+  struct CacheSlot {
+    std::optional<CacheRegion> region;  ///< what the textures hold (none: nothing baked yet)
+    double baked_at_v = 0, swing_m = 0;   ///< the view's centre along v at the bake, and how far it strayed since
+    GLuint fine = 0, filtered = 0, fbo_fine = 0, fbo_filtered = 0, bake_program = 0;
+    GLint bake_params = -1, lattice_cell = -1, lattice_frac = -1;
+  };
+  std::array<CacheSlot, kMaxMaterials> caches;
+  SurfaceCacheShape cache_shape;
+  GLuint probe_fbo = 0, probe_color = 0, probe_depth = 0, probe_program = 0, filter_program = 0;
+  GLint probe_R = -1, probe_chunk = -1, probe_local = -1, probe_material = -1;
+  std::array<float, 4 * kProbeSide * kProbeSide> probe{};
+};
+
+/// The noise fields whose lattices the fragment shader places by the view's origin (it gets
+/// these indices as defines).
+enum NoiseField : int { kTextureField, kReliefField, kWetField, kWornField, kFoamField, kSpeckleField, kNoiseFields };
+
+/// Where the view's origin `origin_m` along u falls on each field's finest lattice: its cell
+/// and the fraction of that cell before it. The shader halves both per coarser octave, exact
+/// while the cell fits an int (40 km of a 20 µm grain); beyond, the texture repeats.
+struct Lattices {
+  GLint cell[kNoiseFields] = {};
+  float frac[kNoiseFields] = {};
+};
+Lattices lattices(const Material& m, double speckle_cell_m, double origin_m);
+/// Where `origin_m` falls within a period (0: no period).
+double phaseIn(double origin_m, double period_m);
+
+/// Every spot a cos¹ beam (a bare LED die).
+bool cosineBeams(const Lighting& lighting);
+/// The projector is on and its light speckles.
+bool laserSpeckle(const Lighting& lighting);
+/// The projector's pattern, -1 when it is off.
+int projectorPattern(const Lighting& lighting);
+/// The specialisation of the fragment shader for one material under one set of lights.
+std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far,
+                          double fog_per_m, bool cached = false, bool bake = false);
+/// The material's own uniforms (what the fragment shader reads as u_m0 … u_m7, u_flow).
+void setMaterialUniforms(const GlApi& gl, GLuint program, const Material& m);
+/// A program from its two shaders' sources; throws GlError with the compiler's log.
+GLuint linkProgram(const GlApi& gl, const char* vertex, const char* fragment);
+/// A GLSL 3.30 source from its body.
+std::string glsl(const std::string& body);
+/// The vertex shader every scene-drawing program shares.
+std::string sceneVertexShader();
+/// The camera's intrinsics and depth range (u_intrinsics, u_size, u_near_far) of a program.
+void setProjection(const GlApi& gl, GLuint program, const Intrinsics& k, double near_m, double far_m);
+/// A material worth a surface cache: it stays put, and it has noise to bake.
+bool cacheable(const Material& m);
+/// A float texture of `width` × `height` texels, filtered bilinearly, with a framebuffer
+/// drawing into it.
+void floatTarget(const GlApi& gl, int width, int height, GLuint& texture, GLuint& fbo,
+                 GLint wrap_s = GL_CLAMP_TO_EDGE);
+
+}  // namespace tunnelsim::render

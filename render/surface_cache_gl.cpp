@@ -1,0 +1,126 @@
+// The surface cache's GL side (render/surface_cache.hpp holds its geometry): the probe that
+// reads what the view sees of each material, and the bake of a region's columns.
+
+#include <algorithm>
+
+#include "render/renderer_gl.hpp"
+#include "render/shaders.hpp"
+
+namespace tunnelsim::render {
+
+std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placement& placement) {
+  const GlApi& gl = context_->api();
+  context_->makeCurrent();
+  if (!gl_->probe_program) {
+    gl_->probe_program = linkProgram(gl, sceneVertexShader().c_str(), glsl(shaders::kProbe).c_str());
+    auto u = [&](const char* name) { return gl.GetUniformLocation(gl_->probe_program, name); };
+    gl_->probe_R = u("u_R_camera_world");
+    gl_->probe_chunk = u("u_camera_chunk");
+    gl_->probe_local = u("u_camera_local");
+    gl_->probe_material = u("u_material");
+    setProjection(gl, gl_->probe_program, intrinsics_, near_m_, far_m_);
+    floatTarget(gl, kProbeSide, kProbeSide, gl_->probe_color, gl_->probe_fbo);
+    gl.GenRenderbuffers(1, &gl_->probe_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, gl_->probe_depth);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, kProbeSide, kProbeSide);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->probe_depth);
+    gl_->filter_program = linkProgram(gl, glsl(shaders::kFullScreen).c_str(), glsl(shaders::kBoxFilter).c_str());
+  }
+  // The probe: the same view, 16 × 16 pixels, each its surface coordinates and material.
+  gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->probe_fbo);
+  gl.DrawBuffers(1, kOutputs);
+  gl.Viewport(0, 0, kProbeSide, kProbeSide);
+  const float nothing[4] = {0.f, 0.f, 0.f, 0.f};
+  gl.ClearBufferfv(GL_COLOR, 0, nothing);
+  gl.Clear(GL_DEPTH_BUFFER_BIT);
+  gl.BindVertexArray(gl_->vao);
+  gl.UseProgram(gl_->probe_program);
+  placement.set(gl, gl_->probe_R, gl_->probe_chunk, gl_->probe_local);
+  for (size_t i = 0; i < gl_->triangles.spans.size(); ++i) {
+    const auto [first, last] = gl_->in_view[i];
+    if (first >= last) continue;
+    gl.Uniform1f(gl_->probe_material, float(gl_->triangles.spans[i].material));
+    gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
+  }
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl.ReadPixels(0, 0, kProbeSide, kProbeSide, GL_RGBA, GL_FLOAT, gl_->probe.data());
+
+  std::array<bool, kMaxMaterials> cached{};
+  const double render_px = double(intrinsics_.width) / kProbeSide;
+  for (size_t m = 0; m < gl_->materials.size(); ++m) {
+    if (!cacheable(gl_->materials[m])) continue;
+    const auto view = viewFromProbe(gl_->probe.data(), kProbeSide, int(m), placement.position.x(), render_px);
+    if (!view) continue;
+    Gl::CacheSlot& slot = gl_->caches[m];
+    const double v_centre = 0.5 * (view->v_min + view->v_max);
+    slot.swing_m = std::max(slot.swing_m, std::abs(v_centre - slot.baked_at_v));
+    if (!slot.region || !covers(*slot.region, *view, gl_->cache_shape)) {
+      const auto region = regionFor(*view, gl_->cache_shape, slot.region, slot.region ? slot.swing_m : 0.0);
+      if (!region) continue;
+      const ColumnSpan columns = bakeSpan(slot.region, *region, gl_->cache_shape);
+      slot.region = region;
+      slot.baked_at_v = v_centre;
+      slot.swing_m = 0;
+      bake(int(m), columns);
+    }
+    cached[m] = true;
+  }
+  return cached;
+}
+
+void Renderer::bake(int material, const ColumnSpan& columns) {
+  const GlApi& gl = context_->api();
+  const Material& m = gl_->materials[material];
+  Gl::CacheSlot& c = gl_->caches[material];
+  const SurfaceCacheShape& shape = gl_->cache_shape;
+  if (!c.fine) {
+    floatTarget(gl, shape.width, shape.height, c.fine, c.fbo_fine, GL_REPEAT);
+    floatTarget(gl, shape.width, shape.height, c.filtered, c.fbo_filtered, GL_REPEAT);
+    c.bake_program = linkProgram(gl, glsl(shaders::kFullScreen).c_str(),
+                          glsl(shaderDefines(m, Lighting{}, 0, 0, 0.0, false, true) + shaders::kFragment).c_str());
+    setMaterialUniforms(gl, c.bake_program, m);
+    c.bake_params = gl.GetUniformLocation(c.bake_program, "u_bake");
+    c.lattice_cell = gl.GetUniformLocation(c.bake_program, "u_lattice_cell");
+    c.lattice_frac = gl.GetUniformLocation(c.bake_program, "u_lattice_frac");
+  }
+  const int bucket = c.region->bucket, rows = c.region->rows;
+  const double tau = texelPitch(bucket), v0 = c.region->j0 * tau;
+  // The columns as runs of the ring, each drawn with its own anchor: ring column x of a run
+  // that starts at column `first` (ring x0) is column first + x − x0.
+  const auto runs = [&](int64_t begin, int64_t end, auto&& draw) {
+    while (begin < end) {
+      const int x0 = int(ringColumn(begin, shape.width));
+      const int n = int(std::min<int64_t>(end - begin, shape.width - x0));
+      draw(begin, x0, n);
+      begin += n;
+    }
+  };
+  gl.Disable(GL_DEPTH_TEST);
+  // The fine grid, its noise band-limited to half a pixel (as a render of twice the
+  // resolution would draw it) ...
+  gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_fine);
+  gl.DrawBuffers(1, kOutputs);
+  gl.UseProgram(c.bake_program);
+  gl.Uniform4f(c.bake_params, float(tau), float(v0), float(0.5 * bucketFootprint(bucket)), 0.f);
+  runs(columns.begin, columns.end, [&](int64_t first, int x0, int n) {
+    const Lattices anchored = lattices(m, 0.0, double(first - x0) * tau);
+    gl.Uniform1iv(c.lattice_cell, kNoiseFields, anchored.cell);
+    gl.Uniform1fv(c.lattice_frac, kNoiseFields, anchored.frac);
+    gl.Viewport(x0, 0, n, rows);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  });
+  // ... then its means over each pixel-sized box, which reach two columns back into what was
+  // baked before.
+  gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_filtered);
+  gl.DrawBuffers(1, kOutputs);
+  gl.UseProgram(gl_->filter_program);
+  gl.BindTexture(GL_TEXTURE_2D, c.fine);
+  const int64_t reach = columns.end - columns.begin < shape.width ? 2 : 0;
+  runs(columns.begin - reach, columns.end, [&](int64_t, int x0, int n) {
+    gl.Viewport(x0, 0, n, rows);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  });
+  gl.Enable(GL_DEPTH_TEST);
+}
+
+}  // namespace tunnelsim::render
