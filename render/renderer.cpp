@@ -11,8 +11,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <map>
 
 namespace tunnelsim::render {
 
