@@ -231,5 +231,64 @@ TEST(Px4Flow, FirstFrameOnlyPrimes) {
   EXPECT_EQ(out.flow_x_px, 3.0f);
 }
 
+/// A faint, smooth texture moved right by 3 px (std ≈ 3 DN, smooth enough that no tile's centre
+/// passes the feature check), with a static dot of `dot_dn` on both frames in every tile, at
+/// `col` from the tile's corner and a row that varies from tile to tile: a laser's dots stay with
+/// the module while the surface moves.
+std::pair<cv::Mat, cv::Mat> faintTextureUnderStaticDots(int dot_dn, int col) {
+  cv::Mat fine = test::randomTexture(N + 40, N + 40, 5), smooth;
+  cv::GaussianBlur(fine, smooth, cv::Size(0, 0), 2.0);
+  cv::Mat canvas;
+  smooth.convertTo(canvas, CV_8U, 0.28, 64);  // ~100 ± 3 DN
+  cv::Mat a = canvas(cv::Rect(20, 20, N, N)).clone(), b = canvas(cv::Rect(17, 20, N, N)).clone();
+  for (int i = 0; i < 25; ++i) {
+    const int x = 9 + 8 * (i % 5) + col, y = 9 + 8 * (i / 5) + 2 + (i * 3) % 4;
+    for (cv::Mat* m : {&a, &b}) m->at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(m->at<uint8_t>(y, x) + dot_dn);
+  }
+  return {a, b};
+}
+
+// What a laser's dots do to the firmware (scenes/README.md, "The dot grid against the feature
+// windows"): the feature check reads only each tile's centre 4×4, the match all of its 8×8.
+TEST(Px4Flow, AFaintDotInTheCentreWindowLetsTheSurfacesTextureBeTracked) {
+  {
+    auto [a, b] = faintTextureUnderStaticDots(0, 3);
+    Px4FlowDetail d;
+    EXPECT_EQ(flow(a, b, {}, &d).quality, 0);
+    for (const Px4FlowTile& t : d.tiles) EXPECT_LT(t.diff, 40u);
+  }
+  // +30 DN passes the check (4 neighbour differences of 30), and its mismatch at the true
+  // shift (2 × 30) costs less than the texture's at zero: every tile follows the surface.
+  auto [a, b] = faintTextureUnderStaticDots(30, 3);
+  const FlowOutput out = flow(a, b);
+  EXPECT_EQ(out.quality, 255);
+  EXPECT_EQ(out.flow_x_px, 3.0f);
+  EXPECT_EQ(out.flow_y_px, 0.0f);
+}
+
+TEST(Px4Flow, ADotThatOutshinesTheTextureHoldsTheTileToTheDots) {
+  // At +120 DN a dot's mismatch at the true shift (2 × 120) outweighs the texture's anywhere
+  // else: each tile matches a dot onto itself (no motion: the module's) or onto a neighbour's
+  // (an alias, dots being closer than the ±8 px search), and none follows the surface.
+  auto [a, b] = faintTextureUnderStaticDots(120, 3);
+  Px4FlowDetail d;
+  EXPECT_EQ(flow(a, b, {}, &d).quality, 255);
+  int still = 0;
+  for (const Px4FlowTile& t : d.tiles) {
+    EXPECT_TRUE(t.accepted);
+    EXPECT_FALSE(t.dx == 3 && t.dy == 0);
+    still += t.dx == 0 && t.dy == 0;
+  }
+  EXPECT_GE(still, 5);
+}
+
+TEST(Px4Flow, ADotBesideTheCentreWindowAddsNoFeature) {
+  // Column +1 is inside the tile but outside its centre window (+2 … +5): the check never sees it.
+  auto [a, b] = faintTextureUnderStaticDots(120, 1);
+  Px4FlowDetail d;
+  EXPECT_EQ(flow(a, b, {}, &d).quality, 0);
+  for (const Px4FlowTile& t : d.tiles) EXPECT_FALSE(t.featured);
+}
+
 }  // namespace
 }  // namespace tunnelsim::sim
