@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -81,8 +82,24 @@ int cmdRun(const std::string& scenario_path, const std::string& out_dir, std::op
 
 constexpr int kSettleFrames = 200;  // frames for AEC/AGC to settle (as the contact sheet does)
 
+/// The firmware's tiles over the frame at T, matched against the next frame.
+void writeTiles(sim::Scenario& scenario, const sim::Scenario::SensorView& view, double time_s, const std::string& path) {
+  const double next_t = time_s + scenario.camera().framePeriod_us() * 1e-6;
+  const sim::Scenario::SensorView next = scenario.view(next_t);
+  sim::Px4FlowDetail detail;
+  const sim::FlowOutput flow = sim::px4flowComputeFlow(view.frame.ptr<uint8_t>(), next.frame.ptr<uint8_t>(), {},
+                                                       uint32_t(next_t * 1e6 - time_s * 1e6),
+                                                       scenario.config().module.flow.px4flow, &detail);
+  if (!cv::imwrite(path, sim::drawTiles(view.frame, detail))) throw std::runtime_error(fmt::format("{}: cannot write PNG", path));
+  const auto count = [&](auto pred) { return std::count_if(detail.tiles.begin(), detail.tiles.end(), pred); };
+  fmt::print("wrote {} (the firmware's tiles against the next frame: {} of 25 pass the feature check, {} accepted; "
+             "quality {}, flow {:.2f}, {:.2f} px)\n",
+             path, count([](const sim::Px4FlowTile& t) { return t.featured; }),
+             count([](const sim::Px4FlowTile& t) { return t.accepted; }), flow.quality, flow.flow_x_px, flow.flow_y_px);
+}
+
 int cmdRender(const std::string& scenario_path, double time_s, const std::string& out,
-              const std::string& raw, std::optional<uint64_t> seed) {
+              const std::string& raw, const std::string& tiles, std::optional<uint64_t> seed) {
   const sim::ScenarioConfig config = load(scenario_path, seed);
   sim::Scenario scenario(config);
   if (time_s < 0 || time_s > scenario.duration_s()) {
@@ -91,7 +108,7 @@ int cmdRender(const std::string& scenario_path, double time_s, const std::string
   // The exposure a run has at T: AEC/AGC settled on what the camera sees there (its loop closes
   // 1/4 of the error a frame, so a run's exposure at T is the settled one at T's pose).
   const sim::Scenario::SensorView view = scenario.view(time_s, kSettleFrames);
-  for (const std::string& file : {out, raw}) {
+  for (const std::string& file : {out, raw, tiles}) {
     if (!file.empty() && fs::path(file).has_parent_path()) fs::create_directories(fs::path(file).parent_path());
   }
   if (!out.empty()) {
@@ -108,6 +125,7 @@ int cmdRender(const std::string& scenario_path, double time_s, const std::string
     fmt::print("wrote {} ({}x{} 16-bit radiance, 65535 = {:.4g} W/m²/sr)\n", raw, raw16.cols, raw16.rows,
                full_scale);
   }
+  if (!tiles.empty()) writeTiles(scenario, view, time_s, tiles);
   return 0;
 }
 
@@ -116,12 +134,16 @@ int cmdSheet(const std::string& scenario_path, double time_s, const std::string&
   const std::vector<sim::SheetCell> cells = sim::sheetCells(config, time_s);
   fs::create_directories(dir);
   const std::string path = (fs::path(dir) / "contact_sheet.png").string();
+  const std::string tiles_path = (fs::path(dir) / "tiles_sheet.png").string();
   if (!cv::imwrite(path, sim::composeSheet(cells))) throw std::runtime_error(fmt::format("{}: cannot write PNG", path));
+  if (!cv::imwrite(tiles_path, sim::composeTileSheet(cells))) {
+    throw std::runtime_error(fmt::format("{}: cannot write PNG", tiles_path));
+  }
   for (const sim::SheetCell& c : cells) {
     fmt::print("{:<10} {:<24} quality {:3d}  exposure {:.3f} ms  gain {:.2f}\n", c.surface, c.lighting, c.quality,
                c.exposure_s * 1e3, c.gain);
   }
-  fmt::print("wrote {}\n", path);
+  fmt::print("wrote {} and {}\n", path, tiles_path);
   return 0;
 }
 
@@ -391,7 +413,7 @@ int main(int argc, char** argv) {
   ::setenv("LP_NUM_THREADS", "0", 0);
   CLI::App app{"TunnelSim: optical-flow distance measurement in dark tunnels, simulated"};
   app.require_subcommand(1);
-  std::string scenario, out, raw, log_path, truth_path, config_path = "configs/floor_leds.yaml";
+  std::string scenario, out, raw, tiles_png, log_path, truth_path, config_path = "configs/floor_leds.yaml";
   std::optional<uint64_t> seed;
   double time_s = 0;
   bool no_limits = false;
@@ -408,8 +430,9 @@ int main(int argc, char** argv) {
   time_s = 1.0;
   render->add_option("--out", out, "8-bit 64x64 PNG");
   render->add_option("--raw", raw, "16-bit 256x256 radiance PNG");
+  render->add_option("--tiles", tiles_png, "the frame x8 with the firmware's 25 tiles: what passed the feature check, what matched");
   std::string sheet_dir;
-  render->add_option("--sheet", sheet_dir, "folder for contact_sheet.png: every surface x lighting preset");
+  render->add_option("--sheet", sheet_dir, "folder for contact_sheet.png and tiles_sheet.png: every surface x lighting preset");
   render->add_option("--seed", seed, "override the scenario seed");
 
   CLI::App* config = app.add_subcommand("config", "Print the resolved scenario with every default");
@@ -491,8 +514,8 @@ int main(int argc, char** argv) {
     if (*run) return cmdRun(scenario, out, seed, no_limits);
     if (*render) {
       if (!sheet_dir.empty()) return cmdSheet(scenario, time_s, sheet_dir, seed);
-      if (out.empty() && raw.empty()) throw UsageError("render: give --out, --raw or --sheet");
-      return cmdRender(scenario, time_s, out, raw, seed);
+      if (out.empty() && raw.empty() && tiles_png.empty()) throw UsageError("render: give --out, --raw, --tiles or --sheet");
+      return cmdRender(scenario, time_s, out, raw, tiles_png, seed);
     }
     if (*config) {
       std::cout << sim::dumpScenario(load(scenario, seed));

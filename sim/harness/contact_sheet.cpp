@@ -2,9 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <vector>
 
-#include "sim/module/px4flow.hpp"
+#include <opencv2/imgproc.hpp>
 
 namespace tunnelsim::sim {
 namespace {
@@ -26,6 +27,14 @@ const Preset kPresets[] = {{"no LEDs", LightingPreset::NoLeds},
 
 constexpr int kPanel = 256;  // pixels per panel side
 constexpr int kLabel = 40;   // label band height
+
+/// A frame's darkest pixel and its 99th percentile: the range drawTiles stretches (a lone
+/// saturated spot would set the scale otherwise).
+std::pair<int, int> displayRange(const cv::Mat& frame) {
+  std::vector<uint8_t> sorted(frame.begin<uint8_t>(), frame.end<uint8_t>());
+  std::sort(sorted.begin(), sorted.end());
+  return {sorted.front(), std::max(sorted.front() + 1, int(sorted[sorted.size() * 99 / 100]))};
+}
 
 }  // namespace
 
@@ -54,7 +63,7 @@ std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int se
         for (int x = 0; x < radiance.cols; ++x)
           cell.native_8bit.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(camera.expectedDn8(radiance.at<float>(y, x)));
       cell.quality = px4flowComputeFlow(first.frame.ptr<uint8_t>(), second.frame.ptr<uint8_t>(), {},
-                                        uint32_t(next_t * 1e6 - t_s * 1e6), c.module.flow.px4flow)
+                                        uint32_t(next_t * 1e6 - t_s * 1e6), c.module.flow.px4flow, &cell.tiles)
                          .quality;
       cells.push_back(cell);
     }
@@ -83,6 +92,51 @@ cv::Mat composeSheet(const std::vector<SheetCell>& cells) {
                 {x + 4, y + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
   }
   return sheet;
+}
+
+cv::Mat composeTileSheet(const std::vector<SheetCell>& cells) {
+  const int columns = std::size(kPresets);
+  const int rows = static_cast<int>((cells.size() + columns - 1) / columns);
+  const int cell_w = kPanel + 8, cell_h = kPanel + kLabel;
+  cv::Mat sheet(rows * cell_h, columns * cell_w, CV_8UC3, cv::Scalar::all(255));
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const SheetCell& c = cells[i];
+    const int x = int(i % columns) * cell_w, y = int(i / columns) * cell_h;
+    drawTiles(c.frame, c.tiles, kPanel / c.frame.cols).copyTo(sheet(cv::Rect(x, y + kLabel, kPanel, kPanel)));
+    const auto count = [&](bool Px4FlowTile::*flag) {
+      return std::count_if(c.tiles.tiles.begin(), c.tiles.tiles.end(), [&](const Px4FlowTile& t) { return t.*flag; });
+    };
+    const cv::Scalar ink = cv::Scalar::all(0);
+    cv::putText(sheet, fmt::format("{} / {}", c.surface, c.lighting), {x + 4, y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                ink, 1, cv::LINE_AA);
+    const auto [lo, hi] = displayRange(c.frame);
+    cv::putText(sheet, fmt::format("featured {} matched {} q {} DN {}-{}", count(&Px4FlowTile::featured),
+                                   count(&Px4FlowTile::accepted), c.quality, lo, hi),
+                {x + 4, y + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.36, ink, 1, cv::LINE_AA);
+  }
+  return sheet;
+}
+
+cv::Mat drawTiles(const cv::Mat& frame, const Px4FlowDetail& detail, int scale) {
+  CV_Assert(frame.type() == CV_8U && scale >= 1);
+  const auto [lo, hi] = displayRange(frame);  // a dark frame's dots and texture show
+  cv::Mat stretched, big, out;
+  frame.convertTo(stretched, CV_8U, 255.0 / (hi - lo), -255.0 * lo / (hi - lo));
+  cv::resize(stretched, big, frame.size() * scale, 0, 0, cv::INTER_NEAREST);
+  cv::cvtColor(big, out, cv::COLOR_GRAY2BGR);
+  const cv::Scalar grey(160, 160, 160), green(0, 200, 0), amber(0, 170, 255);
+  constexpr int kTile = Px4FlowGeometry::kTileSize, kWindow = 4, kWindowOffset = 2;
+  for (const Px4FlowTile& t : detail.tiles) {
+    const cv::Point corner(t.x * scale, t.y * scale);
+    const cv::Point window = corner + cv::Point(kWindowOffset, kWindowOffset) * scale;
+    cv::rectangle(out, cv::Rect(window, cv::Size(kWindow, kWindow) * scale), grey, 1);
+    if (!t.featured) continue;
+    cv::rectangle(out, cv::Rect(corner, cv::Size(kTile, kTile) * scale), t.accepted ? green : amber, 1);
+    if (!t.accepted) continue;
+    const cv::Point centre = corner + cv::Point(kTile, kTile) * scale / 2;
+    cv::arrowedLine(out, centre, centre + cv::Point(t.dx, t.dy) * scale, green, 1, cv::LINE_AA, 0, 0.2);
+  }
+  return out;
 }
 
 cv::Mat composeFrameGrid(const std::vector<LabelledFrame>& frames, int columns) {

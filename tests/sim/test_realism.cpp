@@ -334,5 +334,35 @@ TEST(ContactSheet, TakesRenderedViewsOfAnyResolution) {
   }
 }
 
+TEST(ContactSheet, TilesShowWhatTheFeatureCheckReadAndWhatMatched) {
+  // A texture moved by 2 px: every tile matched. The same frame with the left half flat: those
+  // tiles never pass the check, and only their centre windows are drawn.
+  const cv::Mat canvas = test::randomTexture(100, 100, 3);
+  cv::Mat a = canvas(cv::Rect(18, 18, 64, 64)).clone(), b = canvas(cv::Rect(16, 18, 64, 64)).clone();
+  a(cv::Rect(0, 0, 32, 64)).setTo(90);
+  b(cv::Rect(0, 0, 32, 64)).setTo(90);
+  Px4FlowDetail detail;
+  px4flowComputeFlow(a.ptr<uint8_t>(), b.ptr<uint8_t>(), {}, 2500, {}, &detail);
+  const int scale = 8;
+  const cv::Mat drawn = drawTiles(a, detail, scale);
+  ASSERT_EQ(drawn.type(), CV_8UC3);
+  ASSERT_EQ(drawn.size(), cv::Size(64 * scale, 64 * scale));
+  const cv::Vec3b green(0, 200, 0), grey(160, 160, 160);
+  for (const Px4FlowTile& t : detail.tiles) {
+    // The tile's top edge, a third of the way along (clear of its vote's arrow and its window).
+    const cv::Vec3b edge = drawn.at<cv::Vec3b>(t.y * scale, t.x * scale + 8 * scale / 3);
+    const cv::Vec3b window = drawn.at<cv::Vec3b>((t.y + 2) * scale, (t.x + 3) * scale);
+    EXPECT_EQ(window, grey) << t.x << "," << t.y;
+    if (t.x + 8 <= 32) {
+      EXPECT_FALSE(t.featured);
+      EXPECT_NE(edge, green) << t.x << "," << t.y;
+    } else if (t.x >= 32) {
+      EXPECT_TRUE(t.accepted);
+      EXPECT_EQ(t.dx, 2);
+      EXPECT_EQ(edge, green) << t.x << "," << t.y;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tunnelsim::sim

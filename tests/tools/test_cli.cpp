@@ -162,7 +162,7 @@ TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
 TEST_F(Cli, RenderWritesTheSensorFrameAndRawRadiance) {
   const fs::path scenario = write("s.yaml", shortScenario());
   const Outcome o = run("render " + scenario.string() + " --time 0.2 --out " + (dir_ / "f.png").string() +
-                        " --raw " + (dir_ / "raw.png").string());
+                        " --raw " + (dir_ / "raw.png").string() + " --tiles " + (dir_ / "tiles.png").string());
   ASSERT_EQ(o.code, 0) << o.err;
   const cv::Mat frame = cv::imread((dir_ / "f.png").string(), cv::IMREAD_UNCHANGED);
   const cv::Mat raw = cv::imread((dir_ / "raw.png").string(), cv::IMREAD_UNCHANGED);
@@ -171,6 +171,10 @@ TEST_F(Cli, RenderWritesTheSensorFrameAndRawRadiance) {
   EXPECT_EQ(raw.type(), CV_16U);
   EXPECT_EQ(raw.size(), cv::Size(256, 256));
   EXPECT_GT(cv::mean(frame)[0], 20);
+  const cv::Mat tiles = cv::imread((dir_ / "tiles.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(tiles.type(), CV_8UC3);
+  EXPECT_EQ(tiles.size(), cv::Size(512, 512));
+  EXPECT_NE(o.out.find("pass the feature check"), std::string::npos) << o.out;
   EXPECT_EQ(run("render " + scenario.string() + " --time 999 --out " + (dir_ / "g.png").string()).code, 2);
 }
 
