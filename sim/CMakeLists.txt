@@ -22,6 +22,7 @@ add_library(tunnelsim_sim
   harness/run_output.cpp
   harness/contact_sheet.cpp
   harness/batch.cpp
+  harness/run_queue.cpp
   harness/check.cpp
   harness/fit.cpp
   harness/tune.cpp

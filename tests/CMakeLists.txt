@@ -32,6 +32,7 @@ tunnelsim_test(sim_tests
   sim/test_end_to_end.cpp
   sim/test_realism.cpp
   sim/test_batch.cpp
+  sim/test_run_queue.cpp
   sim/test_fuzz_regressions.cpp)
 tunnelsim_test(cli_tests
   tools/test_cli.cpp)

@@ -25,6 +25,7 @@
 #include "sim/harness/config.hpp"
 #include "sim/random.hpp"
 #include "sim/harness/run_output.hpp"
+#include "sim/harness/run_queue.hpp"
 
 namespace tunnelsim::sim {
 
@@ -302,7 +303,7 @@ namespace {
 /// Counters the workers share: in memory mapped shared, so that forked worker processes share
 /// them too (lock-free atomics work across processes).
 struct Tally {
-  std::atomic<size_t> next{0}, done{0}, failed{0};
+  std::atomic<size_t> done{0}, failed{0};
   std::atomic<int64_t> frames_done{0}, frames_total{0};
   std::atomic<bool> stopped{false};  ///< an output error: no worker starts another run
   char stop_reason[1024] = {};       ///< the first such error, written once by whoever set stopped
@@ -330,6 +331,19 @@ class SharedTally {
   Tally* tally_;
 };
 
+
+/// Each run's group for the RunQueue: runs whose overrides differ in the seed alone.
+std::vector<size_t> costGroups(const std::vector<const BatchRun*>& runs) {
+  std::map<std::string, size_t> groups;
+  std::vector<size_t> group_of;
+  for (const BatchRun* run : runs) {
+    std::string key;
+    for (const auto& [path, value] : run->overrides)
+      if (path != "seed") key += path + "=" + scalarText(value) + ";";
+    group_of.push_back(groups.emplace(key, groups.size()).first->second);
+  }
+  return group_of;
+}
 
 /// A run's camera frames at the nominal rate (0 for a run whose config does not load: it
 /// will be recorded as failed, having run no frame).
@@ -496,13 +510,16 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   SharedTally shared;
   Tally& tally = *shared;
   for (const BatchRun* run : todo) tally.frames_total += nominalFrames(spec, *run);
+  RunQueue queue(costGroups(todo));  // the longest runs first, as far as known: see run_queue.hpp
   auto worker = [&] {
-    for (size_t i; !tally.stopped && (i = tally.next++) < todo.size();) {
+    for (std::optional<size_t> i; !tally.stopped && (i = queue.next());) {
       if (o.cancel && o.cancel->load()) return;
       try {
-        const nlohmann::json record = runOne(spec, *todo[i], o, tally);
+        const nlohmann::json record = runOne(spec, *todo[*i], o, tally);
         log.append(record);
-        if (record["status"] != "ok") ++tally.failed;
+        const bool ok = record["status"] == "ok";
+        queue.finished(*i, ok ? record["result"]["frames"].get<int64_t>() : 0);
+        if (!ok) ++tally.failed;
         ++tally.done;
       } catch (const ScenarioCancelled&) {
         return;
