@@ -84,12 +84,8 @@ constexpr int kSettleFrames = 200;  // frames for AEC/AGC to settle (as the cont
 
 /// The firmware's tiles over the frame at T, matched against the next frame.
 void writeTiles(sim::Scenario& scenario, const sim::Scenario::SensorView& view, double time_s, const std::string& path) {
-  const double next_t = time_s + scenario.camera().framePeriod_us() * 1e-6;
-  const sim::Scenario::SensorView next = scenario.view(next_t);
   sim::Px4FlowDetail detail;
-  const sim::FlowOutput flow = sim::px4flowComputeFlow(view.frame.ptr<uint8_t>(), next.frame.ptr<uint8_t>(), {},
-                                                       uint32_t(next_t * 1e6 - time_s * 1e6),
-                                                       scenario.config().module.flow.px4flow, &detail);
+  const sim::FlowOutput flow = sim::flowToNextFrame(scenario, view, time_s, &detail);
   if (!cv::imwrite(path, sim::drawTiles(view.frame, detail))) throw std::runtime_error(fmt::format("{}: cannot write PNG", path));
   const auto count = [&](auto pred) { return std::count_if(detail.tiles.begin(), detail.tiles.end(), pred); };
   fmt::print("wrote {} (the firmware's tiles against the next frame: {} of 25 pass the feature check, {} accepted; "

@@ -332,17 +332,32 @@ class SharedTally {
 };
 
 
-/// Each run's group for the RunQueue: runs whose overrides differ in the seed alone.
-std::vector<size_t> costGroups(const std::vector<const BatchRun*>& runs) {
+/// Each run's group for the RunQueue (runs whose overrides differ in the seed alone), by index.
+std::vector<size_t> costGroups(const std::vector<BatchRun>& runs) {
   std::map<std::string, size_t> groups;
   std::vector<size_t> group_of;
-  for (const BatchRun* run : runs) {
+  for (const BatchRun& run : runs) {
     std::string key;
-    for (const auto& [path, value] : run->overrides)
+    for (const auto& [path, value] : run.overrides)
       if (path != "seed") key += path + "=" + scalarText(value) + ";";
     group_of.push_back(groups.emplace(key, groups.size()).first->second);
   }
   return group_of;
+}
+
+/// The queue of the runs to do, knowing what the recorded runs of their groups took.
+RunQueue runQueue(const std::vector<BatchRun>& all, const std::vector<const BatchRun*>& todo,
+                  const std::map<std::string, nlohmann::json>& recorded) {
+  const std::vector<size_t> group_of = costGroups(all);
+  std::vector<int64_t> known(all.empty() ? 0 : *std::max_element(group_of.begin(), group_of.end()) + 1, 0);
+  for (const BatchRun& run : all) {
+    const auto r = recorded.find(run.id);
+    if (r != recorded.end() && r->second.value("status", "") == "ok")
+      known[group_of[run.index]] = r->second["result"].value("frames", int64_t(0));
+  }
+  std::vector<size_t> todo_groups;
+  for (const BatchRun* run : todo) todo_groups.push_back(group_of[run->index]);
+  return RunQueue(todo_groups, known);
 }
 
 /// A run's camera frames at the nominal rate (0 for a run whose config does not load: it
@@ -510,7 +525,7 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   SharedTally shared;
   Tally& tally = *shared;
   for (const BatchRun* run : todo) tally.frames_total += nominalFrames(spec, *run);
-  RunQueue queue(costGroups(todo));  // the longest runs first, as far as known: see run_queue.hpp
+  RunQueue queue = runQueue(all, todo, existing);  // the longest runs first, as far as known: run_queue.hpp
   auto worker = [&] {
     for (std::optional<size_t> i; !tally.stopped && (i = queue.next());) {
       if (o.cancel && o.cancel->load()) return;

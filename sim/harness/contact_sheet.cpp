@@ -38,6 +38,13 @@ std::pair<int, int> displayRange(const cv::Mat& frame) {
 
 }  // namespace
 
+FlowOutput flowToNextFrame(Scenario& scenario, const Scenario::SensorView& first, double t_s, Px4FlowDetail* detail) {
+  const double next_t = t_s + scenario.camera().framePeriod_us() * 1e-6;
+  const Scenario::SensorView second = scenario.view(next_t);
+  return px4flowComputeFlow(first.frame.ptr<uint8_t>(), second.frame.ptr<uint8_t>(), {},
+                            uint32_t(next_t * 1e6 - t_s * 1e6), scenario.config().module.flow.px4flow, detail);
+}
+
 std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int settle_frames) {
   std::vector<SheetCell> cells;
   for (const Named& surface : kSurfaces) {
@@ -53,8 +60,6 @@ std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int se
       CameraSensor& camera = scenario.camera();
       cell.exposure_s = camera.exposure_s();
       cell.gain = camera.gain();
-      const double next_t = t_s + camera.framePeriod_us() * 1e-6;
-      const Scenario::SensorView second = scenario.view(next_t);
       cell.frame = first.frame;
       // The rendered view through the camera's own transfer (companding included), without noise.
       const cv::Mat& radiance = first.native.radiance;
@@ -62,9 +67,7 @@ std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int se
       for (int y = 0; y < radiance.rows; ++y)
         for (int x = 0; x < radiance.cols; ++x)
           cell.native_8bit.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(camera.expectedDn8(radiance.at<float>(y, x)));
-      cell.quality = px4flowComputeFlow(first.frame.ptr<uint8_t>(), second.frame.ptr<uint8_t>(), {},
-                                        uint32_t(next_t * 1e6 - t_s * 1e6), c.module.flow.px4flow, &cell.tiles)
-                         .quality;
+      cell.quality = flowToNextFrame(scenario, first, t_s, &cell.tiles).quality;
       cells.push_back(cell);
     }
   }

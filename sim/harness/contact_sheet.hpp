@@ -20,6 +20,10 @@ struct SheetCell {
   double exposure_s = 0, gain = 0;
 };
 
+/// What `compute_flow` makes of `first` (the scenario's view at t) and the next frame its camera
+/// takes, with each tile's detail.
+FlowOutput flowToNextFrame(Scenario& scenario, const Scenario::SensorView& first, double t_s, Px4FlowDetail* detail);
+
 /// Renders every surface × lighting preset of `base` at time t, after AEC/AGC settled for
 /// `settle_frames` frames at that pose.
 std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int settle_frames = 200);

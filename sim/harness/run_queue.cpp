@@ -18,13 +18,15 @@ struct RunQueue::Shared {
 };
 static_assert(std::atomic<size_t>::is_always_lock_free && std::atomic<int64_t>::is_always_lock_free);
 
-RunQueue::RunQueue(const std::vector<size_t>& group_of) : group_of_(group_of) {
+RunQueue::RunQueue(const std::vector<size_t>& group_of, const std::vector<int64_t>& known_frames)
+    : group_of_(group_of) {
   const size_t groups = group_of.empty() ? 0 : *std::max_element(group_of.begin(), group_of.end()) + 1;
+  const auto known = [&](size_t g) { return g < known_frames.size() ? std::max<int64_t>(known_frames[g], 0) : 0; };
   followers_.resize(groups);
   std::vector<bool> led(groups, false);
   for (size_t i = 0; i < group_of.size(); ++i) {
     const size_t g = group_of[i];
-    if (!led[g]) {
+    if (!led[g] && known(g) == 0) {  // a group already measured needs no first run to learn from
       led[g] = true;
       leaders_.push_back(i);
     } else {
@@ -41,7 +43,7 @@ RunQueue::RunQueue(const std::vector<size_t>& group_of) : group_of_(group_of) {
   auto* frames = reinterpret_cast<std::atomic<int64_t>*>(taken + groups);
   for (size_t g = 0; g < groups; ++g) {
     new (taken + g) std::atomic<size_t>(0);
-    new (frames + g) std::atomic<int64_t>(0);
+    new (frames + g) std::atomic<int64_t>(known(g));
   }
   shared_->followers_taken = taken;
   shared_->frames = frames;

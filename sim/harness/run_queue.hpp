@@ -16,8 +16,9 @@ namespace tunnelsim::sim {
 
 class RunQueue {
  public:
-  /// `group_of[i]`: run i's group (runs that cost alike), runs in the order to start them in.
-  explicit RunQueue(const std::vector<size_t>& group_of);
+  /// `group_of[i]`: run i's group (runs that cost alike), runs in the order to start them in;
+  /// `known_frames[g]`: what group g's runs took before (a resumed batch's), 0 or absent if unknown.
+  explicit RunQueue(const std::vector<size_t>& group_of, const std::vector<int64_t>& known_frames = {});
   ~RunQueue();
   RunQueue(const RunQueue&) = delete;
   RunQueue& operator=(const RunQueue&) = delete;
@@ -30,7 +31,7 @@ class RunQueue {
  private:
   struct Shared;
   std::vector<size_t> group_of_;
-  std::vector<size_t> leaders_;                 ///< each group's first run, in order
+  std::vector<size_t> leaders_;                 ///< each unknown group's first run, in order
   std::vector<std::vector<size_t>> followers_;  ///< each group's other runs, in order
   std::vector<size_t> open_groups_;             ///< the groups that have followers
   Shared* shared_ = nullptr;

@@ -44,6 +44,18 @@ TEST(RunQueue, RunsWithoutSiblingsKeepTheirOrderAndAFailureTeachesNothing) {
   EXPECT_EQ(drain(r), (std::vector<size_t>{1, 3}));
 }
 
+TEST(RunQueue, AGroupMeasuredBeforeAResumeNeedsNoFirstRun) {
+  // Group 0 took 500 frames before the batch stopped; group 1 is new: its first run leads.
+  RunQueue q({0, 0, 1, 1}, {500});
+  EXPECT_EQ(*q.next(), 2u);
+  EXPECT_EQ(*q.next(), 3u);  // group 1 still running its first: it may be the longer
+  EXPECT_EQ(drain(q), (std::vector<size_t>{0, 1}));
+  RunQueue r({0, 0, 1, 1}, {500, 0});
+  EXPECT_EQ(*r.next(), 2u);
+  r.finished(2, 100);  // shorter than group 0
+  EXPECT_EQ(drain(r), (std::vector<size_t>{0, 1, 3}));
+}
+
 TEST(RunQueue, EveryRunIsTakenOnceByThreadsTogether) {
   std::vector<size_t> groups;
   for (size_t i = 0; i < 3000; ++i) groups.push_back(i / 3);
