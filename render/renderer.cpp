@@ -123,7 +123,8 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   gl.VertexAttribIPointer(4, 2, GL_INT, sizeof(Packed), (void*)offsetof(Packed, chunk));
   for (GLuint a = 0; a < 5; ++a) gl.EnableVertexAttribArray(a);
 
-  // Two single-channel float targets, read back without any repacking.
+  // Four single-channel float targets (radiance, depth, and the laser's irradiance and the
+  // surface's response to it, for the motion blur), read back without any repacking.
   auto target = [&](GLuint& texture, GLenum attachment) {
     gl.GenTextures(1, &texture);
     gl.BindTexture(GL_TEXTURE_2D, texture);
