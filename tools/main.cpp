@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -87,11 +86,9 @@ void writeTiles(sim::Scenario& scenario, const sim::Scenario::SensorView& view, 
   sim::Px4FlowDetail detail;
   const sim::FlowOutput flow = sim::flowToNextFrame(scenario, view, time_s, &detail);
   if (!cv::imwrite(path, sim::drawTiles(view.frame, detail))) throw std::runtime_error(fmt::format("{}: cannot write PNG", path));
-  const auto count = [&](auto pred) { return std::count_if(detail.tiles.begin(), detail.tiles.end(), pred); };
   fmt::print("wrote {} (the firmware's tiles against the next frame: {} of 25 pass the feature check, {} accepted; "
              "quality {}, flow {:.2f}, {:.2f} px)\n",
-             path, count([](const sim::Px4FlowTile& t) { return t.featured; }),
-             count([](const sim::Px4FlowTile& t) { return t.accepted; }), flow.quality, flow.flow_x_px, flow.flow_y_px);
+             path, detail.featuredCount(), detail.meancount, flow.quality, flow.flow_x_px, flow.flow_y_px);
 }
 
 int cmdRender(const std::string& scenario_path, double time_s, const std::string& out,

@@ -106,15 +106,12 @@ cv::Mat composeTileSheet(const std::vector<SheetCell>& cells) {
     const SheetCell& c = cells[i];
     const int x = int(i % columns) * cell_w, y = int(i / columns) * cell_h;
     drawTiles(c.frame, c.tiles, kPanel / c.frame.cols).copyTo(sheet(cv::Rect(x, y + kLabel, kPanel, kPanel)));
-    const auto count = [&](bool Px4FlowTile::*flag) {
-      return std::count_if(c.tiles.tiles.begin(), c.tiles.tiles.end(), [&](const Px4FlowTile& t) { return t.*flag; });
-    };
     const cv::Scalar ink = cv::Scalar::all(0);
     cv::putText(sheet, fmt::format("{} / {}", c.surface, c.lighting), {x + 4, y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 ink, 1, cv::LINE_AA);
     const auto [lo, hi] = displayRange(c.frame);
-    cv::putText(sheet, fmt::format("featured {} matched {} q {} DN {}-{}", count(&Px4FlowTile::featured),
-                                   count(&Px4FlowTile::accepted), c.quality, lo, hi),
+    cv::putText(sheet, fmt::format("featured {} matched {} q {} DN {}-{}", c.tiles.featuredCount(),
+                                   c.tiles.meancount, c.quality, lo, hi),
                 {x + 4, y + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.36, ink, 1, cv::LINE_AA);
   }
   return sheet;

@@ -3,6 +3,7 @@
 // reproduced to the integer: same tile grid, feature test, SAD search with its tie-breaking,
 // truncating half-pixel refinement, mean and quality steps.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -44,7 +45,11 @@ struct Px4FlowTile {
 
 struct Px4FlowDetail {
   std::array<Px4FlowTile, 25> tiles;
-  int meancount = 0;
+  int meancount = 0;  ///< the accepted tiles
+  /// The tiles that passed the feature check.
+  int featuredCount() const {
+    return int(std::count_if(tiles.begin(), tiles.end(), [](const Px4FlowTile& t) { return t.featured; }));
+  }
 };
 
 /// compute_diff: 24 absolute neighbour differences on the tile's centre 4×4 pixels.

@@ -273,6 +273,8 @@ TEST(Px4Flow, ADotThatOutshinesTheTextureHoldsTheTileToTheDots) {
   auto [a, b] = faintTextureUnderStaticDots(120, 3);
   Px4FlowDetail d;
   EXPECT_EQ(flow(a, b, {}, &d).quality, 255);
+  EXPECT_EQ(d.featuredCount(), 25);
+  EXPECT_EQ(d.meancount, 25);
   int still = 0;
   for (const Px4FlowTile& t : d.tiles) {
     EXPECT_TRUE(t.accepted);
@@ -288,6 +290,7 @@ TEST(Px4Flow, ADotBesideTheCentreWindowAddsNoFeature) {
   Px4FlowDetail d;
   EXPECT_EQ(flow(a, b, {}, &d).quality, 0);
   for (const Px4FlowTile& t : d.tiles) EXPECT_FALSE(t.featured);
+  EXPECT_EQ(d.featuredCount(), 0);
 }
 
 }  // namespace
