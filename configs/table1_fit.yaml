@@ -29,7 +29,7 @@ parameters:
     step: 0.025
     affects: {surface: [ceiling]}
   - key: scene.materials.white_ceiling.relief_m   # roughness of the painted render
-    start: 0.000308665
+    start: 0.000318
     min: 0.00005
     max: 0.005
     step: 1.15

@@ -28,12 +28,14 @@ bool rowsHold(const CacheRegion& region, const TexelSpan& n, int64_t room) {
 
 int footprintBucket(double footprint_m) { return int(std::lround(kStepsPerOctave * std::log2(footprint_m))); }
 double bucketFootprint(int bucket) { return std::exp2(bucket / kStepsPerOctave); }
-double texelPitch(int bucket) { return 0.25 * bucketFootprint(bucket); }
+double texelPitch(int bucket) { return 0.5 * bucketFootprint(bucket); }
+
+bool serves(int bucket, double footprint_m) {
+  return std::abs(kStepsPerOctave * std::log2(footprint_m) - bucket) <= 1.0;
+}
 
 bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape) {
-  // A bucket serves footprints up to a whole step from it (not half): a footprint on the edge
-  // between two buckets (a walker's heave) would bake afresh at every crossing.
-  if (std::abs(kStepsPerOctave * std::log2(view.footprint_m) - region.bucket) > 1.0) return false;
+  if (!serves(region.bucket, view.footprint_m)) return false;
   const TexelSpan n = needed(view, region.bucket);
   return n.i_min >= region.i0 + shape.margin && n.i_max <= region.i0 + shape.width - 1 - shape.margin &&
          rowsHold(region, n, shape.margin);
@@ -41,7 +43,10 @@ bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceC
 
 std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCacheShape& shape,
                                      const std::optional<CacheRegion>& previous, double swing_m) {
-  const int bucket = footprintBucket(view.footprint_m);
+  // A walker's heave on the edge between two buckets would otherwise flip the next region's
+  // bucket, and bake it whole, at every other step along u.
+  const int bucket = previous && serves(previous->bucket, view.footprint_m) ? previous->bucket
+                                                                           : footprintBucket(view.footprint_m);
   const TexelSpan n = needed(view, bucket);
   const int64_t room_u = shape.width - 1 - 2 * shape.margin - (n.i_max - n.i_min);
   const int64_t view_rows = n.j_max - n.j_min + 1 + 2 * shape.margin;

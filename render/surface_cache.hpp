@@ -18,7 +18,7 @@ struct ViewOnSurface {
 
 /// A baked region: columns i0 ≤ i < i0 + width and rows j0 ≤ j < j0 + rows of the bucket's
 /// grid, the surface's fields averaged over a pixel-sized box centred at u = i·τ, v = j·τ,
-/// τ = a quarter of the bucket's footprint. The texture is a ring along u (column i at
+/// τ = half the bucket's footprint. The texture is a ring along u (column i at
 /// ringColumn(i)), so a region that moves on along u bakes only the columns new to it.
 /// Footprints are quantised to 2^(1/16) steps, so the fields at a texel are a function of the
 /// texel alone (to float rounding), whenever and from wherever it was baked.
@@ -31,25 +31,31 @@ struct CacheRegion {
 struct SurfaceCacheShape {
   int width = 4096, height = 1024;  ///< texels
   int margin = 4;                   ///< texels kept clear of the view at each edge (the box filter's reach and more)
-  int slack = 32;                   ///< texels at least of room beside the view along v
+  int slack = 16;                   ///< texels at least of room beside the view along v
 };
 
 /// The bucket of a footprint, and the footprint of a bucket.
 int footprintBucket(double footprint_m);
 double bucketFootprint(int bucket);
-/// The texel pitch of a bucket: a quarter of its footprint.
+/// The texel pitch of a bucket: half its footprint (the fine grid samples the noise
+/// band-limited at that pitch, and a pixel's box is 2 × 2 of its texels).
 double texelPitch(int bucket);
 
-/// Whether `region` holds all of `view` (with the shape's margins) at a footprint within one
-/// bucket step of its own.
+/// Whether a bucket serves a footprint: within a whole step of it, not half, so that a
+/// footprint on the edge between two buckets (a walker's heave) does not bake afresh at every
+/// crossing.
+bool serves(int bucket, double footprint_m);
+/// Whether `region` holds all of `view` (with the shape's margins) at a footprint its bucket
+/// serves.
 bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape);
 
-/// A region for `view` with most of the room ahead along u: three quarters of it ahead of the
-/// view when it left `previous` towards +u, a quarter behind (mirrored towards −u, centred
-/// without a previous). Along v `previous`'s rows while they hold the view with half its
-/// slack beside it; else only the rows the view needs, with room beside it for twice
-/// `swing_m`, how far it strayed along v while `previous` held it (a hover's rocking: the
-/// region grows until the swing stays inside). Nothing when the view does not fit.
+/// A region for `view`, in `previous`'s bucket while that serves the view's footprint, with
+/// most of the room ahead along u: three quarters of it ahead of the view when it left
+/// `previous` towards +u, a quarter behind (mirrored towards −u, centred without a previous).
+/// Along v `previous`'s rows while they hold the view with half its slack beside it; else
+/// only the rows the view needs, with room beside it for twice `swing_m`, how far it strayed
+/// along v while `previous` held it (a hover's rocking: the region grows until the swing stays
+/// inside). Nothing when the view does not fit.
 std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCacheShape& shape,
                                      const std::optional<CacheRegion>& previous, double swing_m = 0.0);
 

@@ -109,13 +109,13 @@ void Renderer::bake(int material, const ColumnSpan& columns) {
     gl.Viewport(x0, 0, n, rows);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
   });
-  // ... then its means over each pixel-sized box, which reach two columns back into what was
+  // ... then its means over each pixel-sized box, which reach a column back into what was
   // baked before.
   gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_filtered);
   gl.DrawBuffers(1, kOutputs);
   gl.UseProgram(gl_->filter_program);
   gl.BindTexture(GL_TEXTURE_2D, c.fine);
-  const int64_t reach = columns.end - columns.begin < shape.width ? 2 : 0;
+  const int64_t reach = columns.end - columns.begin < shape.width ? 1 : 0;
   runs(columns.begin - reach, columns.end, [&](int64_t, int x0, int n) {
     gl.Viewport(x0, 0, n, rows);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);

@@ -38,7 +38,7 @@ materials:
     contrast: 0.00433
     grain_m: 0.002
     octaves: 6
-    relief_m: 0.000308665
+    relief_m: 0.000318
     relief_scale_m: 0.005
     specular: 0.01
     roughness: 0.5

@@ -212,6 +212,7 @@ struct FloorRow {
 };
 constexpr FloorRow kFloorRows[] = {
     {"render, lit (floor + LEDs)", "render/lit", "render/floor_clear_readback"},
+    {"render, lit, walking 9 m (bakes included)", "render/lit_walk", "render/floor_clear_readback"},
     {"render, dark (lamps only)", "render/dark", "render/floor_clear_readback"},
     {"frame, lit: render + blur + capture", "frame/lit", "render/floor_clear_readback"},
     {"frame, dark: render + blur + capture", "frame/dark", "render/floor_clear_readback"},
@@ -241,6 +242,9 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   using benchmark::RegisterBenchmark;
   RegisterBenchmark("render/floor_clear_readback", BM_RenderFloor)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("render/lit", BM_RenderLit)->Unit(benchmark::kMicrosecond);
+  // The same over 8,000 frames (20 s, 9 m of the field's walk): the surface cache's bakes, one
+  // every 3.3 m of it, share the time as they do in a run.
+  RegisterBenchmark("render/lit_walk", BM_RenderLit)->Unit(benchmark::kMicrosecond)->Iterations(8000);
   RegisterBenchmark("render/dark", BM_RenderDark)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/lit", BM_FrameLit)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/dark", BM_FrameDark)->Unit(benchmark::kMicrosecond);

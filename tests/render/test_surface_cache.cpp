@@ -76,7 +76,8 @@ TEST(SurfaceCache, ABinnedPixelOfTheCacheIsWhatEveryNativePixelBinnedGives) {
     const double cached = relativeRms(binnedFloor(scene, 1, true, T, light), reference);
     const double plain = relativeRms(binnedFloor(scene, 1, false, T, light), reference);
     const double batches_before = relativeRms(binnedFloor(scene, 2, false, T, light), reference);
-    // Measured: 0.197–0.199 cached, 0.395–0.399 plain, 0.203–0.205 with 2×2 samples.
+    // Measured: 0.203–0.205 cached (0.197–0.199 with the fine grid at a quarter pixel), 0.395–0.399
+    // plain, 0.203–0.205 with 2×2 samples.
     EXPECT_LT(cached, 0.25) << "one cached sample per binned pixel against 16 native pixels binned";
     EXPECT_LT(cached, 0.6 * plain) << "one plain sample per binned pixel: " << plain;
     EXPECT_LT(cached, batches_before + 0.03) << "2×2 plain samples per binned pixel: " << batches_before;
@@ -165,11 +166,35 @@ TEST(SurfaceCache, AMovingRegionBakesOnlyItsNewColumns) {
   EXPECT_EQ(ringColumn(2 * shape.width + 5, shape.width), 5);
 }
 
+TEST(SurfaceCache, AWalkOnABucketsEdgeKeepsItsBucket) {
+  // The floor's footprint from the field's 1.45 m sits on the edge between two buckets: the
+  // walker's heave takes it to either side as the view leaves one region for the next.
+  const SurfaceCacheShape shape;
+  const double edge = bucketFootprint(-142) * std::exp2(0.5 / 16);
+  const ViewOnSurface below{10.0, 10.15, 1.93, 2.07, edge * 0.999}, above{10.0, 10.15, 1.93, 2.07, edge * 1.001};
+  ASSERT_NE(footprintBucket(below.footprint_m), footprintBucket(above.footprint_m));
+  const auto first = regionFor(below, shape, std::nullopt);
+  ASSERT_TRUE(first);
+  ViewOnSurface ahead = above;
+  const double length = shape.width * texelPitch(first->bucket);
+  ahead.u_min += 0.7 * length;
+  ahead.u_max += 0.7 * length;
+  ASSERT_FALSE(covers(*first, ahead, shape));
+  const auto next = regionFor(ahead, shape, first);
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->bucket, first->bucket);
+  const ColumnSpan baked = bakeSpan(first, *next, shape);
+  EXPECT_LT(baked.end - baked.begin, shape.width) << "only the columns new to it";
+  // Past a whole step from it, the view gets its own bucket.
+  ahead.footprint_m = bucketFootprint(first->bucket) * std::exp2(1.1 / 16);
+  EXPECT_EQ(regionFor(ahead, shape, first)->bucket, first->bucket + 1);
+}
+
 TEST(SurfaceCache, FootprintsAreQuantisedToSixteenthsOfAnOctave) {
   for (double f : {0.9e-3, 1.8e-3, 2.2e-3, 0.05}) {
     const int b = footprintBucket(f);
     EXPECT_NEAR(std::log2(bucketFootprint(b) / f), 0.0, 0.5 / 16 + 1e-12);
-    EXPECT_DOUBLE_EQ(texelPitch(b), bucketFootprint(b) / 4);
+    EXPECT_DOUBLE_EQ(texelPitch(b), bucketFootprint(b) / 2);
   }
 }
 
@@ -179,14 +204,14 @@ TEST(SurfaceCache, ARegionLeavesTheRoomAheadOfAMovingView) {
   const auto first = regionFor(view, shape, std::nullopt);
   ASSERT_TRUE(first);
   EXPECT_TRUE(covers(*first, view, shape));
-  const double tau = texelPitch(first->bucket);
+  const double tau = texelPitch(first->bucket), length = shape.width * tau;
   // Walking on towards +u the region lasts until the view reaches its far end ...
   ViewOnSurface ahead = view;
-  ahead.u_min += 0.5;
-  ahead.u_max += 0.5;
+  ahead.u_min += 0.2 * length;
+  ahead.u_max += 0.2 * length;
   EXPECT_TRUE(covers(*first, ahead, shape));
-  ahead.u_min += 1.0;
-  ahead.u_max += 1.0;
+  ahead.u_min += 0.45 * length;
+  ahead.u_max += 0.45 * length;
   ASSERT_FALSE(covers(*first, ahead, shape));
   // ... and the next puts three quarters of its room ahead of the view, a quarter behind.
   const auto next = regionFor(ahead, shape, first);
@@ -215,13 +240,13 @@ TEST(SurfaceCache, ARegionLeavesTheRoomAheadOfAMovingView) {
   // Walking on with the view a little to one side, the next region keeps the rows (so only
   // its new columns are baked); strayed past half the slack, it centres them afresh.
   ViewOnSurface beside = ahead;
-  beside.u_min += 1.5;
-  beside.u_max += 1.5;
-  beside.v_min += 10 * tau;
-  beside.v_max += 10 * tau;
+  beside.u_min += 0.65 * length;
+  beside.u_max += 0.65 * length;
+  beside.v_min += 0.3 * shape.slack * tau;
+  beside.v_max += 0.3 * shape.slack * tau;
   EXPECT_EQ(regionFor(beside, shape, next)->j0, next->j0);
-  beside.v_min += 10 * tau;
-  beside.v_max += 10 * tau;
+  beside.v_min += 0.3 * shape.slack * tau;
+  beside.v_max += 0.3 * shape.slack * tau;
   EXPECT_NE(regionFor(beside, shape, next)->j0, next->j0);
   EXPECT_EQ(regionFor(ahead, shape, next, 10.0)->rows, shape.height);
   // A view wider than the cache has no region.
