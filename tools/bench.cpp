@@ -186,7 +186,7 @@ class Recorder : public benchmark::ConsoleReporter {
     // With --benchmark_repetitions a stage's time is its median (reported after its repetitions).
     for (const Run& r : runs) {
       if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      times_us[r.run_name.str()] = r.GetAdjustedRealTime() * unitToUs(r.time_unit);
+      times_us[r.run_name.function_name] = r.GetAdjustedRealTime() * unitToUs(r.time_unit);  // no "/iterations:N"
     }
     ConsoleReporter::ReportRuns(runs);
   }
