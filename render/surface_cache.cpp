@@ -8,6 +8,14 @@ namespace {
 
 constexpr double kStepsPerOctave = 16.0;
 
+/// A footprint in bucket steps (buckets are its whole numbers).
+double steps(double footprint_m) { return kStepsPerOctave * std::log2(footprint_m); }
+
+/// Whether a bucket serves a footprint: within a whole step of it, not half, so that a
+/// footprint on the edge between two buckets (a walker's heave) does not bake afresh at every
+/// crossing.
+bool serves(int bucket, double footprint_m) { return std::abs(steps(footprint_m) - bucket) <= 1.0; }
+
 struct TexelSpan {
   int64_t i_min, i_max, j_min, j_max;
 };
@@ -26,13 +34,9 @@ bool rowsHold(const CacheRegion& region, const TexelSpan& n, int64_t room) {
 
 }  // namespace
 
-int footprintBucket(double footprint_m) { return int(std::lround(kStepsPerOctave * std::log2(footprint_m))); }
+int footprintBucket(double footprint_m) { return int(std::lround(steps(footprint_m))); }
 double bucketFootprint(int bucket) { return std::exp2(bucket / kStepsPerOctave); }
 double texelPitch(int bucket) { return 0.5 * bucketFootprint(bucket); }
-
-bool serves(int bucket, double footprint_m) {
-  return std::abs(kStepsPerOctave * std::log2(footprint_m) - bucket) <= 1.0;
-}
 
 bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape) {
   if (!serves(region.bucket, view.footprint_m)) return false;

@@ -41,12 +41,9 @@ double bucketFootprint(int bucket);
 /// band-limited at that pitch, and a pixel's box is 2 × 2 of its texels).
 double texelPitch(int bucket);
 
-/// Whether a bucket serves a footprint: within a whole step of it, not half, so that a
-/// footprint on the edge between two buckets (a walker's heave) does not bake afresh at every
-/// crossing.
-bool serves(int bucket, double footprint_m);
 /// Whether `region` holds all of `view` (with the shape's margins) at a footprint its bucket
-/// serves.
+/// serves: within a whole step of it, not half, so that a footprint on the edge between two
+/// buckets (a walker's heave) does not bake afresh at every crossing.
 bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape);
 
 /// A region for `view`, in `previous`'s bucket while that serves the view's footprint, with
