@@ -10,6 +10,8 @@ add_library(tunnelsim_render
   noise.cpp
   surface_cache.cpp
   view_culling.cpp
+  view_probe.cpp
+  lamp_field.cpp
   water.cpp
   scene_export.cpp
 )

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "render/lamp_field.hpp"
 #include "render/renderer_gl.hpp"
 #include "render/shaders.hpp"
 #include "render/view_culling.hpp"
@@ -28,23 +29,23 @@ double Projector::peakIntensity() const {
   return power_w / (elements * elements) / (2 * M_PI * sigma_rad * sigma_rad);
 }
 
-Renderer::Program& Renderer::program(int material, const Lighting& lighting, int lamps_near, int lamps_far,
-                                     bool cached) {
+Renderer::Program& Renderer::program(int material, const Lighting& lighting, LampCounts lamps, bool cached) {
   const GlApi& gl = context_->api();
   const Material& m = gl_->materials[material];
-  if (gl_->lamps.intensity_w_sr <= 0) lamps_near = lamps_far = 0;
+  if (gl_->lamps.intensity_w_sr <= 0) lamps = {};
   // What the specialisation depends on beyond the material (no strings: this runs every frame).
   const ProgramKey key{material,
                        int(lighting.spots.size()),
                        int(cosineBeams(lighting)),
-                       lamps_near,
-                       lamps_far,
+                       lamps.near,
+                       lamps.far,
+                       int(lamps.field),
                        projectorPattern(lighting),
                        int(laserSpeckle(lighting)),
                        int(cached)};
   auto it = gl_->programs.find(key);
   if (it != gl_->programs.end()) return it->second;
-  const std::string defines = shaderDefines(m, lighting, lamps_near, lamps_far, gl_->fog_per_m, cached);
+  const std::string defines = shaderDefines(m, lighting, lamps, gl_->fog_per_m, cached);
 
   Program p;
   p.id = linkProgram(gl, sceneVertexShader().c_str(), glsl(defines + shaders::kFragment).c_str());
@@ -58,6 +59,8 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
   p.spot_beam = u("u_spot_beam");
   p.lamp_pos = u("u_lamp_pos");
   p.far_lamp_pos = u("u_far_lamp_pos");
+  p.lamp_field_w = u("u_lamp_field_w");
+  p.lamp_field_j = u("u_lamp_field_j");
   p.lamp_intensity = u("u_lamp_intensity");
   p.sl_R = u("u_sl_R");
   p.sl_pos = u("u_sl_pos");
@@ -79,9 +82,9 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, int
 }
 
 Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, double far_m, GlBackend backend,
-                   bool surface_cache)
+                   bool surface_cache, double lamp_field_tolerance)
     : context_(createHeadlessContext(backend)), gl_(std::make_unique<Gl>()), intrinsics_(intrinsics),
-      near_m_(near_m), far_m_(far_m), surface_cache_(surface_cache) {
+      near_m_(near_m), far_m_(far_m), surface_cache_(surface_cache), lamp_field_tolerance_(lamp_field_tolerance) {
   const GlApi& gl = context_->api();
   if (scene.materials().size() > kMaxMaterials) {
     throw SceneError(fmt::format("Renderer: at most {} materials per scene", kMaxMaterials));
@@ -100,7 +103,11 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
   gl_->triangles = scene.index();
   gl_->bounds = scene.bounds();
   gl_->corners.reserve(scene.vertices().size());
-  for (const Vertex& v : scene.vertices()) gl_->corners.push_back(v.p_world);
+  gl_->surface.reserve(scene.vertices().size());
+  for (const Vertex& v : scene.vertices()) {
+    gl_->corners.push_back(v.p_world);
+    gl_->surface.push_back(v.surface_m);
+  }
   std::vector<Packed> packed;
   packed.reserve(scene.vertices().size());
   for (const Vertex& v : scene.vertices()) {
@@ -161,13 +168,7 @@ Renderer::~Renderer() {
     gl.DeleteTextures(2, textures);
     gl.DeleteFramebuffers(2, fbos);
   }
-  if (gl_->probe_program) {
-    gl.DeleteProgram(gl_->probe_program);
-    gl.DeleteProgram(gl_->filter_program);
-    gl.DeleteFramebuffers(1, &gl_->probe_fbo);
-    gl.DeleteTextures(1, &gl_->probe_color);
-    gl.DeleteRenderbuffers(1, &gl_->probe_depth);
-  }
+  if (gl_->filter_program) gl.DeleteProgram(gl_->filter_program);
   gl.DeleteFramebuffers(1, &gl_->fbo);
   gl.DeleteRenderbuffers(1, &gl_->depth);
   gl.DeleteTextures(1, &gl_->radiance);
@@ -183,8 +184,10 @@ struct Renderer::FrameLights {
   float ambient = 0;
   int spots = 0;
   float spot_pos[kMaxSpots][3], spot_axis[kMaxSpots][3], spot_beam[kMaxSpots][2];
-  int lamps = 0, far_lamps = 0;
+  LampCounts lamps;
   float lamp_pos[2 * kLampsEachSide + 1][3], far_lamp_pos[2 * kLampsEachSide + 1][3];
+  float lamp_field_w[3] = {};
+  Eigen::Matrix3f lamp_field_j = Eigen::Matrix3f::Zero();
   bool projector = false;
   Eigen::Matrix3f R_projector_world = Eigen::Matrix3f::Identity();
   Eigen::Vector3f projector_pos = Eigen::Vector3f::Zero();
@@ -212,12 +215,12 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   if (surface_cache_) cached = prepareCaches(placement);
   beginFrame(lighting.projector.has_value());
   gl.BindVertexArray(gl_->vao);
-  const FrameLights lights = frameLights(lighting, placement.position);
+  const FrameLights lights = frameLights(lighting, placement.position, surface_cache_ ? &gl_->probed : nullptr);
   for (size_t i = 0; i < gl_->triangles.spans.size(); ++i) {
     const auto [first, last] = gl_->in_view[i];
     if (first >= last) continue;
     const int material = gl_->triangles.spans[i].material;
-    const Program& p = program(material, lighting, lights.lamps, lights.far_lamps, cached[material]);
+    const Program& p = program(material, lighting, lights.lamps, cached[material]);
     gl.UseProgram(p.id);
     placement.set(gl, p.R_camera_world, p.camera_chunk, p.camera_local);
     setLights(p, lights);
@@ -238,7 +241,8 @@ void Renderer::cull(const Eigen::Isometry3d& T_world_camera) {
   }
 }
 
-Renderer::FrameLights Renderer::frameLights(const Lighting& lighting, const Eigen::Vector3d& camera) const {
+Renderer::FrameLights Renderer::frameLights(const Lighting& lighting, const Eigen::Vector3d& camera,
+                                            const ProbedPoints* probed) const {
   FrameLights f;
   const auto from_camera = [&](const Eigen::Vector3d& p) { return Eigen::Vector3f((p - camera).cast<float>()); };
   f.ambient = float(lighting.ambient_irradiance_w_m2);
@@ -252,17 +256,31 @@ Renderer::FrameLights Renderer::frameLights(const Lighting& lighting, const Eige
     f.spot_beam[s][1] = float(spot.cos_exponent);
   }
   // The tunnel lamps nearest the camera (the view is centimetres wide, so every pixel of it is
-  // lit by the same few): the two that bracket it shaded in full, the others as summed diffuse.
+  // lit by the same few): the two that bracket it shaded in full, the others as summed diffuse,
+  // per pixel or, where the probe says the view is small enough beside them, as a linear field.
+  // The outermost probe rays sit half a cell inside the image's edge: 1.1 covers the rest.
+  const bool probe_hit = probed && probed->hits > 0;
+  const double view_radius = probe_hit ? 1.1 * probed->radius_m : 0.0;
+  LampField field;
   if (const LampOptions& lamps = gl_->lamps; lamps.spacing_m > 0) {
     const double k0 = std::floor((camera.x() - lamps.first_x_m) / lamps.spacing_m + 0.5);
     for (int k = -kLampsEachSide; k <= kLampsEachSide; ++k) {
       const double x = lamps.first_x_m + (k0 + k) * lamps.spacing_m;
       if (x < 0.0 || x > gl_->scene_length) continue;
-      const Eigen::Vector3f p = from_camera({x, lamps.y_m, lamps.z_m});
-      const bool near = std::abs(x - camera.x()) < lamps.spacing_m;
-      std::copy(p.data(), p.data() + 3, near ? f.lamp_pos[f.lamps++] : f.far_lamp_pos[f.far_lamps++]);
+      const Eigen::Vector3d lamp = Eigen::Vector3d(x, lamps.y_m, lamps.z_m) - camera;
+      const Eigen::Vector3f p = lamp.cast<float>();
+      if (std::abs(x - camera.x()) < lamps.spacing_m) {
+        std::copy(p.data(), p.data() + 3, f.lamp_pos[f.lamps.near++]);
+      } else if (probe_hit && joinsField((lamp - probed->centroid).norm(), view_radius, lamp_field_tolerance_)) {
+        field.add(lamp, probed->centroid);
+      } else {
+        std::copy(p.data(), p.data() + 3, f.far_lamp_pos[f.lamps.far++]);
+      }
     }
   }
+  f.lamps.field = field.lamps > 0;
+  for (int i = 0; i < 3; ++i) f.lamp_field_w[i] = float(field.w[i]);
+  f.lamp_field_j = field.jacobian.cast<float>();
   if (lighting.projector) {
     const Projector& pr = *lighting.projector;
     f.projector = true;
@@ -287,8 +305,12 @@ void Renderer::setLights(const Program& p, const FrameLights& f) const {
     gl.Uniform3fv(p.spot_axis, f.spots, &f.spot_axis[0][0]);
     gl.Uniform2fv(p.spot_beam, f.spots, &f.spot_beam[0][0]);
   }
-  if (f.lamps > 0) gl.Uniform3fv(p.lamp_pos, f.lamps, &f.lamp_pos[0][0]);
-  if (f.far_lamps > 0) gl.Uniform3fv(p.far_lamp_pos, f.far_lamps, &f.far_lamp_pos[0][0]);
+  if (f.lamps.near > 0) gl.Uniform3fv(p.lamp_pos, f.lamps.near, &f.lamp_pos[0][0]);
+  if (f.lamps.far > 0) gl.Uniform3fv(p.far_lamp_pos, f.lamps.far, &f.far_lamp_pos[0][0]);
+  if (f.lamps.field) {
+    gl.Uniform3fv(p.lamp_field_w, 1, f.lamp_field_w);
+    gl.UniformMatrix3fv(p.lamp_field_j, 1, GL_FALSE, f.lamp_field_j.data());  // Eigen's and GLSL's order: columns
+  }
   if (f.projector) {
     gl.UniformMatrix3fv(p.sl_R, 1, GL_FALSE, f.R_projector_world.data());
     gl.Uniform3fv(p.sl_pos, 1, f.projector_pos.data());
@@ -321,8 +343,14 @@ void Renderer::setSurface(const Program& p, int material, double camera_x, doubl
   // Column i at ring column i mod width: counted from the multiple of the width below i0.
   const int64_t ring_origin = c.region->i0 - ringColumn(c.region->i0, gl_->cache_shape.width);
   gl.BindTexture(GL_TEXTURE_2D, c.filtered);
-  gl.Uniform4f(p.cache_map, float(double(ring_origin) * tau - camera_x), float(c.region->j0 * tau), float(1.0 / tau),
-               0.f);
+  // Texture coordinates of v_surface (u from the camera's x): texel centre (i, j) at
+  // (i·τ − camera_x, j·τ), normalised by the texture's size; along u modulo the ring, which
+  // repeats, so that float keeps the fraction of a texel.
+  const SurfaceCacheShape& shape = gl_->cache_shape;
+  const double su = 1.0 / (tau * shape.width), sv = 1.0 / (tau * shape.height);
+  const double u0 = (camera_x - double(ring_origin) * tau) * su + 0.5 / shape.width;
+  gl.Uniform4f(p.cache_map, float(su), float(sv), float(u0 - std::floor(u0)),
+               float(-double(c.region->j0) * tau * sv + 0.5 / shape.height));
 }
 
 int Renderer::spansDrawn() const {

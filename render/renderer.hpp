@@ -12,6 +12,7 @@
 #include "render/intrinsics.hpp"
 #include "render/scene.hpp"
 #include "render/surface_cache.hpp"
+#include "render/view_probe.hpp"
 
 namespace tunnelsim::render {
 
@@ -63,6 +64,13 @@ struct RenderedView {
   cv::Mat laser_irradiance, laser_response;
 };
 
+/// The tunnel lamps a frame shades: `near` in full, `far` as diffuse light per pixel, and the
+/// rest as one linear `field` of diffuse light over the view.
+struct LampCounts {
+  int near = 0, far = 0;
+  bool field = false;
+};
+
 /// Draws each material with a shader program specialised to it and to the lights that are on
 /// (compiled on first use, then kept), into float targets read straight into the view's images.
 class Renderer {
@@ -70,14 +78,21 @@ class Renderer {
   static constexpr int kMaxSpots = 4;
   static constexpr int kMaxMaterials = 16;
   static constexpr int kLampsEachSide = 4;  ///< tunnel lamps drawn on either side of the nearest
+  /// 10⁻³ of the far lamps' light, which is under a tenth of a lit floor's: 10⁻⁴ of a pixel,
+  /// a hundredth of the 8-bit frame's step.
+  static constexpr double kLampFieldTolerance = 1e-3;
 
   /// Creates its own headless GL context and uploads the scene; throws GlError / SceneError.
   /// `surface_cache`: a static material seen square on is baked into a texture in its own
   /// coordinates as the view passes (render/surface_cache.hpp) and each pixel fetches the
   /// means of its footprint from it, instead of evaluating the noise: what lets one sample per
   /// binned pixel keep the fine texture.
+  /// `lamp_field_tolerance`: with the surface cache, the tunnel lamps far enough from the view
+  /// that a linear field of their diffuse light errs by at most this share of it are drawn as
+  /// one (render/lamp_field.hpp; 0: each per pixel).
   Renderer(const Scene& scene, Intrinsics intrinsics, double near_m = 0.02, double far_m = 500.0,
-           GlBackend backend = GlBackend::Auto, bool surface_cache = false);
+           GlBackend backend = GlBackend::Auto, bool surface_cache = false,
+           double lamp_field_tolerance = kLampFieldTolerance);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -100,16 +115,17 @@ class Renderer {
   struct Program;
   struct Placement;
   struct FrameLights;
-  Program& program(int material, const Lighting& lighting, int lamps_near, int lamps_far, bool cached);
+  Program& program(int material, const Lighting& lighting, LampCounts lamps, bool cached);
   /// Marks the triangles of each material span the view can see (gl_->in_view).
   void cull(const Eigen::Isometry3d& T_world_camera);
-  FrameLights frameLights(const Lighting& lighting, const Eigen::Vector3d& camera) const;
+  /// `probed`: where the view lies, when the surface cache probed it (else null).
+  FrameLights frameLights(const Lighting& lighting, const Eigen::Vector3d& camera, const ProbedPoints* probed) const;
   void setLights(const Program& p, const FrameLights& lights) const;
   /// The material's placement on its surface at the camera's x, and its cache when drawn from one.
   void setSurface(const Program& p, int material, double camera_x, double time_s, double speckle_cell_m,
                   bool cached) const;
-  /// What the view sees of each material, for the surface cache: a coarse render of surface
-  /// coordinates. Bakes each material that needs it; returns the materials drawn from a cache.
+  /// What the view sees of each material, for the surface cache: a coarse grid of rays cast on
+  /// the CPU. Bakes each material that needs it; returns the materials drawn from a cache.
   std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera);
   /// Bakes `columns` of the material's region (its fine grid, then the box means).
   void bake(int material, const ColumnSpan& columns);
@@ -121,6 +137,7 @@ class Renderer {
   Intrinsics intrinsics_;
   double near_m_, far_m_;
   bool surface_cache_;
+  double lamp_field_tolerance_;
 };
 
 }  // namespace tunnelsim::render

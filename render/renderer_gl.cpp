@@ -84,8 +84,8 @@ double phaseIn(double origin_m, double period_m) {
   return period_m > 0 ? origin_m - period_m * std::floor(origin_m / period_m) : 0.0;
 }
 
-std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far,
-                          double fog_per_m, bool cached, bool bake) {
+std::string shaderDefines(const Material& m, const Lighting& lighting, LampCounts lamps, double fog_per_m,
+                          bool cached, bool bake) {
   const bool wet = m.wet_fraction > 0;
   const std::pair<const char*, std::string> defines[] = {
       {"SURFACE_CACHE", std::to_string(int(cached))},
@@ -101,9 +101,10 @@ std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps
       {"SPECULAR", std::to_string(int(m.specular > 0 || wet))},
       {"SPOTS", std::to_string(lighting.spots.size())},
       {"BEAM_COSINE", std::to_string(int(cosineBeams(lighting)))},
-      {"LAMPS", std::to_string(int(lamps_near + lamps_far > 0))},
-      {"LAMPS_NEAR", std::to_string(lamps_near)},
-      {"LAMPS_FAR", std::to_string(lamps_far)},
+      {"LAMPS", std::to_string(int(lamps.near + lamps.far > 0 || lamps.field))},
+      {"LAMPS_NEAR", std::to_string(lamps.near)},
+      {"LAMPS_FAR", std::to_string(lamps.far)},
+      {"LAMP_FIELD", std::to_string(int(lamps.field))},
       {"PROJECTOR", std::to_string(projectorPattern(lighting))},
       {"LASER_SPECKLE", std::to_string(int(laserSpeckle(lighting)))},
       {"FOG", std::to_string(int(fog_per_m > 0))},

@@ -1,6 +1,6 @@
 #pragma once
 // The renderer's GL state and the helpers its units share: renderer.cpp draws the frames,
-// renderer_gl.cpp builds programs and targets, surface_cache_gl.cpp probes and bakes the
+// renderer_gl.cpp builds programs and targets, surface_cache_gl.cpp probes (on the CPU) and bakes the
 // surface cache. Private to render/.
 
 #include <Eigen/Geometry>
@@ -16,6 +16,7 @@
 #include "render/gl_api.hpp"
 #include "render/renderer.hpp"
 #include "render/surface_cache.hpp"
+#include "render/view_probe.hpp"
 
 namespace tunnelsim::render {
 
@@ -23,7 +24,7 @@ namespace tunnelsim::render {
 struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
-      far_lamp_pos, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts,
+      far_lamp_pos, lamp_field_w, lamp_field_j, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts,
       cache_map;
 };
 
@@ -31,11 +32,11 @@ struct Renderer::Program {
 inline constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
                                       GL_COLOR_ATTACHMENT3};
 
-/// Material, spot count, cosine beams, near and far lamps, projector pattern (-1: off), speckle,
-/// drawn from a surface cache.
-using ProgramKey = std::array<int, 8>;
+/// Material, spot count, cosine beams, near and far lamps, lamp field, projector pattern (-1:
+/// off), speckle, drawn from a surface cache.
+using ProgramKey = std::array<int, 9>;
 
-/// The probe the surface cache reads the view from: this many pixels a side.
+/// The probe the surface cache reads the view from: this many rays a side.
 constexpr int kProbeSide = 16;
 
 /// Vertex positions go to the GPU as a chunk index along x and a float offset within it.
@@ -53,12 +54,13 @@ inline Chunked chunked(double x) {
 /// Where the vertex shader puts the camera (u_camera_chunk, u_camera_local, u_R_camera_world),
 /// worked out once a frame for every program that draws it.
 struct Renderer::Placement {
+  Eigen::Isometry3d pose;  ///< T_world_camera
   Eigen::Vector3d position;
   Chunked x;
   float local[3];
   Eigen::Matrix3f R_camera_world;
   explicit Placement(const Eigen::Isometry3d& T_world_camera)
-      : position(T_world_camera.translation()), x(chunked(position.x())),
+      : pose(T_world_camera), position(T_world_camera.translation()), x(chunked(position.x())),
         local{x.offset, float(position.y()), float(position.z())},
         R_camera_world(T_world_camera.linear().transpose().cast<float>()) {}
   void set(const GlApi& gl, GLint R, GLint chunk, GLint camera_local) const {
@@ -71,7 +73,8 @@ struct Renderer::Placement {
 struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, fbo = 0, radiance = 0, depth_out = 0, laser_irradiance = 0, laser_response = 0, depth = 0;
   TriangleIndex triangles;  ///< the vertex buffer holds the scene's vertices in its order
-  std::vector<Eigen::Vector3d> corners;  ///< the vertices' positions, for culling on the CPU
+  std::vector<Eigen::Vector3d> corners;  ///< the vertices' positions, for culling and probing on the CPU
+  std::vector<Eigen::Vector2d> surface;  ///< and their surface coordinates, for probing
   std::vector<std::pair<size_t, size_t>> in_view;  ///< per span, this frame's triangles to draw (kept buffer)
   Bounds bounds;
   std::vector<Material> materials;
@@ -89,9 +92,9 @@ struct Renderer::Gl {
   };
   std::array<CacheSlot, kMaxMaterials> caches;
   SurfaceCacheShape cache_shape;
-  GLuint probe_fbo = 0, probe_color = 0, probe_depth = 0, probe_program = 0, filter_program = 0;
-  GLint probe_R = -1, probe_chunk = -1, probe_local = -1, probe_material = -1;
-  std::array<float, 4 * kProbeSide * kProbeSide> probe{};
+  GLuint filter_program = 0;
+  std::array<float, 4 * kProbeSide * kProbeSide> probe{};  ///< what the view sees (render/view_probe.hpp)
+  ProbedPoints probed;  ///< and where it lies
 };
 
 /// The noise fields whose lattices the fragment shader places by the view's origin (it gets
@@ -116,8 +119,8 @@ bool laserSpeckle(const Lighting& lighting);
 /// The projector's pattern, -1 when it is off.
 int projectorPattern(const Lighting& lighting);
 /// The specialisation of the fragment shader for one material under one set of lights.
-std::string shaderDefines(const Material& m, const Lighting& lighting, int lamps_near, int lamps_far,
-                          double fog_per_m, bool cached = false, bool bake = false);
+std::string shaderDefines(const Material& m, const Lighting& lighting, LampCounts lamps, double fog_per_m,
+                          bool cached = false, bool bake = false);
 /// The material's own uniforms (what the fragment shader reads as u_m0 … u_m7, u_flow).
 void setMaterialUniforms(const GlApi& gl, GLuint program, const Material& m);
 /// A program from its two shaders' sources; throws GlError with the compiler's log.

@@ -20,21 +20,34 @@ uniform mat3 u_R_camera_world;
 uniform vec4 u_intrinsics;      // fx, fy, cx, cy
 uniform vec2 u_size;
 uniform vec2 u_near_far;
+// What is affine in the position is worked out here: interpolated, it is exact at every pixel,
+// and it costs the fragment shader nothing.
+uniform vec3 u_lamp_field_w;  // the far lamps' diffuse light as a linear field (render/lamp_field.hpp)
+uniform mat3 u_lamp_field_j;
+uniform vec4 u_cache_map;     // a surface cache's texture coordinates: v_surface·xy + zw
+uniform mat3 u_sl_R;          // world -> projector
+uniform vec3 u_sl_pos;
 out vec3 v_offset;   // from the camera, along the world's axes
 out vec3 v_normal;
 out vec3 v_camera;
 out vec2 v_surface;  // from the camera's x along u, and v
 out vec3 v_tangent;
 out float v_y;       // across the tunnel (world y: small, exact)
+out vec3 v_lamp_field;
+out vec2 v_cache;
+out vec3 v_projector;  // the point in the projector's frame
 void main() {
   v_y = a_position.y;
   v_offset = a_position - u_camera_local;
   v_offset.x += float(a_chunk.x - u_camera_chunk) * CHUNK_M;
   vec3 pc = u_R_camera_world * v_offset;
+  v_lamp_field = u_lamp_field_w + u_lamp_field_j * v_offset;
   v_normal = a_normal;
   v_camera = pc;
   v_surface = vec2(a_surface.x - u_camera_local.x + float(a_chunk.y - u_camera_chunk) * CHUNK_M, a_surface.y);
   v_tangent = a_tangent;
+  v_cache = v_surface * u_cache_map.xy + u_cache_map.zw;
+  v_projector = u_sl_R * (v_offset - u_sl_pos);
   float n = u_near_far.x, f = u_near_far.y;
   // Image y (down) maps to window y, so glReadPixels' first row is the image's top row.
   gl_Position = vec4(2.0 * u_intrinsics.x / u_size.x * pc.x + (2.0 * u_intrinsics.z / u_size.x - 1.0) * pc.z,
@@ -45,7 +58,7 @@ void main() {
 )";
 
 // Expects the defines TEXTURE_OCTAVES, RELIEF, TILES, SEAMS, WET, WORN, FOAM, SHEAR, SPECULAR, WET_LAYER, WORN_LAYER, FOAM_LAYER, SPOTS (BEAM_COSINE), LAMPS (with
-// LAMPS_NEAR, LAMPS_FAR), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER,
+// LAMPS_NEAR, LAMPS_FAR, LAMP_FIELD), PROJECTOR (-1 off, else the pattern), LASER_SPECKLE, SPECKLE_LAYER,
 // FOG, and the noise fields' indices (see NoiseField in renderer.cpp) before it. Loop counts
 // are defines too: llvmpipe unrolls a constant loop and runs a uniform-bounded one lane-masked.
 // Lights and surface points are relative to the camera (v_offset); a noise field's lattice is
@@ -68,8 +81,7 @@ uniform vec3 u_lamp_pos[9];      // the nearest LAMPS_NEAR, shaded in full
 uniform vec3 u_far_lamp_pos[9];  // LAMPS_FAR more: diffuse only, summed as one irradiance vector
 uniform float u_lamp_intensity;  // W/sr, isotropic
 uniform float u_ambient;
-uniform mat3 u_sl_R;             // world -> projector
-uniform vec3 u_sl_pos;
+uniform vec3 u_sl_pos;           // the projector
 uniform vec4 u_sl_shape;         // pitch, sigma, tan(half fov), peak intensity
 uniform vec4 u_sl_extra;         // zero-order peak intensity, speckle cell, speckle contrast, -
 uniform float u_fog;             // extinction per metre of air
@@ -80,6 +92,8 @@ uniform vec4 u_flow;             // centre-line speed, bank share, half width (r
 uniform vec4 u_flow_phases;      // the two phases' ages (s) and weights
 uniform vec4 u_flow_shifts;      // the two phases' lattice patches (u, v each)
 in vec3 v_offset;
+in vec3 v_lamp_field;  // the lamps beyond the far ones as a linear field of it (LAMP_FIELD)
+in vec3 v_projector;   // the point in the projector's frame (PROJECTOR)
 in vec3 v_normal;
 in vec3 v_camera;
 in vec2 v_surface;
@@ -193,14 +207,14 @@ vec2 reliefNoise(vec2 uv, float footprint) { return fbm(uv, u_m1.y, 3, max(footp
 
 #if SURFACE_CACHE
 uniform sampler2D u_cache;   // per texel: box means of reflectance, slope (u, v) and slope²
-uniform vec4 u_cache_map;    // texel (0, 0) from the camera's u and at v (m), texels per m, -
+in vec2 v_cache;             // where v_surface is in it (affine in the position: interpolated exactly)
 #endif
 
 Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
   Surface s;
   s.slope_var = 0.0;
 #if SURFACE_CACHE
-  vec4 baked = texture(u_cache, ((uv - u_cache_map.xy) * u_cache_map.z + 0.5) / vec2(textureSize(u_cache, 0)));
+  vec4 baked = texture(u_cache, v_cache);  // a cached surface does not move: uv is v_surface
   s.rho = baked.x;
   float relief = 1.0;  // the baked slope has the relief's height in it
 #else
@@ -366,6 +380,9 @@ void main() {
   // surface's horizon, and their glaze highlights are nowhere near a view that looks at the
   // surface square on.
   vec3 far = vec3(0.0);
+#if LAMP_FIELD
+  far = v_lamp_field;
+#endif
   for (int k = 0; k < LAMPS_FAR; ++k) {
     vec3 to_light = u_far_lamp_pos[k] - v_offset;
     float inv = inversesqrt(dot(to_light, to_light));
@@ -376,7 +393,7 @@ void main() {
 #if PROJECTOR >= 0
   o_laser_irradiance = 0.0;
   o_laser_response = 0.0;
-  vec3 q = u_sl_R * (v_offset - u_sl_pos);
+  vec3 q = v_projector;
   if (q.z > 0.0) {
     vec2 t = q.xy / q.z;
     if (abs(t.x) <= u_sl_shape.z && abs(t.y) <= u_sl_shape.z) {
@@ -435,16 +452,6 @@ void main() {
   vec2 c = gl_FragCoord.xy - 0.5;
   o_mean = texture(u_fine, c * texel);
 }
-)";
-
-// A probe of what a view sees: per pixel its surface coordinates (u from the camera's x, v),
-// depth and material (+1; 0 where nothing).
-inline constexpr const char* kProbe = R"(
-uniform float u_material;
-in vec3 v_camera;
-in vec2 v_surface;
-out vec4 o_probe;
-void main() { o_probe = vec4(v_surface, v_camera.z, u_material + 1.0); }
 )";
 
 }  // namespace tunnelsim::render::shaders

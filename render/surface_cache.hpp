@@ -9,8 +9,8 @@
 
 namespace tunnelsim::render {
 
-/// What a view sees of one material, from a coarse probe render: its extent in surface
-/// coordinates (m) and the footprint of one rendered pixel on it.
+/// What a view sees of one material, from a coarse probe (render/view_probe.hpp): its extent
+/// in surface coordinates (m) and the footprint of one rendered pixel on it.
 struct ViewOnSurface {
   double u_min, u_max, v_min, v_max;
   double footprint_m;  ///< one pixel's side on the surface (the view square on to it)
@@ -66,8 +66,8 @@ ColumnSpan bakeSpan(const std::optional<CacheRegion>& held, const CacheRegion& n
 /// Where column i lives in a ring of `width` columns.
 int64_t ringColumn(int64_t i, int width);
 
-/// What a probe render saw of `material`: `probe` holds side × side pixels of (u from the
-/// camera's u, v, depth, material + 1), each probe pixel `render_px` rendered pixels wide.
+/// What a probe saw of `material`: `probe` holds side × side cells of (u from the
+/// camera's u, v, depth, material + 1), each probe cell `render_px` rendered pixels wide.
 /// Nothing unless the material fills enough of the probe to measure its footprint, and is seen
 /// square on: the footprint the same (within 25 %) along u and v and across the view.
 std::optional<ViewOnSurface> viewFromProbe(const float* probe, int side, int material, double camera_u,

@@ -1,50 +1,24 @@
-// The surface cache's GL side (render/surface_cache.hpp holds its geometry): the probe that
-// reads what the view sees of each material, and the bake of a region's columns.
+// The surface cache's GL side (render/surface_cache.hpp holds its geometry): what the view
+// sees of each material (render/view_probe.hpp) decides what to bake, and the bake of a
+// region's columns.
 
 #include <algorithm>
 
 #include "render/renderer_gl.hpp"
 #include "render/shaders.hpp"
+#include "render/view_probe.hpp"
 
 namespace tunnelsim::render {
 
 std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placement& placement) {
   const GlApi& gl = context_->api();
   context_->makeCurrent();
-  if (!gl_->probe_program) {
-    gl_->probe_program = linkProgram(gl, sceneVertexShader().c_str(), glsl(shaders::kProbe).c_str());
-    auto u = [&](const char* name) { return gl.GetUniformLocation(gl_->probe_program, name); };
-    gl_->probe_R = u("u_R_camera_world");
-    gl_->probe_chunk = u("u_camera_chunk");
-    gl_->probe_local = u("u_camera_local");
-    gl_->probe_material = u("u_material");
-    setProjection(gl, gl_->probe_program, intrinsics_, near_m_, far_m_);
-    floatTarget(gl, kProbeSide, kProbeSide, gl_->probe_color, gl_->probe_fbo);
-    gl.GenRenderbuffers(1, &gl_->probe_depth);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, gl_->probe_depth);
-    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, kProbeSide, kProbeSide);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->probe_depth);
+  if (!gl_->filter_program) {
     gl_->filter_program = linkProgram(gl, glsl(shaders::kFullScreen).c_str(), glsl(shaders::kBoxFilter).c_str());
   }
-  // The probe: the same view, 16 × 16 pixels, each its surface coordinates and material.
-  gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->probe_fbo);
-  gl.DrawBuffers(1, kOutputs);
-  gl.Viewport(0, 0, kProbeSide, kProbeSide);
-  const float nothing[4] = {0.f, 0.f, 0.f, 0.f};
-  gl.ClearBufferfv(GL_COLOR, 0, nothing);
-  gl.Clear(GL_DEPTH_BUFFER_BIT);
-  gl.BindVertexArray(gl_->vao);
-  gl.UseProgram(gl_->probe_program);
-  placement.set(gl, gl_->probe_R, gl_->probe_chunk, gl_->probe_local);
-  for (size_t i = 0; i < gl_->triangles.spans.size(); ++i) {
-    const auto [first, last] = gl_->in_view[i];
-    if (first >= last) continue;
-    gl.Uniform1f(gl_->probe_material, float(gl_->triangles.spans[i].material));
-    gl.DrawArrays(GL_TRIANGLES, GLint(3 * first), GLsizei(3 * (last - first)));
-  }
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl.ReadPixels(0, 0, kProbeSide, kProbeSide, GL_RGBA, GL_FLOAT, gl_->probe.data());
-
+  // The probe: the same view, 16 × 16 rays, each its surface coordinates and material.
+  gl_->probed = probeView({gl_->corners, gl_->surface, gl_->triangles.spans, gl_->in_view}, placement.pose, intrinsics_,
+                          near_m_, far_m_, kProbeSide, gl_->probe.data());
   std::array<bool, kMaxMaterials> cached{};
   const double render_px = double(intrinsics_.width) / kProbeSide;
   for (size_t m = 0; m < gl_->materials.size(); ++m) {
@@ -77,7 +51,7 @@ void Renderer::bake(int material, const ColumnSpan& columns) {
     floatTarget(gl, shape.width, shape.height, c.fine, c.fbo_fine, GL_REPEAT);
     floatTarget(gl, shape.width, shape.height, c.filtered, c.fbo_filtered, GL_REPEAT);
     c.bake_program = linkProgram(gl, glsl(shaders::kFullScreen).c_str(),
-                          glsl(shaderDefines(m, Lighting{}, 0, 0, 0.0, false, true) + shaders::kFragment).c_str());
+                          glsl(shaderDefines(m, Lighting{}, {}, 0.0, false, true) + shaders::kFragment).c_str());
     setMaterialUniforms(gl, c.bake_program, m);
     c.bake_params = gl.GetUniformLocation(c.bake_program, "u_bake");
     c.lattice_cell = gl.GetUniformLocation(c.bake_program, "u_lattice_cell");

@@ -16,7 +16,8 @@ tunnelsim_test(estimator_tests
 tunnelsim_test(render_tests
   render/test_renderer.cpp
   render/test_far_from_origin.cpp
-  render/test_surface_cache.cpp)
+  render/test_surface_cache.cpp
+  render/test_view_probe.cpp)
 tunnelsim_test(sim_tests
   sim/test_px4flow.cpp
   sim/test_px4flow_kernels.cpp
