@@ -48,7 +48,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, Lam
   const std::string defines = shaderDefines(m, lighting, lamps, gl_->fog_per_m, cached);
 
   Program p;
-  p.id = linkProgram(gl, sceneVertexShader().c_str(), glsl(defines + shaders::kFragment).c_str());
+  p.id = linkProgram(gl, sceneVertexShader(defines).c_str(), glsl(defines + shaders::kFragment).c_str());
   auto u = [&](const char* name) { return gl.GetUniformLocation(p.id, name); };
   p.R_camera_world = u("u_R_camera_world");
   p.camera_chunk = u("u_camera_chunk");

@@ -144,7 +144,9 @@ void setMaterialUniforms(const GlApi& gl, GLuint program, const Material& m) {
 }
 
 std::string glsl(const std::string& body) { return "#version 330 core\n" + body; }
-std::string sceneVertexShader() { return glsl(fmt::format("#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex); }
+std::string sceneVertexShader(const std::string& defines) {
+  return glsl(defines + fmt::format("#define CHUNK_M {:.1f}\n", kChunkM) + shaders::kVertex);
+}
 
 void setProjection(const GlApi& gl, GLuint program, const Intrinsics& k, double near_m, double far_m) {
   auto u = [&](const char* name) { return gl.GetUniformLocation(program, name); };

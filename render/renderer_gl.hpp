@@ -127,8 +127,8 @@ void setMaterialUniforms(const GlApi& gl, GLuint program, const Material& m);
 GLuint linkProgram(const GlApi& gl, const char* vertex, const char* fragment);
 /// A GLSL 3.30 source from its body.
 std::string glsl(const std::string& body);
-/// The vertex shader every scene-drawing program shares.
-std::string sceneVertexShader();
+/// The vertex shader of a scene-drawing program, specialised as its fragment shader is.
+std::string sceneVertexShader(const std::string& defines);
 /// The camera's intrinsics and depth range (u_intrinsics, u_size, u_near_far) of a program.
 void setProjection(const GlApi& gl, GLuint program, const Intrinsics& k, double near_m, double far_m);
 /// A material worth a surface cache: it stays put, and it has noise to bake.

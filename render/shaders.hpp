@@ -5,7 +5,7 @@
 
 namespace tunnelsim::render::shaders {
 
-// Expects CHUNK_M before it. Positions arrive as a chunk index along x (an exact integer) and
+// Expects CHUNK_M, SPOTS and LAMPS_NEAR before it. Positions arrive as a chunk index along x (an exact integer) and
 // an offset within the chunk, and leave relative to the camera: a float is then as fine 40 km
 // down the sewer as at its start.
 inline constexpr const char* kVertex = R"(
@@ -27,6 +27,15 @@ uniform mat3 u_lamp_field_j;
 uniform vec4 u_cache_map;     // a surface cache's texture coordinates: v_surface·xy + zw
 uniform mat3 u_sl_R;          // world -> projector
 uniform vec3 u_sl_pos;
+#if SPOTS > 0
+uniform vec3 u_spot_pos[4];
+uniform vec3 u_spot_axis[4];
+out vec4 v_spot[SPOTS];        // to each spot, and how far the point lies along its beam's axis
+#endif
+#if LAMPS_NEAR > 0
+uniform vec3 u_lamp_pos[9];    // the nearest LAMPS_NEAR, shaded in full
+out vec3 v_lamp[LAMPS_NEAR];   // to each of them
+#endif
 out vec3 v_offset;   // from the camera, along the world's axes
 out vec3 v_normal;
 out vec3 v_camera;
@@ -48,6 +57,15 @@ void main() {
   v_tangent = a_tangent;
   v_cache = v_surface * u_cache_map.xy + u_cache_map.zw;
   v_projector = u_sl_R * (v_offset - u_sl_pos);
+#if SPOTS > 0
+  for (int i = 0; i < SPOTS; ++i) {
+    vec3 to_light = u_spot_pos[i] - v_offset;
+    v_spot[i] = vec4(to_light, -dot(to_light, u_spot_axis[i]));
+  }
+#endif
+#if LAMPS_NEAR > 0
+  for (int k = 0; k < LAMPS_NEAR; ++k) v_lamp[k] = u_lamp_pos[k] - v_offset;
+#endif
   float n = u_near_far.x, f = u_near_far.y;
   // Image y (down) maps to window y, so glReadPixels' first row is the image's top row.
   gl_Position = vec4(2.0 * u_intrinsics.x / u_size.x * pc.x + (2.0 * u_intrinsics.z / u_size.x - 1.0) * pc.z,
@@ -74,10 +92,7 @@ const float NOISE_STD = 0.45238;
 // (worn threshold, worn scale, worn texture, -), (foam threshold, foam scale, foam albedo, -),
 // (seam pitch along u, along v, bead width, bead height), (seam albedo, -, -, -).
 uniform vec4 u_m0, u_m1, u_m2, u_m3, u_m4, u_m5, u_m6, u_m7;
-uniform vec3 u_spot_pos[4];
-uniform vec3 u_spot_axis[4];
 uniform vec2 u_spot_beam[4];   // intensity W/sr, cos exponent
-uniform vec3 u_lamp_pos[9];      // the nearest LAMPS_NEAR, shaded in full
 uniform vec3 u_far_lamp_pos[9];  // LAMPS_FAR more: diffuse only, summed as one irradiance vector
 uniform float u_lamp_intensity;  // W/sr, isotropic
 uniform float u_ambient;
@@ -94,6 +109,12 @@ uniform vec4 u_flow_shifts;      // the two phases' lattice patches (u, v each)
 in vec3 v_offset;
 in vec3 v_lamp_field;  // the lamps beyond the far ones as a linear field of it (LAMP_FIELD)
 in vec3 v_projector;   // the point in the projector's frame (PROJECTOR)
+#if SPOTS > 0
+in vec4 v_spot[SPOTS];       // to each spot, and the point's distance along its axis
+#endif
+#if LAMPS_NEAR > 0
+in vec3 v_lamp[LAMPS_NEAR];  // to each of the nearest lamps, shaded in full
+#endif
 in vec3 v_normal;
 in vec3 v_camera;
 in vec2 v_surface;
@@ -359,20 +380,21 @@ void main() {
   float radiance = s.rho / PI * u_ambient;
 #if SPOTS > 0
   for (int i = 0; i < SPOTS; ++i) {
-    vec3 to_light = u_spot_pos[i] - v_offset;
+    vec3 to_light = v_spot[i].xyz;
     float d2 = dot(to_light, to_light);
-    vec3 l = to_light * inversesqrt(d2);
+    float inv = inversesqrt(d2);
+    vec3 l = to_light * inv;
 #if BEAM_COSINE  // bare dies: cos¹, no pow (two transcendentals a light a pixel)
-    float beam = max(dot(-l, u_spot_axis[i]), 0.0);
+    float beam = max(v_spot[i].w * inv, 0.0);
 #else
-    float beam = pow(max(dot(-l, u_spot_axis[i]), 0.0), u_spot_beam[i].y);
+    float beam = pow(max(v_spot[i].w * inv, 0.0), u_spot_beam[i].y);
 #endif
     radiance += shade(s, view, l, u_spot_beam[i].x * beam / d2) * PATH_LOSS(d2);
   }
 #endif
 #if LAMPS
   for (int k = 0; k < LAMPS_NEAR; ++k) {
-    vec3 to_light = u_lamp_pos[k] - v_offset;
+    vec3 to_light = v_lamp[k];
     float d2 = dot(to_light, to_light);
     radiance += shade(s, view, to_light * inversesqrt(d2), u_lamp_intensity / d2) * PATH_LOSS(d2);
   }
