@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace tunnelsim::render {
 
@@ -27,7 +28,8 @@ CameraTriangle inCamera(const Eigen::Vector3d (&p)[3]) {
 
 ProbedPoints probeView(const ProbeTriangles& triangles, const Eigen::Isometry3d& T_world_camera, const Intrinsics& k,
                        double near_m, double far_m, int side, float* probe) {
-  const int cells = std::min(side * side, kMaxProbeCells);
+  if (side < 1 || side * side > kMaxProbeCells) throw std::invalid_argument("probeView: side out of range");
+  const int cells = side * side;
   std::fill(probe, probe + 4 * cells, 0.f);
   // The rays through the cells' centres, and the nearest depth each has met so far (on the
   // stack: this runs every frame).

@@ -31,10 +31,11 @@ struct ProbedPoints {
 /// The most cells a probe has (32 a side).
 constexpr int kMaxProbeCells = 1024;
 
-/// Fills `probe` (side × side ≤ kMaxProbeCells texels of 4 floats, row 0 the image's top) with what the ray
+/// Fills `probe` (side × side texels of 4 floats, row 0 the image's top) with what the ray
 /// through the centre of each cell of a side × side grid over the image meets first between
 /// `near_m` and `far_m`: its surface coordinates (u from the camera's x, v), its depth (z in
-/// the camera frame) and its material + 1; zeros where it meets nothing.
+/// the camera frame) and its material + 1; zeros where it meets nothing. Throws
+/// std::invalid_argument unless 1 ≤ side and side² ≤ kMaxProbeCells.
 ProbedPoints probeView(const ProbeTriangles& triangles, const Eigen::Isometry3d& T_world_camera, const Intrinsics& k,
                        double near_m, double far_m, int side, float* probe);
 

@@ -134,6 +134,22 @@ void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
   const bool companding = o_.adc_companding;  // a local: the loop's stores cannot alias it
   const float* noise = k.noise.ptr<float>();
   int32_t* dn = k.dn.ptr<int32_t>();
+  // What a binned pixel of mean `mean` electrons (and that shot + read variance) reads.
+  const auto digitise = [&](int i, float mean, float variance) {
+    const float sigma = std::sqrt(variance * per_sample * per_native);
+    const float electrons = std::clamp(mean + noise[i] * sigma, 0.0f, full_well);
+    const int code = int(std::lrint(std::min(electrons * dn_per_e, full_scale)));  // the ADC rounds to nearest
+    dn[i] = companding ? adcCompand(code) : code;
+  };
+  if (samples == 1) {  // the batch's case: one straight pass, which the compiler vectorises
+    const float* r = radiance.ptr<float>();
+    for (int i = 0; i < binned * binned; ++i) {
+      const float e = r[i] * gain_e + dark_e;
+      const float clipped = std::min(e, full_well);
+      digitise(i, clipped * per_sample, e >= full_well ? 0.0f : clipped + read_var);
+    }
+    return;
+  }
   for (int by = 0; by < binned; ++by) {
     for (int bx = 0; bx < binned; ++bx) {
       float mean = 0, variance = 0;
@@ -146,12 +162,7 @@ void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
           variance += e >= full_well ? 0.0f : clipped + read_var;
         }
       }
-      mean *= per_sample;
-      const float sigma = std::sqrt(variance * per_sample * per_native);
-      const int i = by * binned + bx;
-      const float electrons = std::clamp(mean + noise[i] * sigma, 0.0f, full_well);
-      const int code = cvRound(std::min(electrons * dn_per_e, full_scale));  // the ADC rounds to nearest
-      dn[i] = companding ? adcCompand(code) : code;
+      digitise(by * binned + bx, mean * per_sample, variance);
     }
   }
 }
