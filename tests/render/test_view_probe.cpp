@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "render/lamp_field.hpp"
@@ -77,6 +78,9 @@ TEST(ViewProbe, EachRayMeetsWhatTheScenesOwnRaycastMeets) {
   EXPECT_NEAR(floor.centroid.z(), -1.45, 1e-9);
   EXPECT_NEAR(floor.centroid.head<2>().norm(), 0.0, 1e-9);
   EXPECT_NEAR(floor.radius_m, std::sqrt(2.0) * 1.45 * 30.0 / kFocalPx, 1e-6);
+  EXPECT_THROW(probeView(triangles, facing(sim::Facing::Floor, {20.0, 0.1, 1.45}), k, 0.02, 500.0, 33, probe.data()),
+               std::invalid_argument)
+      << "more rays than it holds";
 }
 
 Eigen::Vector3d exactDiffuse(const std::vector<Eigen::Vector3d>& lamps, const Eigen::Vector3d& p) {
