@@ -186,7 +186,7 @@ struct Renderer::FrameLights {
   float spot_pos[kMaxSpots][3], spot_axis[kMaxSpots][3], spot_beam[kMaxSpots][2];
   LampCounts lamps;
   float lamp_pos[2 * kLampsEachSide + 1][3], far_lamp_pos[2 * kLampsEachSide + 1][3];
-  float lamp_field_w[3] = {};
+  Eigen::Vector3f lamp_field_w = Eigen::Vector3f::Zero();
   Eigen::Matrix3f lamp_field_j = Eigen::Matrix3f::Zero();
   bool projector = false;
   Eigen::Matrix3f R_projector_world = Eigen::Matrix3f::Identity();
@@ -279,7 +279,7 @@ Renderer::FrameLights Renderer::frameLights(const Lighting& lighting, const Eige
     }
   }
   f.lamps.field = field.lamps > 0;
-  for (int i = 0; i < 3; ++i) f.lamp_field_w[i] = float(field.w[i]);
+  f.lamp_field_w = field.w.cast<float>();
   f.lamp_field_j = field.jacobian.cast<float>();
   if (lighting.projector) {
     const Projector& pr = *lighting.projector;
@@ -308,7 +308,7 @@ void Renderer::setLights(const Program& p, const FrameLights& f) const {
   if (f.lamps.near > 0) gl.Uniform3fv(p.lamp_pos, f.lamps.near, &f.lamp_pos[0][0]);
   if (f.lamps.far > 0) gl.Uniform3fv(p.far_lamp_pos, f.lamps.far, &f.far_lamp_pos[0][0]);
   if (f.lamps.field) {
-    gl.Uniform3fv(p.lamp_field_w, 1, f.lamp_field_w);
+    gl.Uniform3fv(p.lamp_field_w, 1, f.lamp_field_w.data());
     gl.UniformMatrix3fv(p.lamp_field_j, 1, GL_FALSE, f.lamp_field_j.data());  // Eigen's and GLSL's order: columns
   }
   if (f.projector) {

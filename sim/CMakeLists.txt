@@ -31,7 +31,7 @@ add_library(tunnelsim_sim
   harness/run_cost.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
-# The camera's per-pixel pass vectorises only if sqrt and lrint may skip errno (never read).
+# The camera's per-pixel pass: sqrt and lrint are inlined only where they may skip errno (never read).
 set_source_files_properties(module/camera_sensor.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunnelsim_sim

@@ -17,6 +17,11 @@ inline std::string sourcePath(const std::string& relative) {
   return std::string(TUNNELSIM_SOURCE_DIR) + "/" + relative;
 }
 
+/// The field-test venue, scenes/passenger_tunnel.yaml.
+inline render::Scene passengerTunnelScene() {
+  return render::buildScene(sim::loadSceneOptions(sourcePath("scenes/passenger_tunnel.yaml")));
+}
+
 /// configs/floor_leds.yaml with its travel shortened.
 inline sim::ScenarioConfig floorLeds(double distance_m) {
   sim::ScenarioConfig base = sim::loadScenario(sourcePath("configs/floor_leds.yaml"));

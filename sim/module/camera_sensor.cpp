@@ -134,19 +134,27 @@ void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
   const bool companding = o_.adc_companding;  // a local: the loop's stores cannot alias it
   const float* noise = k.noise.ptr<float>();
   int32_t* dn = k.dn.ptr<int32_t>();
-  // What a binned pixel of mean `mean` electrons (and that shot + read variance) reads.
+  // A rendered sample's electrons, clipped at the full well, and the shot + read variance they
+  // add (none once the well is full).
+  const auto collect = [&](float radiance_sample, float& mean, float& variance) {
+    const float e = radiance_sample * gain_e + dark_e;
+    const float clipped = std::min(e, full_well);
+    mean += clipped;
+    variance += e >= full_well ? 0.0f : clipped + read_var;
+  };
+  // What a binned pixel of mean `mean` electrons (and that variance) reads.
   const auto digitise = [&](int i, float mean, float variance) {
     const float sigma = std::sqrt(variance * per_sample * per_native);
     const float electrons = std::clamp(mean + noise[i] * sigma, 0.0f, full_well);
     const int code = int(std::lrint(std::min(electrons * dn_per_e, full_scale)));  // the ADC rounds to nearest
     dn[i] = companding ? adcCompand(code) : code;
   };
-  if (samples == 1) {  // the batch's case: one straight pass, which the compiler vectorises
+  if (samples == 1) {  // the batch's case: one straight pass, without the loops over samples
     const float* r = radiance.ptr<float>();
     for (int i = 0; i < binned * binned; ++i) {
-      const float e = r[i] * gain_e + dark_e;
-      const float clipped = std::min(e, full_well);
-      digitise(i, clipped * per_sample, e >= full_well ? 0.0f : clipped + read_var);
+      float mean = 0, variance = 0;
+      collect(r[i], mean, variance);
+      digitise(i, mean * per_sample, variance);
     }
     return;
   }
@@ -155,12 +163,7 @@ void CameraSensor::digitiseInto(const cv::Mat& radiance, cv::RNG& rng) {
       float mean = 0, variance = 0;
       for (int sy = 0; sy < samples; ++sy) {
         const float* row = radiance.ptr<float>(by * samples + sy) + bx * samples;
-        for (int sx = 0; sx < samples; ++sx) {
-          const float e = row[sx] * gain_e + dark_e;
-          const float clipped = std::min(e, full_well);
-          mean += clipped;
-          variance += e >= full_well ? 0.0f : clipped + read_var;
-        }
+        for (int sx = 0; sx < samples; ++sx) collect(row[sx], mean, variance);
       }
       digitise(by * binned + bx, mean * per_sample, variance);
     }

@@ -22,8 +22,6 @@ namespace {
 constexpr double kFocalPx = 2666.67;  // 16 mm over 6 µm pixels
 constexpr double kHeight = 1.45;      // camera over the floor, as the field's carrier held it
 
-Scene passengerTunnel() { return buildScene(sim::loadSceneOptions(test::sourcePath("scenes/passenger_tunnel.yaml"))); }
-
 Eigen::Isometry3d overTheFloor(double x) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = sim::Trajectory::restRotation(sim::Facing::Floor);
@@ -69,7 +67,7 @@ Lighting ledsAndALamp(const Eigen::Isometry3d& T) {
 }
 
 TEST(SurfaceCache, ABinnedPixelOfTheCacheIsWhatEveryNativePixelBinnedGives) {
-  const Scene scene = passengerTunnel();
+  const Scene scene = test::passengerTunnelScene();
   const Eigen::Isometry3d T = overTheFloor(20.0);
   for (const Lighting& light : {Lighting{1.0, {}, std::nullopt}, ledsAndALamp(T)}) {
     const cv::Mat reference = binnedFloor(scene, 4, false, T, light);  // every native pixel
@@ -89,7 +87,7 @@ TEST(SurfaceCache, ABinnedPixelOfTheCacheIsWhatEveryNativePixelBinnedGives) {
 TEST(SurfaceCache, AnObliqueViewIsDrawnWithoutIt) {
   // Looking along the tunnel the footprint grows with range: no one box fits, so the view is
   // drawn from the noise itself, exactly as without a cache.
-  const Scene scene = passengerTunnel();
+  const Scene scene = test::passengerTunnelScene();
   const double theta = 1.2;  // from straight down, towards +x: the floor 3.7 m ahead, at 69°
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   const Eigen::Vector3d x_c(0, 1, 0), z_c(std::sin(theta), 0, -std::cos(theta));
@@ -109,7 +107,7 @@ TEST(SurfaceCache, AViewReachedByWalkingIsTheViewBakedAfresh) {
   // u); a renderer made on the spot bakes the whole region at once, anchored elsewhere. The
   // two draw the same floor to float rounding, wherever the view is: over the seam between
   // columns baked at different times too (the box means there reach into both).
-  const Scene scene = passengerTunnel();
+  const Scene scene = test::passengerTunnelScene();
   const Lighting light{1.0, {}, std::nullopt};
   const Intrinsics k = Intrinsics::centred(64, kFocalPx / 4);
   Renderer walked(scene, k, 0.02, 500.0, GlBackend::Auto, true);
@@ -131,7 +129,7 @@ TEST(Renderer, DrawsOnlyTheSurfacesInView) {
   // Square on to the floor the walls and the ceiling are metres outside the 5.5° view: their
   // draws are skipped (which changes no pixel); looking along the tunnel from beside a wall,
   // the wall (from 10 m on), the floor and the ceiling (from 31 m on) are all drawn.
-  const Scene scene = passengerTunnel();
+  const Scene scene = test::passengerTunnelScene();
   const Lighting light{1.0, {}, std::nullopt};
   Renderer renderer(scene, Intrinsics::centred(64, kFocalPx / 4), 0.02, 500.0, GlBackend::Auto, true);
   renderer.render(overTheFloor(20.0), light);

@@ -16,8 +16,6 @@ namespace {
 
 constexpr double kFocalPx = 2666.67 / 4;  // the 64² render of 16 mm over 6 µm pixels binned 4×4
 
-Scene passengerTunnel() { return buildScene(sim::loadSceneOptions(test::sourcePath("scenes/passenger_tunnel.yaml"))); }
-
 Eigen::Isometry3d facing(sim::Facing surface, const Eigen::Vector3d& position) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = sim::Trajectory::restRotation(surface);
@@ -29,7 +27,7 @@ TEST(ViewProbe, EachRayMeetsWhatTheScenesOwnRaycastMeets) {
   // The probe's rays against the lidar's raycast (Möller–Trumbore over the whole scene): the
   // same material, depth and surface coordinates, square on to each surface, looking along
   // the tunnel (three materials in one view), and tilted across a corner.
-  const Scene scene = passengerTunnel();
+  const Scene scene = test::passengerTunnelScene();
   std::vector<Eigen::Vector3d> corners;
   std::vector<Eigen::Vector2d> surface;
   for (const Vertex& v : scene.vertices()) {
@@ -121,7 +119,7 @@ TEST(LampField, ErrsByNoMoreThanItsToleranceOverTheView) {
 TEST(LampField, DrawsTheFrameTheFarLampsDrawOneByOne) {
   // The floor under the passenger tunnel's lamps, mid-way between two: with the far lamps as
   // one field the frame is the frame each drawn per pixel, to 10⁻⁴ of every pixel.
-  const Scene scene = passengerTunnel();
+  const Scene scene = test::passengerTunnelScene();
   const Lighting light{0.0, {}, std::nullopt};
   const Intrinsics k = Intrinsics::centred(64, kFocalPx);
   Renderer field(scene, k, 0.02, 500.0, GlBackend::Auto, true),
