@@ -337,6 +337,7 @@ void bind(Binder& b, StructuredLightOptions& s) {
   b.field("fov_deg", s.fov_deg, Bounds::between(0.1, 150));
   b.field("offset_m", s.offset_m);
   b.field("tilt_deg", s.tilt_deg, Bounds::between(-80, 80));
+  b.field("roll_deg", s.roll_deg, Bounds::between(-180, 180));
 }
 
 void bind(Binder& b, LidarOptions& l) {

@@ -143,7 +143,9 @@ void Scenario::lighting(const Eigen::Isometry3d& T_world_camera, render::Lightin
     render::Projector p;
     Eigen::Isometry3d T_camera_projector = Eigen::Isometry3d::Identity();
     T_camera_projector.translation() = sl.offset_m;
-    T_camera_projector.linear() = Eigen::AngleAxisd(-sl.tilt_deg * deg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    T_camera_projector.linear() = (Eigen::AngleAxisd(-sl.tilt_deg * deg, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(sl.roll_deg * deg, Eigen::Vector3d::UnitZ()))
+                                      .toRotationMatrix();
     p.T_world_projector = T_world_camera * T_camera_projector;
     p.pattern = sl.pattern;
     p.pitch_rad = sl.pitch_deg * deg;

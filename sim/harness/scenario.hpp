@@ -52,6 +52,7 @@ struct StructuredLightOptions {
   double fov_deg = 40.0;                       ///< full angle the pattern covers
   Eigen::Vector3d offset_m{0.06, 0.0, 0.0};    ///< from the lens, camera frame
   double tilt_deg = 0.0;                       ///< turned about camera y, towards -x for > 0
+  double roll_deg = 0.0;                       ///< the pattern turned about its own axis against the sensor's rows
 };
 
 /// Which of the module's lights are on. `custom` leaves it to each light's `enabled`.

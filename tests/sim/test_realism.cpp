@@ -163,6 +163,29 @@ TEST(Realism, StructuredLightOnAFlatWallStandsStillInTheImage) {
             0.1 * hi);
 }
 
+/// The laser's light on a plain wall with the pattern turned by `roll_deg` about its own axis,
+/// the projector on the lens's axis (so that the turn is about the image's centre).
+cv::Mat rolledPattern(double roll_deg) {
+  ScenarioConfig c = structuredLightOnWallConfig(0.0, false);
+  c.module.structured_light.offset_m = Eigen::Vector3d::Zero();
+  c.module.structured_light.zero_order_fraction = 0;  // its one spot on the axis would outshine the dots
+  c.module.structured_light.roll_deg = roll_deg;
+  Scenario s(c);
+  return s.view(1.0).native.radiance;
+}
+
+TEST(Realism, RollTurnsTheDotGridAboutItsOwnAxis) {
+  const cv::Mat square = rolledPattern(0.0);
+  double lo, hi;
+  cv::minMaxLoc(square, &lo, &hi);
+  ASSERT_GT(hi, 5 * lo);  // the dots are there
+  // A square grid turned a quarter turn lands on itself; turned by 45° its dots fall elsewhere.
+  EXPECT_LT(cv::norm(square, rolledPattern(90.0), cv::NORM_INF), 1e-3 * hi);
+  EXPECT_GT(cv::norm(square, rolledPattern(45.0), cv::NORM_INF), 0.3 * hi);
+  // Turning it leaves the light it casts: the same dots, only elsewhere.
+  EXPECT_NEAR(cv::mean(rolledPattern(45.0))[0], cv::mean(square)[0], 0.1 * cv::mean(square)[0]);
+}
+
 TEST(Realism, AutoExposureConvergesToTheTargetAndHitsItsLimitsInTheDark) {
   CameraOptions o;
   o.auto_exposure.gain_max = 64;  // let AGC work (the firmware's default 16 pins the gain at 1×)
