@@ -19,9 +19,10 @@
 namespace tunnelsim::tools {
 namespace {
 
-/// The scenario under LEDs (lit) and without module lights (dark), built once.
+/// The scenario under LEDs (lit), without module lights (dark), and with no light at all but
+/// the ambient (unlit: the tunnel lamps off too), built once.
 struct Scenarios {
-  std::unique_ptr<sim::Scenario> lit, dark;
+  std::unique_ptr<sim::Scenario> lit, dark, unlit;
 };
 Scenarios* g = nullptr;
 
@@ -45,6 +46,9 @@ void renderFrames(benchmark::State& state, sim::Scenario& s) {
 }
 void BM_RenderLit(benchmark::State& state) { renderFrames(state, *g->lit); }
 void BM_RenderDark(benchmark::State& state) { renderFrames(state, *g->dark); }
+/// The same draw with no light to shade: geometry, surface cache and material, the least a
+/// shaded frame of this scene costs on this GL.
+void BM_RenderUnlit(benchmark::State& state) { renderFrames(state, *g->unlit); }
 
 /// The OSMesa floor: clear the same targets and read them back, drawing nothing.
 void BM_RenderFloor(benchmark::State& state) {
@@ -214,6 +218,9 @@ constexpr FloorRow kFloorRows[] = {
     {"render, lit (floor + LEDs)", "render/lit", "render/floor_clear_readback"},
     {"render, lit, walking 9 m (bakes included)", "render/lit_walk", "render/floor_clear_readback"},
     {"render, dark (lamps only)", "render/dark", "render/floor_clear_readback"},
+    {"render, unlit (ambient only)", "render/unlit", "render/floor_clear_readback"},
+    {"render, lit, against the unlit draw", "render/lit", "render/unlit"},
+    {"render, dark, against the unlit draw", "render/dark", "render/unlit"},
     {"frame, lit: render + blur + capture", "frame/lit", "render/floor_clear_readback"},
     {"frame, dark: render + blur + capture", "frame/dark", "render/floor_clear_readback"},
     {"camera capture", "sim/camera_capture", "sim/camera_floor"},
@@ -237,7 +244,10 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   sim::ScenarioConfig dark = lit;
   lit.module.lighting = sim::LightingPreset::Leds;
   dark.module.lighting = sim::LightingPreset::NoLeds;
-  Scenarios scenarios{std::make_unique<sim::Scenario>(lit), std::make_unique<sim::Scenario>(dark)};
+  sim::ScenarioConfig unlit = dark;
+  unlit.scene.lamps.spacing_m = 0.0;
+  Scenarios scenarios{std::make_unique<sim::Scenario>(lit), std::make_unique<sim::Scenario>(dark),
+                      std::make_unique<sim::Scenario>(unlit)};
   g = &scenarios;
   using benchmark::RegisterBenchmark;
   RegisterBenchmark("render/floor_clear_readback", BM_RenderFloor)->Unit(benchmark::kMicrosecond);
@@ -246,6 +256,7 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   // every 3.3 m of it, share the time as they do in a run.
   RegisterBenchmark("render/lit_walk", BM_RenderLit)->Unit(benchmark::kMicrosecond)->Iterations(8000);
   RegisterBenchmark("render/dark", BM_RenderDark)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("render/unlit", BM_RenderUnlit)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/lit", BM_FrameLit)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/dark", BM_FrameDark)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/camera_floor", BM_CameraFloor)->Unit(benchmark::kMicrosecond);
