@@ -50,7 +50,7 @@ struct Projector {
 struct Lighting {
   double ambient_irradiance_w_m2 = 0.0;  ///< uniform, on every surface
   std::vector<SpotLight> spots;          ///< at most Renderer::kMaxSpots
-  std::optional<Projector> projector;    ///< structured light, if on
+  std::optional<Projector> projector{};  ///< structured light, if on
 };
 
 /// One rendered view; row 0 is the top of the image.

@@ -101,7 +101,7 @@ struct SurfaceMaterials {
   std::string walls = "concrete";    ///< material name of both side walls
   std::string ceiling = "concrete";  ///< material name of the ceiling (or arch crown)
   std::string water = "water";       ///< material name of the water's surface (circular, water_depth_m > 0)
-  std::string invert;                ///< the pipe under the water, which only the lidar reaches (empty: floor)
+  std::string invert{};              ///< the pipe under the water, which only the lidar reaches (empty: floor)
 };
 
 /// A mesh loaded through assimp (OBJ, glTF, PLY, ...), in metres, tunnel axis along x.

@@ -118,7 +118,8 @@ Report makeReport(const BatchSpec& spec, const std::map<std::string, nlohmann::j
     const std::string name = labelText(*run, condition_axes);
     if (!by_name.count(name)) {
       by_name[name] = conditions.size();
-      Condition c{name};
+      Condition c;
+      c.name = name;
       for (const std::string& a : condition_axes) c.labels[a] = (*run)["labels"].value(a, "");
       conditions.push_back(c);
     }

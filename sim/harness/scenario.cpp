@@ -358,7 +358,8 @@ Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
     const render::RenderedView& exposed = exposeAt(t_s);
     v.frame = camera_.capture(exposed.radiance, rng);
   }
-  v.native = {exposed_.radiance.clone(), exposed_.depth_m.clone()};  // ours: the caller may keep it
+  v.native.radiance = exposed_.radiance.clone();  // ours: the caller may keep it
+  v.native.depth_m = exposed_.depth_m.clone();
   return v;
 }
 

@@ -34,7 +34,7 @@ struct LidarTarget {
     double time_range_m = 0.0;        ///< what its time of flight says (slower in water)
     double cos_incidence = 1.0;
     double diffuse_reflectance = 0.0;
-  } beneath;
+  } beneath{};
 };
 
 class LidarLite {

@@ -192,7 +192,7 @@ TEST(Scene, ExportedTunnelLoadsBackWithTheSameGeometry) {
     back.mesh.axis_height_m = 3.0;
     const Scene loaded = buildScene(back);
     EXPECT_EQ(loaded.vertices().size(), original.vertices().size()) << ext;
-    for (const Eigen::Vector3d dir : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 0.6, 0.8), Eigen::Vector3d(0, -1, 0)}) {
+    for (const Eigen::Vector3d& dir : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 0.6, 0.8), Eigen::Vector3d(0, -1, 0)}) {
       const auto a = original.raycast({7, 0.2, 3.0}, dir), b = loaded.raycast({7, 0.2, 3.0}, dir);
       ASSERT_TRUE(a && b);
       EXPECT_NEAR(a->distance_m, b->distance_m, 1e-5) << ext;

@@ -220,7 +220,9 @@ void expectSaneTracks(const RunResult& r, const std::string& fault) {
     ASSERT_EQ(track.t_us.size(), r.log.size());
     for (size_t i = 0; i < track.distance_m.size(); ++i) {
       ASSERT_TRUE(std::isfinite(track.distance_m[i])) << fault << " " << name << " row " << i;
-      if (i > 0) ASSERT_GE(track.distance_m[i], track.distance_m[i - 1]) << fault << " " << name << " row " << i;
+      if (i > 0) {
+        ASSERT_GE(track.distance_m[i], track.distance_m[i - 1]) << fault << " " << name << " row " << i;
+      }
     }
   }
 }

@@ -63,9 +63,8 @@ TEST(LidarLite, AnEchoFromUnderTheWaterMergesWithTheSurfacesAtTheirSignalWeighte
   LidarLite lidar(o, 1);
   LidarTarget t{2.0, 1.0, 0.02, 0.0, 0.3};
   t.beneath = {0.5, 2.1, 2.2, 1.0, 0.3};
-  LidarTarget surface = t, under = t;
+  LidarTarget surface = t;
   surface.beneath = {};
-  under.diffuse_reflectance = 0.0;
   const double s_surface = LidarLite::meanSignal(surface, o.max_range_m), s_under = LidarLite::beneathSignal(t, o.max_range_m);
   ASSERT_GT(s_under, s_surface);  // the invert outshines the water's volume
   lidar.measure(0.0, t);
