@@ -194,6 +194,9 @@ struct Renderer::FrameLights {
   float projector_shape[4] = {};  // pitch, sigma, tan(half fov), peak intensity
   float projector_extra[4] = {};  // zero-order peak intensity, speckle cell, speckle amplitude
   double speckle_cell_m = 0;
+
+  void packSpots(const std::vector<SpotLight>& all, const Eigen::Vector3d& camera);
+  void packProjector(const Projector& pr, const Eigen::Vector3d& camera);
 };
 
 RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, double time_s) {
@@ -241,59 +244,74 @@ void Renderer::cull(const Eigen::Isometry3d& T_world_camera) {
   }
 }
 
-Renderer::FrameLights Renderer::frameLights(const Lighting& lighting, const Eigen::Vector3d& camera,
-                                            const ProbedPoints* probed) const {
-  FrameLights f;
-  const auto from_camera = [&](const Eigen::Vector3d& p) { return Eigen::Vector3f((p - camera).cast<float>()); };
-  f.ambient = float(lighting.ambient_irradiance_w_m2);
-  f.spots = int(lighting.spots.size());
-  for (int s = 0; s < f.spots; ++s) {
-    const SpotLight& spot = lighting.spots[s];
-    const Eigen::Vector3f p = from_camera(spot.p_world), axis = spot.axis_world.normalized().cast<float>();
-    std::copy(p.data(), p.data() + 3, f.spot_pos[s]);
-    std::copy(axis.data(), axis.data() + 3, f.spot_axis[s]);
-    f.spot_beam[s][0] = float(spot.intensity_w_sr);
-    f.spot_beam[s][1] = float(spot.cos_exponent);
+namespace {
+/// A world point relative to the camera, as the shaders take it.
+Eigen::Vector3f fromCamera(const Eigen::Vector3d& p, const Eigen::Vector3d& camera) {
+  return Eigen::Vector3f((p - camera).cast<float>());
+}
+}  // namespace
+
+void Renderer::FrameLights::packSpots(const std::vector<SpotLight>& all, const Eigen::Vector3d& camera) {
+  spots = int(all.size());
+  for (int s = 0; s < spots; ++s) {
+    const SpotLight& spot = all[s];
+    const Eigen::Vector3f p = fromCamera(spot.p_world, camera), axis = spot.axis_world.normalized().cast<float>();
+    std::copy(p.data(), p.data() + 3, spot_pos[s]);
+    std::copy(axis.data(), axis.data() + 3, spot_axis[s]);
+    spot_beam[s][0] = float(spot.intensity_w_sr);
+    spot_beam[s][1] = float(spot.cos_exponent);
   }
+}
+
+void Renderer::FrameLights::packProjector(const Projector& pr, const Eigen::Vector3d& camera) {
+  projector = true;
+  R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
+  projector_pos = fromCamera(pr.T_world_projector.translation(), camera);
+  const float shape[4] = {float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
+                          float(pr.peakIntensity())};
+  std::copy(shape, shape + 4, projector_shape);
+  const float extra[4] = {float(pr.zeroOrderPeakIntensity()), float(pr.speckle_cell_m), float(pr.speckle_contrast),
+                          0.f};
+  std::copy(extra, extra + 4, projector_extra);
+  if (pr.speckle_contrast > 0) speckle_cell_m = pr.speckle_cell_m;
+}
+
+void Renderer::packLamps(FrameLights& f, const Eigen::Vector3d& camera, const ProbedPoints* probed) const {
   // The tunnel lamps nearest the camera (the view is centimetres wide, so every pixel of it is
   // lit by the same few): the two that bracket it shaded in full, the others as summed diffuse,
   // per pixel or, where the probe says the view is small enough beside them, as a linear field.
   // The outermost probe rays sit half a cell inside the image's edge: 1.1 covers the rest.
+  const LampOptions& lamps = gl_->lamps;
+  if (lamps.spacing_m <= 0) return;
   const bool probe_hit = probed && probed->hits > 0;
   const double view_radius = probe_hit ? 1.1 * probed->radius_m : 0.0;
   LampField field;
-  if (const LampOptions& lamps = gl_->lamps; lamps.spacing_m > 0) {
-    const double k0 = std::floor((camera.x() - lamps.first_x_m) / lamps.spacing_m + 0.5);
-    for (int k = -kLampsEachSide; k <= kLampsEachSide; ++k) {
-      const double x = lamps.first_x_m + (k0 + k) * lamps.spacing_m;
-      if (x < 0.0 || x > gl_->scene_length) continue;
-      const Eigen::Vector3d lamp = Eigen::Vector3d(x, lamps.y_m, lamps.z_m) - camera;
-      const Eigen::Vector3f p = lamp.cast<float>();
-      if (std::abs(x - camera.x()) < lamps.spacing_m) {
-        std::copy(p.data(), p.data() + 3, f.lamp_pos[f.lamps.near++]);
-      } else if (probe_hit && joinsField((lamp - probed->centroid).norm(), view_radius, lamp_field_tolerance_)) {
-        field.add(lamp, probed->centroid);
-      } else {
-        std::copy(p.data(), p.data() + 3, f.far_lamp_pos[f.lamps.far++]);
-      }
+  const double k0 = std::floor((camera.x() - lamps.first_x_m) / lamps.spacing_m + 0.5);
+  for (int k = -kLampsEachSide; k <= kLampsEachSide; ++k) {
+    const double x = lamps.first_x_m + (k0 + k) * lamps.spacing_m;
+    if (x < 0.0 || x > gl_->scene_length) continue;
+    const Eigen::Vector3d lamp = Eigen::Vector3d(x, lamps.y_m, lamps.z_m) - camera;
+    const Eigen::Vector3f p = lamp.cast<float>();
+    if (std::abs(x - camera.x()) < lamps.spacing_m) {
+      std::copy(p.data(), p.data() + 3, f.lamp_pos[f.lamps.near++]);
+    } else if (probe_hit && joinsField((lamp - probed->centroid).norm(), view_radius, lamp_field_tolerance_)) {
+      field.add(lamp, probed->centroid);
+    } else {
+      std::copy(p.data(), p.data() + 3, f.far_lamp_pos[f.lamps.far++]);
     }
   }
   f.lamps.field = field.lamps > 0;
   f.lamp_field_w = field.w.cast<float>();
   f.lamp_field_j = field.jacobian.cast<float>();
-  if (lighting.projector) {
-    const Projector& pr = *lighting.projector;
-    f.projector = true;
-    f.R_projector_world = pr.T_world_projector.linear().transpose().cast<float>();
-    f.projector_pos = from_camera(pr.T_world_projector.translation());
-    const float shape[4] = {float(pr.pitch_rad), float(pr.sigma_rad), float(std::tan(pr.half_fov_rad)),
-                            float(pr.peakIntensity())};
-    std::copy(shape, shape + 4, f.projector_shape);
-    const float extra[4] = {float(pr.zeroOrderPeakIntensity()), float(pr.speckle_cell_m), float(pr.speckle_contrast),
-                            0.f};
-    std::copy(extra, extra + 4, f.projector_extra);
-    if (pr.speckle_contrast > 0) f.speckle_cell_m = pr.speckle_cell_m;
-  }
+}
+
+Renderer::FrameLights Renderer::frameLights(const Lighting& lighting, const Eigen::Vector3d& camera,
+                                            const ProbedPoints* probed) const {
+  FrameLights f;
+  f.ambient = float(lighting.ambient_irradiance_w_m2);
+  f.packSpots(lighting.spots, camera);
+  packLamps(f, camera, probed);
+  if (lighting.projector) f.packProjector(*lighting.projector, camera);
   return f;
 }
 

@@ -120,6 +120,8 @@ class Renderer {
   void cull(const Eigen::Isometry3d& T_world_camera);
   /// `probed`: where the view lies, when the surface cache probed it (else null).
   FrameLights frameLights(const Lighting& lighting, const Eigen::Vector3d& camera, const ProbedPoints* probed) const;
+  /// The tunnel lamps about the camera, each shaded in full, per pixel or in the linear field.
+  void packLamps(FrameLights& f, const Eigen::Vector3d& camera, const ProbedPoints* probed) const;
   void setLights(const Program& p, const FrameLights& lights) const;
   /// The material's placement on its surface at the camera's x, and its cache when drawn from one.
   void setSurface(const Program& p, int material, double camera_x, double time_s, double speckle_cell_m,
