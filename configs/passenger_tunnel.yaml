@@ -7,7 +7,7 @@ scene: ../scenes/passenger_tunnel.yaml
 trajectory:
   facing: floor
   standoff_m: 1.0
-  standoff_by_facing_m: {floor: 1.45, ceiling: 1.215}
+  standoff_by_facing_m: {floor: 1.40, ceiling: 1.23}
   start_x_m: 2.0
   distance_m: 50.0
   speed_mps: 0.445256
@@ -20,8 +20,8 @@ trajectory:
 module:
   lighting: leds
   structured_light:
-    power_mw: 8.0
-    pitch_deg: 0.7
+    power_mw: 7.0
+    pitch_deg: 1.0
   camera:
     # Batch speed: one rendered sample per binned pixel, the static surfaces drawn from a
     # surface cache (their noise baked once as the view passes, each pixel the mean of its

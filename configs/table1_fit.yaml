@@ -17,13 +17,13 @@ parameters:
     step: 1.15
     log: true
   - key: trajectory.standoff_by_facing_m.floor    # how high the carrier held the module
-    start: 1.45
+    start: 1.40
     min: 0.5
     max: 1.45
     step: 0.05
     affects: {surface: [floor]}
   - key: trajectory.standoff_by_facing_m.ceiling
-    start: 1.215
+    start: 1.23
     min: 0.5
     max: 1.45
     step: 0.025
@@ -43,14 +43,14 @@ parameters:
     log: true
     affects: {surface: [side_wall]}
   - key: module.structured_light.power_mw         # the laser diode's own power (the camera's share: filter, QE)
-    start: 8.0
+    start: 7.0
     min: 0.5
     max: 100.0
     step: 1.5
     log: true
     affects: {lighting: [structured_light, leds_and_structured_light]}
   - key: module.structured_light.pitch_deg        # which diffractive element: dot spacing
-    start: 0.7
+    start: 1.0
     min: 0.2
     max: 5.0
     step: 1.3
