@@ -6,6 +6,7 @@
 # (the Kalman filter's default is with; the others' without).
 base: passenger_tunnel.yaml
 overrides:
+  trajectory.standoff_by_facing_m.floor: 1.45   # a UAV's height over the floor, not the walker's
   trajectory.speed_mps: 1.2
   trajectory.profile: trapezoid
   trajectory.accel_mps2: 0.5
