@@ -265,9 +265,30 @@ std::string runScenarioText(const BatchSpec& spec, const BatchRun& run) {
   return e.c_str();
 }
 
+namespace {
+
+/// A run's scenario is generated text whose lines are nobody's: an issue at or under one of the
+/// run's overrides is the batch file's, at the line of the override's value (the last one wins,
+/// as in the scenario).
+std::vector<ConfigIssue> atOverrideLines(const BatchRun& run, std::vector<ConfigIssue> issues) {
+  for (ConfigIssue& issue : issues) {
+    for (const auto& [key, value] : run.overrides) {
+      if (issue.key != key && issue.key.rfind(key + ".", 0) != 0) continue;
+      issue.line = value.Mark().is_null() ? 0 : value.Mark().line + 1;
+    }
+  }
+  return issues;
+}
+
+}  // namespace
+
 ScenarioConfig loadRunConfig(const BatchSpec& spec, const BatchRun& run) {
-  return loadScenarioText(runScenarioText(spec, run), fmt::format("{} (run {})", spec.file, run.id),
-                          fs::path(spec.base_file).parent_path().string());
+  try {
+    return loadScenarioText(runScenarioText(spec, run), fmt::format("{} (run {})", spec.file, run.id),
+                            fs::path(spec.base_file).parent_path().string());
+  } catch (const ConfigError& e) {
+    throw ConfigError(atOverrideLines(run, e.issues()));
+  }
 }
 
 std::map<std::string, nlohmann::json> readRuns(const std::string& dir) {

@@ -211,6 +211,31 @@ TEST_F(Batch, ARunWithABadOverrideFailsAloneWithItsError) {
   EXPECT_EQ(ok, 1);
 }
 
+TEST_F(Batch, AnOverridesErrorNamesTheBatchFilesLine) {
+  // The run's scenario is generated text: its line numbers would point into nothing.
+  const BatchSpec spec = loadBatch(batchFile(
+      "overrides: {trajectory.distance_m: 0.1}\n"                         // line 2
+      "matrix:\n"
+      "  - {name: seed, key: seed, values: [1]}\n"
+      "variants:\n"
+      "  bad: {module.structured_light.offset_m: 0.065}\n"                 // line 6
+      "  worse:\n"
+      "    module.structured_light: {offset_m: [0, 0], pitch_deg: -1}\n").string());  // line 8
+  for (const BatchRun& run : expandBatch(spec)) {
+    try {
+      loadRunConfig(spec, run);
+      FAIL() << run.id << ": expected a ConfigError";
+    } catch (const ConfigError& e) {
+      const std::string text = e.what();
+      const std::string at = run.labels.at("variant") == "bad" ? ":6: " : ":8: ";
+      EXPECT_NE(text.find("batch.yaml (run " + run.id + ")" + at + "module.structured_light.offset_m: expected a list of 3 numbers"),
+                std::string::npos) << text;
+      if (run.labels.at("variant") == "worse")
+        EXPECT_NE(text.find(":8: module.structured_light.pitch_deg"), std::string::npos) << text;
+    }
+  }
+}
+
 TEST_F(Batch, TablesPutTheReferenceBesideEachCell) {
   std::ofstream(dir_ / "ref.yaml") << "cells:\n  leds: {'1': 0.15, '2': 0.15}\n";
   const BatchSpec spec = loadBatch(batchFile(kMatrix + "reference: {file: ref.yaml, estimator: standard}\n").string());
