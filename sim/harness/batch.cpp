@@ -96,12 +96,18 @@ BatchAxis parseAxis(const YAML::Node& n, size_t i, IssueList& p) {
   return axis;
 }
 
-/// Sets a dotted key path in a YAML tree, making maps on the way. A scenario's `scene: file`
-/// becomes `scene: {file: ...}` so that scene keys can be overridden.
-void setPath(YAML::Node root, const std::string& path, const YAML::Node& value) {
+/// A dotted key path's keys.
+std::vector<std::string> keyParts(const std::string& path) {
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  return parts;
+}
+
+/// Sets a dotted key path in a YAML tree, making maps on the way. A scenario's `scene: file`
+/// becomes `scene: {file: ...}` so that scene keys can be overridden.
+void setPath(YAML::Node root, const std::string& path, const YAML::Node& value) {
+  const std::vector<std::string> parts = keyParts(path);
   if (parts.size() > 1 && parts[0] == "scene" && root["scene"] && root["scene"].IsScalar()) {
     YAML::Node scene(YAML::NodeType::Map);
     scene["file"] = root["scene"].Scalar();
@@ -267,27 +273,49 @@ std::string runScenarioText(const BatchSpec& spec, const BatchRun& run) {
 
 namespace {
 
-/// A run's scenario is generated text whose lines are nobody's: an issue at or under one of the
-/// run's overrides is the batch file's, at the line of the override's value (the last one wins,
-/// as in the scenario).
-std::vector<ConfigIssue> atOverrideLines(const BatchRun& run, std::vector<ConfigIssue> issues) {
-  for (ConfigIssue& issue : issues) {
-    for (const auto& [key, value] : run.overrides) {
-      if (issue.key != key && issue.key.rfind(key + ".", 0) != 0) continue;
-      issue.line = value.Mark().is_null() ? 0 : value.Mark().line + 1;
-    }
+/// The node at a dotted key path under `node`, or an invalid one; creates nothing.
+YAML::Node nodeAtPath(const YAML::Node& node, const std::string& path) {
+  YAML::Node at = node;  // shares it; reset() rebinds, and reads through a const node create nothing
+  for (const std::string& part : keyParts(path)) {
+    const YAML::Node& here = at;
+    if (!here.IsMap() || !here[part]) return YAML::Node(YAML::NodeType::Undefined);
+    at.reset(here[part]);
   }
-  return issues;
+  return at;
+}
+
+/// A run's scenario is generated text whose lines are nobody's, so an issue found in it is put
+/// where its value came from: the batch file at the override that set it (the last that covers
+/// the key, as in the scenario), else the base scenario at its own line.
+ConfigIssue atOrigin(const BatchSpec& spec, const BatchRun& run, ConfigIssue issue) {
+  std::string file;
+  YAML::Mark mark = YAML::Mark::null_mark();
+  for (const auto& [key, value] : run.overrides) {
+    if (issue.key != key && issue.key.rfind(key + ".", 0) != 0) continue;
+    const YAML::Node inside = issue.key == key ? value : nodeAtPath(value, issue.key.substr(key.size() + 1));
+    file = spec.file;
+    mark = (inside.IsDefined() ? inside : value).Mark();
+  }
+  if (const YAML::Node in_base = nodeAtPath(spec.base, issue.key);
+      file.empty() && !issue.key.empty() && in_base.IsDefined()) {
+    file = spec.base_file;
+    mark = in_base.Mark();
+  }
+  if (!file.empty()) issue.file = fmt::format("{} (run {})", file, run.id);
+  issue.line = mark.is_null() ? 0 : mark.line + 1;
+  return issue;
 }
 
 }  // namespace
 
 ScenarioConfig loadRunConfig(const BatchSpec& spec, const BatchRun& run) {
+  const std::string source = fmt::format("{} (run {})", spec.file, run.id);
   try {
-    return loadScenarioText(runScenarioText(spec, run), fmt::format("{} (run {})", spec.file, run.id),
-                            fs::path(spec.base_file).parent_path().string());
+    return loadScenarioText(runScenarioText(spec, run), source, fs::path(spec.base_file).parent_path().string());
   } catch (const ConfigError& e) {
-    throw ConfigError(atOverrideLines(run, e.issues()));
+    std::vector<ConfigIssue> issues;
+    for (const ConfigIssue& issue : e.issues()) issues.push_back(issue.file == source ? atOrigin(spec, run, issue) : issue);
+    throw ConfigError(issues);
   }
 }
 

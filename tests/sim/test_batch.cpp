@@ -211,8 +211,9 @@ TEST_F(Batch, ARunWithABadOverrideFailsAloneWithItsError) {
   EXPECT_EQ(ok, 1);
 }
 
-TEST_F(Batch, AnOverridesErrorNamesTheBatchFilesLine) {
-  // The run's scenario is generated text: its line numbers would point into nothing.
+TEST_F(Batch, ARunsConfigErrorNamesTheFileAndLineItsValueCameFrom) {
+  // The run's scenario is generated text: its line numbers would point into nothing. An issue
+  // is the batch file's at the override that set the value, else the base scenario's.
   const BatchSpec spec = loadBatch(batchFile(
       "overrides: {trajectory.distance_m: 0.1}\n"                         // line 2
       "matrix:\n"
@@ -220,19 +221,33 @@ TEST_F(Batch, AnOverridesErrorNamesTheBatchFilesLine) {
       "variants:\n"
       "  bad: {module.structured_light.offset_m: 0.065}\n"                 // line 6
       "  worse:\n"
-      "    module.structured_light: {offset_m: [0, 0], pitch_deg: -1}\n").string());  // line 8
+      "    module.structured_light:\n"
+      "      offset_m: [0, 0]\n"                                           // line 9
+      "      pitch_deg: -1\n").string());                                 // line 10
   for (const BatchRun& run : expandBatch(spec)) {
     try {
       loadRunConfig(spec, run);
       FAIL() << run.id << ": expected a ConfigError";
     } catch (const ConfigError& e) {
-      const std::string text = e.what();
-      const std::string at = run.labels.at("variant") == "bad" ? ":6: " : ":8: ";
-      EXPECT_NE(text.find("batch.yaml (run " + run.id + ")" + at + "module.structured_light.offset_m: expected a list of 3 numbers"),
+      const std::string text = e.what(), in_batch = "batch.yaml (run " + run.id + "):";
+      const std::string at = run.labels.at("variant") == "bad" ? "6" : "9";
+      EXPECT_NE(text.find(in_batch + at + ": module.structured_light.offset_m: expected a list of 3 numbers"),
                 std::string::npos) << text;
       if (run.labels.at("variant") == "worse")
-        EXPECT_NE(text.find(":8: module.structured_light.pitch_deg"), std::string::npos) << text;
+        EXPECT_NE(text.find(in_batch + "10: module.structured_light.pitch_deg"), std::string::npos) << text;
     }
+  }
+  std::ofstream(dir_ / "base.yaml") << "scene: " << test::sourcePath("scenes/concrete_tunnel.yaml") << "\n"
+                                    << "trajectory: {facing: floor, standoff_m: 1.0, distance_m: 0.15}\n"
+                                    << "module:\n  lighting: leds\n  structured_light: {pitch_deg: -1}\n";  // line 5
+  const BatchSpec bad_base = loadBatch(batchFile("matrix:\n  - {name: seed, key: seed, values: [1]}\n").string());
+  const BatchRun run = expandBatch(bad_base).at(0);
+  try {
+    loadRunConfig(bad_base, run);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("base.yaml (run " + run.id + "):5: module.structured_light.pitch_deg"),
+              std::string::npos) << e.what();
   }
 }
 
