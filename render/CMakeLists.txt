@@ -1,6 +1,8 @@
 add_library(tunnelsim_render
   gl_api.cpp
+  lighting.cpp
   gl_context.cpp
+  gl_workspace.cpp
   scene.cpp
   renderer.cpp
   renderer_gl.cpp

@@ -4,7 +4,7 @@
 
 #include <Eigen/Geometry>
 
-#include "render/renderer.hpp"
+#include "render/lighting.hpp"
 #include "render/scene.hpp"
 
 namespace tunnelsim::render {

@@ -38,7 +38,8 @@ namespace tunnelsim::render {
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) X(PFNGLVIEWPORTPROC, Viewport)   \
   X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer) X(PFNGLUNIFORM1IPROC, Uniform1i) \
   X(PFNGLUNIFORM1IVPROC, Uniform1iv) X(PFNGLUNIFORM1FVPROC, Uniform1fv)                 \
-  X(PFNGLTEXPARAMETERIPROC, TexParameteri)
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri) X(PFNGLUNIFORM4FVPROC, Uniform4fv)                 \
+  X(PFNGLGETACTIVEUNIFORMPROC, GetActiveUniform)
 
 /// One pointer per function, named without the `gl` prefix: `gl.DrawArrays(...)`.
 struct GlApi {

@@ -4,23 +4,12 @@
 // context's own function table, so either backend serves the same code.
 
 #include <memory>
-#include <stdexcept>
 #include <string>
 
 #include "render/gl_api.hpp"
+#include "render/gl_backend.hpp"
 
 namespace tunnelsim::render {
-
-class GlError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-enum class GlBackend {
-  Auto,    ///< TUNNELSIM_GL (osmesa | egl) when set, else OSMesa, else EGL
-  OsMesa,  ///< Mesa's off-screen renderer (llvmpipe)
-  Egl,     ///< EGL, surfaceless platform (llvmpipe here; a GPU's driver where there is one)
-};
 
 class GlContext {
  public:
@@ -39,9 +28,5 @@ class GlContext {
 
 /// One context per thread; throws GlError when none can be made (naming what was tried).
 std::unique_ptr<GlContext> createHeadlessContext(GlBackend backend = GlBackend::Auto);
-/// Whether this process has made a GL context: once it has, the driver's threads and locks
-/// exist, and a forked child must not use GL (it would wait on threads it does not have).
-bool glContextMadeInThisProcess();
-const char* glBackendName(GlBackend backend);
 
 }  // namespace tunnelsim::render

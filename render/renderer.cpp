@@ -15,22 +15,12 @@
 
 namespace tunnelsim::render {
 
-double Projector::zeroOrderPeakIntensity() const {
-  return zero_order_w / (2 * M_PI * sigma_rad * sigma_rad);
-}
+std::string Renderer::description() const { return workspace_->context->description(); }
 
-double Projector::peakIntensity() const {
-  const double span = 2 * std::tan(half_fov_rad);      // pattern width in tangent-plane units
-  const double elements = span / pitch_rad;            // dots (or lines) across
-  if (pattern == PatternKind::Lines) {
-    // Each line carries power/elements along its length `span`, Gaussian across.
-    return power_w / elements / (span * std::sqrt(2 * M_PI) * sigma_rad);
-  }
-  return power_w / (elements * elements) / (2 * M_PI * sigma_rad * sigma_rad);
-}
+GlBackend Renderer::backend() const { return workspace_->context->backend(); }
 
 Renderer::Program& Renderer::program(int material, const Lighting& lighting, LampCounts lamps, bool cached) {
-  const GlApi& gl = context_->api();
+  const GlApi& gl = workspace_->context->api();
   const Material& m = gl_->materials[material];
   if (gl_->lamps.intensity_w_sr <= 0) lamps = {};
   // What the specialisation depends on beyond the material (no strings: this runs every frame).
@@ -48,7 +38,7 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, Lam
   const std::string defines = shaderDefines(m, lighting, lamps, gl_->fog_per_m, cached);
 
   Program p;
-  p.id = linkProgram(gl, sceneVertexShader(defines).c_str(), glsl(defines + shaders::kFragment).c_str());
+  p.id = workspace_->acquireProgram(sceneVertexShader(defines), glsl(defines + shaders::kFragment));
   auto u = [&](const char* name) { return gl.GetUniformLocation(p.id, name); };
   p.R_camera_world = u("u_R_camera_world");
   p.camera_chunk = u("u_camera_chunk");
@@ -82,10 +72,15 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, Lam
 }
 
 Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, double far_m, GlBackend backend,
-                   bool surface_cache, double lamp_field_tolerance)
-    : context_(createHeadlessContext(backend)), gl_(std::make_unique<Gl>()), intrinsics_(intrinsics),
-      near_m_(near_m), far_m_(far_m), surface_cache_(surface_cache), lamp_field_tolerance_(lamp_field_tolerance) {
-  const GlApi& gl = context_->api();
+                   bool surface_cache, double lamp_field_tolerance, GlWorkspace* workspace)
+    : own_workspace_(workspace ? nullptr : std::make_unique<GlWorkspace>(backend)),
+      workspace_(&(workspace ? *workspace : *own_workspace_).shared()), gl_(std::make_unique<Gl>()),
+      intrinsics_(intrinsics), near_m_(near_m), far_m_(far_m), surface_cache_(surface_cache),
+      lamp_field_tolerance_(lamp_field_tolerance) {
+  if (workspace_->drawing) throw GlError("Renderer: its GL workspace is drawing for another renderer");
+  workspace_->drawing = true;
+  workspace_->context->makeCurrent();
+  const GlApi& gl = workspace_->context->api();
   if (scene.materials().size() > kMaxMaterials) {
     throw SceneError(fmt::format("Renderer: at most {} materials per scene", kMaxMaterials));
   }
@@ -158,17 +153,18 @@ Renderer::Renderer(const Scene& scene, Intrinsics intrinsics, double near_m, dou
 }
 
 Renderer::~Renderer() {
-  const GlApi& gl = context_->api();
-  context_->makeCurrent();
-  for (auto& [key, p] : gl_->programs) gl.DeleteProgram(p.id);
+  const GlApi& gl = workspace_->context->api();
+  workspace_->context->makeCurrent();
+  // Programs and cache targets go back to the workspace for the next renderer.
+  for (auto& [key, p] : gl_->programs) workspace_->releaseProgram(p.id);
+  const SurfaceCacheShape& shape = gl_->cache_shape;
   for (Gl::CacheSlot& c : gl_->caches) {
-    if (c.bake_program) gl.DeleteProgram(c.bake_program);
-    if (!c.fine) continue;
-    const GLuint textures[] = {c.fine, c.filtered}, fbos[] = {c.fbo_fine, c.fbo_filtered};
-    gl.DeleteTextures(2, textures);
-    gl.DeleteFramebuffers(2, fbos);
+    if (c.bake_program) workspace_->releaseProgram(c.bake_program);
+    if (!c.fine.texture) continue;
+    workspace_->releaseTarget(shape.width, shape.height, GL_REPEAT, c.fine);
+    workspace_->releaseTarget(shape.width, shape.height, GL_REPEAT, c.filtered);
   }
-  if (gl_->filter_program) gl.DeleteProgram(gl_->filter_program);
+  if (gl_->filter_program) workspace_->releaseProgram(gl_->filter_program);
   gl.DeleteFramebuffers(1, &gl_->fbo);
   gl.DeleteRenderbuffers(1, &gl_->depth);
   gl.DeleteTextures(1, &gl_->radiance);
@@ -177,6 +173,7 @@ Renderer::~Renderer() {
   gl.DeleteTextures(1, &gl_->laser_response);
   gl.DeleteBuffers(1, &gl_->vbo);
   gl.DeleteVertexArrays(1, &gl_->vao);
+  workspace_->drawing = false;
 }
 
 /// A frame's lights relative to the camera, packed as the shaders take them.
@@ -207,7 +204,7 @@ RenderedView Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lig
 
 void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& lighting, RenderedView& into,
                       double time_s) {
-  const GlApi& gl = context_->api();
+  const GlApi& gl = workspace_->context->api();
   if (lighting.spots.size() > kMaxSpots) {
     throw SceneError(fmt::format("Renderer: at most {} spot lights", kMaxSpots));
   }
@@ -316,7 +313,7 @@ Renderer::FrameLights Renderer::frameLights(const Lighting& lighting, const Eige
 }
 
 void Renderer::setLights(const Program& p, const FrameLights& f) const {
-  const GlApi& gl = context_->api();
+  const GlApi& gl = workspace_->context->api();
   gl.Uniform1f(p.ambient, f.ambient);
   if (f.spots > 0) {
     gl.Uniform3fv(p.spot_pos, f.spots, &f.spot_pos[0][0]);
@@ -340,7 +337,7 @@ void Renderer::setLights(const Program& p, const FrameLights& f) const {
 
 void Renderer::setSurface(const Program& p, int material, double camera_x, double time_s, double speckle_cell_m,
                           bool cached) const {
-  const GlApi& gl = context_->api();
+  const GlApi& gl = workspace_->context->api();
   const Material& m = gl_->materials[material];
   // The view's origin (the camera's x) on the surface's texture; a moving surface (water)
   // carries its texture, so what is at u now was at u − v·t (on its centre line; the
@@ -360,7 +357,7 @@ void Renderer::setSurface(const Program& p, int material, double camera_x, doubl
   const double tau = texelPitch(c.region->bucket);
   // Column i at ring column i mod width: counted from the multiple of the width below i0.
   const int64_t ring_origin = c.region->i0 - ringColumn(c.region->i0, gl_->cache_shape.width);
-  gl.BindTexture(GL_TEXTURE_2D, c.filtered);
+  gl.BindTexture(GL_TEXTURE_2D, c.filtered.texture);
   // Texture coordinates of v_surface (u from the camera's x): texel centre (i, j) at
   // (i·τ − camera_x, j·τ), normalised by the texture's size; along u modulo the ring, which
   // repeats, so that float keeps the fraction of a texel.
@@ -381,8 +378,8 @@ void Renderer::clearAndRead(RenderedView& into) {
 }
 
 void Renderer::beginFrame(bool laser_targets) {
-  const GlApi& gl = context_->api();
-  context_->makeCurrent();
+  const GlApi& gl = workspace_->context->api();
+  workspace_->context->makeCurrent();
   gl.BindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
   gl.DrawBuffers(laser_targets ? 4 : 2, kOutputs);  // the laser's own targets only when it is on
   gl.Viewport(0, 0, intrinsics_.width, intrinsics_.height);
@@ -397,7 +394,7 @@ void Renderer::beginFrame(bool laser_targets) {
 }
 
 void Renderer::readTargets(RenderedView& into, bool laser_targets) {
-  const GlApi& gl = context_->api();
+  const GlApi& gl = workspace_->context->api();
   auto read = [&](GLenum attachment, cv::Mat& m) {
     m.create(intrinsics_.height, intrinsics_.width, CV_32F);
     gl.ReadBuffer(attachment);

@@ -8,61 +8,16 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "render/gl_context.hpp"
+#include "render/gl_backend.hpp"
+#include "render/gl_workspace.hpp"
 #include "render/intrinsics.hpp"
+#include "render/lighting.hpp"
+#include "render/rendered_view.hpp"
 #include "render/scene.hpp"
 #include "render/surface_cache.hpp"
 #include "render/view_probe.hpp"
 
 namespace tunnelsim::render {
-
-/// A point light with a rotationally symmetric beam: I(θ) = intensity · cos^exponent θ.
-/// exponent 1 is a bare Lambertian LED; larger values model a reflector or lens.
-struct SpotLight {
-  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis_world = Eigen::Vector3d::UnitZ();  ///< beam centre direction
-  double intensity_w_sr = 1.0;                            ///< radiant intensity on the axis
-  double cos_exponent = 1.0;
-};
-
-enum class PatternKind { DotGrid, Speckle, Lines };
-
-/// A laser pattern projector (structured light): a projective light whose intensity over
-/// direction is a pattern of Gaussian dots or lines.
-struct Projector {
-  Eigen::Isometry3d T_world_projector = Eigen::Isometry3d::Identity();  ///< projects along +z
-  PatternKind pattern = PatternKind::DotGrid;
-  double pitch_rad = 0.01;      ///< angular spacing of dots or lines
-  double sigma_rad = 0.001;     ///< angular 1σ radius of a dot or half-width of a line
-  double half_fov_rad = 0.35;   ///< the pattern covers ±this about the axis (square)
-  double power_w = 0.005;       ///< optical power in the pattern (camera-equivalent, see below)
-  double zero_order_w = 0.0;    ///< power in the undiffracted spot on the axis (same units)
-  /// Laser speckle, fixed to the surface: relative std of the light at a render sample, and
-  /// the surface cell over which it decorrelates (0: none).
-  double speckle_contrast = 0.0;
-  double speckle_cell_m = 1e-3;
-  /// Peak radiant intensity (W/sr) of one dot or line, from the power spread over the pattern.
-  double peakIntensity() const;
-  /// Peak radiant intensity (W/sr) of the zero-order spot (a dot of the pattern's σ).
-  double zeroOrderPeakIntensity() const;
-};
-
-struct Lighting {
-  double ambient_irradiance_w_m2 = 0.0;  ///< uniform, on every surface
-  std::vector<SpotLight> spots;          ///< at most Renderer::kMaxSpots
-  std::optional<Projector> projector{};  ///< structured light, if on
-};
-
-/// One rendered view; row 0 is the top of the image.
-struct RenderedView {
-  cv::Mat radiance;  ///< CV_32F, W·m⁻²·sr⁻¹ leaving the surface towards the camera
-  cv::Mat depth_m;   ///< CV_32F, z in the camera frame; `far` where nothing was hit
-  /// With the projector on (else empty): the laser's share of `radiance` as the product of
-  /// what moves with the module (its irradiance, W/m² on the surface's normal) and what moves
-  /// with the surface (the radiance per unit irradiance: BRDF × cos, speckle). Motion blur
-  /// must blur only the second.
-  cv::Mat laser_irradiance, laser_response;
-};
 
 /// The tunnel lamps a frame shades: `near` in full, `far` as diffuse light per pixel, and the
 /// rest as one linear `field` of diffuse light over the view.
@@ -75,7 +30,7 @@ struct LampCounts {
 /// (compiled on first use, then kept), into float targets read straight into the view's images.
 class Renderer {
  public:
-  static constexpr int kMaxSpots = 4;
+  static constexpr int kMaxSpots = render::kMaxSpots;
   static constexpr int kMaxMaterials = 16;
   static constexpr int kLampsEachSide = 4;  ///< tunnel lamps drawn on either side of the nearest
   /// 10⁻³ of the far lamps' light, which is under a tenth of a lit floor's: 10⁻⁴ of a pixel,
@@ -90,9 +45,12 @@ class Renderer {
   /// `lamp_field_tolerance`: with the surface cache, the tunnel lamps far enough from the view
   /// that a linear field of their diffuse light errs by at most this share of it are drawn as
   /// one (render/lamp_field.hpp; 0: each per pixel).
+  /// `workspace`: draw with its context and keep what is compiled and allocated there for the
+  /// next renderer (one renderer at a time; it must outlive this one); none: a context of its
+  /// own, on `backend`.
   Renderer(const Scene& scene, Intrinsics intrinsics, double near_m = 0.02, double far_m = 500.0,
            GlBackend backend = GlBackend::Auto, bool surface_cache = false,
-           double lamp_field_tolerance = kLampFieldTolerance);
+           double lamp_field_tolerance = kLampFieldTolerance, GlWorkspace* workspace = nullptr);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -107,8 +65,9 @@ class Renderer {
   const Intrinsics& intrinsics() const { return intrinsics_; }
   /// Material spans the last frame drew: those wholly outside the view are culled on the CPU.
   int spansDrawn() const;
-  std::string description() const { return context_->description(); }
-  GlBackend backend() const { return context_->backend(); }
+  /// Backend, GL_RENDERER and GL_VERSION, for logs and bug reports.
+  std::string description() const;
+  GlBackend backend() const;
 
  private:
   struct Gl;
@@ -134,7 +93,8 @@ class Renderer {
   /// Binds the context and targets and clears them.
   void beginFrame(bool laser_targets);
   void readTargets(RenderedView& into, bool laser_targets);
-  std::unique_ptr<GlContext> context_;
+  std::unique_ptr<GlWorkspace> own_workspace_;  ///< when none was given
+  GlWorkspace::Shared* workspace_;
   std::unique_ptr<Gl> gl_;
   Intrinsics intrinsics_;
   double near_m_, far_m_;

@@ -10,10 +10,12 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
-#include "render/gl_api.hpp"
+#include "render/gl_context.hpp"
+#include "render/gl_workspace.hpp"
 #include "render/renderer.hpp"
 #include "render/surface_cache.hpp"
 #include "render/view_probe.hpp"
@@ -31,6 +33,11 @@ struct Renderer::Program {
 /// The colour attachments, in the order the fragment shader's outputs are declared.
 inline constexpr GLenum kOutputs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
                                       GL_COLOR_ATTACHMENT3};
+
+/// A float render target: its texture and the framebuffer that draws into it.
+struct FloatTarget {
+  GLuint texture = 0, fbo = 0;
+};
 
 /// Material, spot count, cosine beams, near and far lamps, lamp field, projector pattern (-1:
 /// off), speckle, drawn from a surface cache.
@@ -76,7 +83,7 @@ struct Renderer::Gl {
   std::vector<Eigen::Vector3d> corners;  ///< the vertices' positions, for culling and probing on the CPU
   std::vector<Eigen::Vector2d> surface;  ///< and their surface coordinates, for probing
   std::vector<std::pair<size_t, size_t>> in_view;  ///< per span, this frame's triangles to draw (kept buffer)
-  Bounds bounds;
+  BoundingBox bounds;
   std::vector<Material> materials;
   LampOptions lamps;
   double fog_per_m = 0;  ///< the air's extinction (0: clear, no FOG in the shaders)
@@ -87,7 +94,8 @@ struct Renderer::Gl {
   struct CacheSlot {
     std::optional<CacheRegion> region;  ///< what the textures hold (none: nothing baked yet)
     double baked_at_v = 0, swing_m = 0;   ///< the view's centre along v at the bake, and how far it strayed since
-    GLuint fine = 0, filtered = 0, fbo_fine = 0, fbo_filtered = 0, bake_program = 0;
+    FloatTarget fine, filtered;  ///< the fine grid, and its box means (texture 0: not made yet)
+    GLuint bake_program = 0;
     GLint bake_params = -1, lattice_cell = -1, lattice_frac = -1;
   };
   std::array<CacheSlot, kMaxMaterials> caches;
@@ -137,5 +145,34 @@ bool cacheable(const Material& m);
 /// drawing into it.
 void floatTarget(const GlApi& gl, int width, int height, GLuint& texture, GLuint& fbo,
                  GLint wrap_s = GL_CLAMP_TO_EDGE);
+
+
+/// The context and the programs and targets its renderers have made. A renderer acquires what
+/// it draws with and releases it all when it goes; what is acquired again is in the state a
+/// fresh one has (a program's uniforms all 0, a target's texels all 0), so a run draws the same
+/// frames whatever was drawn before it.
+struct GlWorkspace::Shared {
+  explicit Shared(GlBackend backend);
+  ~Shared();
+  const GlApi& api() const { return context->api(); }
+  /// A program of these sources: a released one, reset, or one linked now.
+  GLuint acquireProgram(const std::string& vertex, const std::string& fragment);
+  void releaseProgram(GLuint program);
+  /// A float target of that size and wrap: a released one, cleared, or one made now.
+  FloatTarget acquireTarget(int width, int height, GLint wrap_s);
+  void releaseTarget(int width, int height, GLint wrap_s, FloatTarget target);
+
+  std::unique_ptr<GlContext> context;
+  bool drawing = false;  ///< a renderer holds the workspace
+  int programs_linked = 0, targets_made = 0;
+
+ private:
+  using Sources = std::pair<std::string, std::string>;
+  using TargetShape = std::tuple<int, int, GLint>;
+  std::map<Sources, std::vector<GLuint>> spare_programs_;
+  std::map<GLuint, Sources> program_sources_;
+  std::map<TargetShape, std::vector<FloatTarget>> spare_targets_;
+  std::vector<FloatTarget> all_targets_;
+};
 
 }  // namespace tunnelsim::render

@@ -138,7 +138,7 @@ std::vector<Vertex> sortedAlongTunnel(const std::vector<Vertex>& vertices) {
 }
 
 /// Where a ray is inside the box: [t0, t1], empty when t0 > t1.
-std::pair<double, double> slabs(const Bounds& b, const Eigen::Vector3d& origin, const Eigen::Vector3d& d) {
+std::pair<double, double> slabs(const BoundingBox& b, const Eigen::Vector3d& origin, const Eigen::Vector3d& d) {
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0) {

@@ -152,7 +152,7 @@ struct RayHit {
 };
 
 /// Where the scene lies: the box around every vertex.
-struct Bounds {
+struct BoundingBox {
   Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
 };
 
@@ -193,7 +193,7 @@ class Scene {
   const LampOptions& lamps() const { return lamps_; }
   const FogOptions& fog() const { return fog_; }
 
-  const Bounds& bounds() const { return visible_.bounds; }
+  const BoundingBox& bounds() const { return visible_.bounds; }
   const TriangleIndex& index() const { return visible_.index; }
 
   /// Nearest visible surface along a ray (direction need not be unit length), if any.
@@ -206,7 +206,7 @@ class Scene {
   struct Layer {
     std::vector<Vertex> vertices;
     TriangleIndex index;
-    Bounds bounds;
+    BoundingBox bounds;
     explicit Layer(const std::vector<Vertex>& unordered);
     std::optional<RayHit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
   };

@@ -11,10 +11,10 @@
 namespace tunnelsim::render {
 
 std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placement& placement) {
-  const GlApi& gl = context_->api();
-  context_->makeCurrent();
+  const GlApi& gl = workspace_->context->api();
+  workspace_->context->makeCurrent();
   if (!gl_->filter_program) {
-    gl_->filter_program = linkProgram(gl, glsl(shaders::kFullScreen).c_str(), glsl(shaders::kBoxFilter).c_str());
+    gl_->filter_program = workspace_->acquireProgram(glsl(shaders::kFullScreen), glsl(shaders::kBoxFilter));
   }
   // The probe: the same view, 16 × 16 rays, each its surface coordinates and material.
   gl_->probed = probeView({gl_->corners, gl_->surface, gl_->triangles.spans, gl_->in_view}, placement.pose, intrinsics_,
@@ -43,15 +43,15 @@ std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placemen
 }
 
 void Renderer::bake(int material, const ColumnSpan& columns) {
-  const GlApi& gl = context_->api();
+  const GlApi& gl = workspace_->context->api();
   const Material& m = gl_->materials[material];
   Gl::CacheSlot& c = gl_->caches[material];
   const SurfaceCacheShape& shape = gl_->cache_shape;
-  if (!c.fine) {
-    floatTarget(gl, shape.width, shape.height, c.fine, c.fbo_fine, GL_REPEAT);
-    floatTarget(gl, shape.width, shape.height, c.filtered, c.fbo_filtered, GL_REPEAT);
-    c.bake_program = linkProgram(gl, glsl(shaders::kFullScreen).c_str(),
-                          glsl(shaderDefines(m, Lighting{}, {}, 0.0, false, true) + shaders::kFragment).c_str());
+  if (!c.fine.texture) {
+    c.fine = workspace_->acquireTarget(shape.width, shape.height, GL_REPEAT);
+    c.filtered = workspace_->acquireTarget(shape.width, shape.height, GL_REPEAT);
+    c.bake_program = workspace_->acquireProgram(
+        glsl(shaders::kFullScreen), glsl(shaderDefines(m, Lighting{}, {}, 0.0, false, true) + shaders::kFragment));
     setMaterialUniforms(gl, c.bake_program, m);
     c.bake_params = gl.GetUniformLocation(c.bake_program, "u_bake");
     c.lattice_cell = gl.GetUniformLocation(c.bake_program, "u_lattice_cell");
@@ -72,7 +72,7 @@ void Renderer::bake(int material, const ColumnSpan& columns) {
   gl.Disable(GL_DEPTH_TEST);
   // The fine grid, its noise band-limited to half a pixel (as a render of twice the
   // resolution would draw it) ...
-  gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_fine);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, c.fine.fbo);
   gl.DrawBuffers(1, kOutputs);
   gl.UseProgram(c.bake_program);
   gl.Uniform4f(c.bake_params, float(tau), float(v0), float(0.5 * bucketFootprint(bucket)), 0.f);
@@ -85,10 +85,10 @@ void Renderer::bake(int material, const ColumnSpan& columns) {
   });
   // ... then its means over each pixel-sized box, which reach a column back into what was
   // baked before.
-  gl.BindFramebuffer(GL_FRAMEBUFFER, c.fbo_filtered);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, c.filtered.fbo);
   gl.DrawBuffers(1, kOutputs);
   gl.UseProgram(gl_->filter_program);
-  gl.BindTexture(GL_TEXTURE_2D, c.fine);
+  gl.BindTexture(GL_TEXTURE_2D, c.fine.texture);
   const int64_t reach = columns.end - columns.begin < shape.width ? 1 : 0;
   runs(columns.begin - reach, columns.end, [&](int64_t, int x0, int n) {
     gl.Viewport(x0, 0, n, rows);

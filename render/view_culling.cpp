@@ -31,7 +31,7 @@ Polygon clip(const Polygon& face, int axis, double sign, double limit) {
 }  // namespace
 
 std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, const Intrinsics& k, double far_m,
-                                      const Bounds& bounds) {
+                                      const BoundingBox& bounds) {
   const Eigen::Vector3d apex = T_world_camera.translation();
   std::array<Eigen::Vector3d, 4> corners;
   const double px[4] = {0, double(k.width), double(k.width), 0}, py[4] = {0, 0, double(k.height), double(k.height)};

@@ -15,7 +15,7 @@ namespace tunnelsim::render {
 /// The x the camera can see of a tunnel inside `bounds`: its view pyramid (to the far plane)
 /// clipped to the box across the tunnel (y, z); empty (x0 > x1) when none of it is inside.
 std::pair<double, double> xSpanInView(const Eigen::Isometry3d& T_world_camera, const Intrinsics& k, double far_m,
-                                      const Bounds& bounds);
+                                      const BoundingBox& bounds);
 
 /// Whether any of triangles [first, last) (corners 3t, 3t+1, 3t+2) may have a pixel in the
 /// view: none does when all three corners of each lie beyond one face of the view's pyramid

@@ -1,8 +1,11 @@
+# tunnelsim::sim simulates one run: the world, the module's parts, their configuration, and
+# the scenario that drives them. tunnelsim::experiments runs many: batches, checks, fits,
+# tuning and reports (and is the only part that links NLopt).
 add_library(tunnelsim_sim
   random.cpp
   # the world it moves through
   world/trajectory.cpp
-  world/flight.cpp
+  world/quadrotor.cpp
   # what the module carries
   module/camera_sensor.cpp
   module/px4flow.cpp
@@ -15,20 +18,19 @@ add_library(tunnelsim_sim
   module/faults.cpp
   module/px4flow_board.cpp
   module/read_schedule.cpp
-  # the harness that runs and judges it
-  harness/config_binder.cpp
-  harness/config.cpp
-  harness/scenario.cpp
-  harness/run_output.cpp
-  harness/contact_sheet.cpp
-  harness/batch.cpp
-  harness/run_queue.cpp
-  harness/check.cpp
-  harness/fit.cpp
-  harness/tune.cpp
-  harness/report.cpp
-  harness/flight_options.cpp
-  harness/run_cost.cpp
+  module/lights.cpp
+  module/exposure.cpp
+  module/lidar_target.cpp
+  # every option as YAML, in and out
+  config/binder.cpp
+  config/scenario_yaml.cpp
+  config/flight_header.cpp
+  # one run
+  run/scenario.cpp
+  run/run_result.cpp
+  run/run_output.cpp
+  run/contact_sheet.cpp
+  run/run_cost.cpp
 )
 add_library(tunnelsim::sim ALIAS tunnelsim_sim)
 # The camera's per-pixel pass: sqrt and lrint are inlined only where they may skip errno (never read).
@@ -37,4 +39,20 @@ target_include_directories(tunnelsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunnelsim_sim
   PUBLIC tunnelsim::estimator tunnelsim::render Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
          opencv_core opencv_imgproc opencv_imgcodecs opencv_video opencv_features2d
-  PRIVATE fmt::fmt NLopt::nlopt)
+  PRIVATE fmt::fmt)
+
+add_library(tunnelsim_experiments
+  experiments/batch_spec.cpp
+  experiments/run_records.cpp
+  experiments/worker_pool.cpp
+  experiments/batch.cpp
+  experiments/batch_tables.cpp
+  experiments/batch_cost.cpp
+  experiments/run_queue.cpp
+  experiments/check.cpp
+  experiments/fit.cpp
+  experiments/tune.cpp
+  experiments/report.cpp
+)
+add_library(tunnelsim::experiments ALIAS tunnelsim_experiments)
+target_link_libraries(tunnelsim_experiments PUBLIC tunnelsim::sim PRIVATE fmt::fmt NLopt::nlopt)

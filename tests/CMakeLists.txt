@@ -1,7 +1,7 @@
 # One executable per layer; every test is registered with ctest through gtest_discover_tests.
 function(tunnelsim_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE tunnelsim::sim GTest::gtest GTest::gtest_main fmt::fmt)
+  target_link_libraries(${name} PRIVATE tunnelsim::experiments GTest::gtest GTest::gtest_main fmt::fmt)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -24,17 +24,18 @@ tunnelsim_test(sim_tests
   sim/test_integral_frame.cpp
   sim/test_config.cpp
   sim/test_trajectory.cpp
-  sim/test_flight.cpp
-  sim/test_report.cpp
+  sim/test_quadrotor.cpp
   sim/test_sensors.cpp
   sim/test_faults.cpp
-  sim/test_run_cost.cpp
-  sim/test_tune.cpp
   sim/test_end_to_end.cpp
   sim/test_realism.cpp
-  sim/test_batch.cpp
-  sim/test_run_queue.cpp
   sim/test_fuzz_regressions.cpp)
+tunnelsim_test(experiments_tests
+  experiments/test_batch.cpp
+  experiments/test_run_queue.cpp
+  experiments/test_run_cost.cpp
+  experiments/test_tune.cpp
+  experiments/test_report.cpp)
 tunnelsim_test(cli_tests
   tools/test_cli.cpp)
 add_dependencies(cli_tests tunnelsim)

@@ -9,7 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "sim/harness/config.hpp"
+#include "sim/config/scenario_yaml.hpp"
+#include "sim/run/scenario.hpp"
 
 namespace tunnelsim::test {
 

@@ -3,5 +3,5 @@ add_executable(tunnelsim
   bench.cpp
 )
 target_compile_definitions(tunnelsim PRIVATE TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(tunnelsim PRIVATE tunnelsim::sim opencv_imgcodecs CLI11::CLI11 fmt::fmt
+target_link_libraries(tunnelsim PRIVATE tunnelsim::experiments opencv_imgcodecs CLI11::CLI11 fmt::fmt
                                         benchmark::benchmark)

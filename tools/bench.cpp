@@ -11,7 +11,8 @@
 
 #include "estimator/estimators.hpp"
 #include "estimator/score.hpp"
-#include "sim/harness/config.hpp"
+#include "sim/config/scenario_yaml.hpp"
+#include "sim/run/scenario.hpp"
 #include "sim/module/px4flow.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 #include "sim/random.hpp"
@@ -39,7 +40,7 @@ void renderFrames(benchmark::State& state, sim::Scenario& s) {
   double t = 1.0;
   for (auto _ : state) {
     const Eigen::Isometry3d T = s.trajectory().T_world_camera(t);
-    s.renderer().render(T, s.lighting(T), view);
+    s.renderer().render(T, s.lights().at(T), view);
     benchmark::DoNotOptimize(view.radiance.data);
     t += 0.0025;
   }
@@ -66,7 +67,7 @@ void BM_ExposeAndCapture(benchmark::State& state, sim::Scenario& s) {
   cv::Mat frame;
   double t = 1.0;
   for (auto _ : state) {
-    s.camera().capture(s.exposeAt(t).radiance, rng, frame);
+    s.camera().capture(s.exposure().at(t).radiance, rng, frame);
     benchmark::DoNotOptimize(frame.data);
     t += 0.0025;
   }

@@ -4,7 +4,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "render/renderer.hpp"
+#include "render/intrinsics.hpp"
 
 namespace tunnelsim::sim {
 

@@ -29,4 +29,11 @@ double fogShare(const CameraFaults& f, double t_s) {
   return std::min(f.fog_max, (t_s - f.fog_start_s) * f.fog_per_s);
 }
 
+const cv::Mat& faultedRadiance(const cv::Mat& radiance, double flash_gain, double fog_share, cv::Mat& scratch) {
+  if (flash_gain == 0 && fog_share == 0) return radiance;
+  const double veil = fog_share > 0 ? cv::mean(radiance)[0] : 0.0;
+  radiance.convertTo(scratch, -1, (1 + flash_gain) * (1 - fog_share), (1 + flash_gain) * fog_share * veil);
+  return scratch;
+}
+
 }  // namespace tunnelsim::sim

@@ -4,6 +4,7 @@
 // so switching one fault on changes neither the healthy noise nor another fault's instants.
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <cstdint>
 #include <random>
 
@@ -87,5 +88,10 @@ class BurstProcess {
 
 /// The share of the image a fogged lens scatters into a uniform veil at t.
 double fogShare(const CameraFaults& f, double t_s);
+
+/// The view as the faulted camera receives it: a flash adds a saturating lamp, a fogged lens
+/// scatters a share of the image into a uniform veil. Returns `radiance` itself when healthy,
+/// else `scratch` filled.
+const cv::Mat& faultedRadiance(const cv::Mat& radiance, double flash_gain, double fog_share, cv::Mat& scratch);
 
 }  // namespace tunnelsim::sim

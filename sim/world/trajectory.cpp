@@ -1,6 +1,6 @@
 #include "sim/world/trajectory.hpp"
 
-#include "sim/world/flight.hpp"
+#include "sim/world/quadrotor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +39,7 @@ Eigen::Matrix3d Trajectory::restRotation(Facing facing) {
 
 std::unique_ptr<Trajectory> makeTrajectory(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world,
                                            uint64_t seed) {
-  if (options.carrier == Carrier::Quadrotor) return std::make_unique<Flight>(options, p_start_world, seed);
+  if (options.carrier == Carrier::Quadrotor) return std::make_unique<Quadrotor>(options, p_start_world, seed);
   return std::make_unique<Walk>(options, p_start_world);
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Ground truth: the module's motion as a const function of time, carried by a walker
-// (Walk) or flown by a quadrotor (Flight, flight.hpp).
+// (Walk) or flown by a quadrotor (Quadrotor, quadrotor.hpp).
 
 #include <Eigen/Geometry>
 
@@ -28,7 +28,7 @@ enum class Carrier {
 /// A quadrotor's flight along the path (trajectory.flight; carrier: quadrotor). The path's
 /// speed and profile are the trajectory's: `trapezoid` takes off into forward flight and stops
 /// with smooth (raised-cosine) acceleration, `constant` is in cruise from the start.
-struct FlightOptions {
+struct QuadrotorOptions {
   double hover_s = 1.0;                   ///< hovering before the path starts and after it ends
   double drift_m = 0.05;                  ///< position loop: RMS wander along and across the tunnel
   double height_wander_m = 0.03;          ///< position loop: RMS wander in height
@@ -50,7 +50,7 @@ struct FacingStandoffs {
 
 struct TrajectoryOptions {
   Carrier carrier = Carrier::Walker;         ///< walked or flown
-  FlightOptions flight;                      ///< the quadrotor's (carrier: quadrotor)
+  QuadrotorOptions flight;                      ///< the quadrotor's (carrier: quadrotor)
   Facing facing = Facing::Floor;             ///< surface looked at
   double standoff_m = 1.0;                   ///< camera to that surface, along the optical axis
   FacingStandoffs standoff_by_facing_m;      ///< overrides standoff_m for the surfaces it names

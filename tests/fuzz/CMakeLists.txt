@@ -2,7 +2,7 @@
 # in tests/fuzz/corpus/<target>/.
 foreach(target fuzz_scenario fuzz_scene fuzz_batch fuzz_log fuzz_mesh)
   add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE tunnelsim::sim)
+  target_link_libraries(${target} PRIVATE tunnelsim::experiments)
   target_compile_definitions(${target} PRIVATE TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

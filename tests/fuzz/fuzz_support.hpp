@@ -14,8 +14,8 @@
 
 #include "estimator/sensor_log.hpp"
 #include "render/scene.hpp"
-#include "sim/harness/config_binder.hpp"
-#include "sim/harness/scenario.hpp"
+#include "sim/config/binder.hpp"
+#include "sim/run/scenario.hpp"
 
 namespace tunnelsim::fuzz {
 

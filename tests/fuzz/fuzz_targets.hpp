@@ -11,10 +11,12 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "sim/harness/batch.hpp"
-#include "sim/harness/check.hpp"
-#include "sim/harness/config.hpp"
-#include "sim/harness/fit.hpp"
+#include "sim/experiments/batch.hpp"
+#include "sim/experiments/batch_tables.hpp"
+#include "sim/experiments/run_records.hpp"
+#include "sim/experiments/check.hpp"
+#include "sim/config/scenario_yaml.hpp"
+#include "sim/experiments/fit.hpp"
 
 namespace tunnelsim::fuzz {
 

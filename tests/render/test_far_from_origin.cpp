@@ -4,7 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "render/renderer.hpp"
-#include "sim/harness/config.hpp"
+#include "sim/config/scenario_yaml.hpp"
 #include "sim/world/trajectory.hpp"
 #include "support.hpp"
 

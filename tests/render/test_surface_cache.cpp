@@ -7,7 +7,7 @@
 
 #include "render/renderer.hpp"
 #include "render/surface_cache.hpp"
-#include "sim/harness/config.hpp"
+#include "sim/config/scenario_yaml.hpp"
 #include "sim/world/trajectory.hpp"
 #include "support.hpp"
 

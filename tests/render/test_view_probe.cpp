@@ -7,7 +7,7 @@
 #include "render/lamp_field.hpp"
 #include "render/renderer.hpp"
 #include "render/view_probe.hpp"
-#include "sim/harness/config.hpp"
+#include "sim/config/scenario_yaml.hpp"
 #include "sim/world/trajectory.hpp"
 #include "support.hpp"
 

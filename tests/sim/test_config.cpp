@@ -3,7 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/harness/config.hpp"
+#include "sim/config/scenario_yaml.hpp"
+#include "sim/run/scenario.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

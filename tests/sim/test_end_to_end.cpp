@@ -3,7 +3,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "sim/harness/scenario.hpp"
+#include "sim/run/scenario.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <functional>
 
-#include "sim/harness/scenario.hpp"
+#include "sim/run/scenario.hpp"
 #include "sim/module/faults.hpp"
 #include "sim/module/gyro.hpp"
 #include "sim/module/lidar.hpp"

@@ -5,9 +5,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "sim/harness/config.hpp"
+#include "sim/config/scenario_yaml.hpp"
 #include "sim/module/px4flow.hpp"
-#include "sim/harness/scenario.hpp"
+#include "sim/run/scenario.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {

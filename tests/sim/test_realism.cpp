@@ -4,9 +4,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "sim/harness/contact_sheet.hpp"
+#include "sim/run/contact_sheet.hpp"
 #include "sim/module/px4flow.hpp"
-#include "sim/harness/scenario.hpp"
+#include "sim/run/scenario.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {
@@ -105,8 +105,8 @@ Scenario structuredLightOnWall(double contrast, bool speckle = false) {
 /// pixel (dots of the pattern widened until they overlap, so every pixel is lit).
 cv::Mat binnedSpeckle(double t_s, Scenario& with, Scenario& without) {
   const Eigen::Isometry3d T = with.trajectory().T_world_camera(t_s);
-  const cv::Mat a = with.renderer().render(T, with.lighting(T)).radiance;
-  const cv::Mat b = without.renderer().render(T, without.lighting(T)).radiance;
+  const cv::Mat a = with.renderer().render(T, with.lights().at(T)).radiance;
+  const cv::Mat b = without.renderer().render(T, without.lights().at(T)).radiance;
   cv::Mat binned_a, binned_b;
   cv::resize(a, binned_a, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
   cv::resize(b, binned_b, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
@@ -145,8 +145,8 @@ TEST(Realism, LaserSpeckleMovesWithTheSurfaceAndItsEnvelopeStaysWithTheModule) {
   EXPECT_NEAR(std::hypot(shift.x, shift.y), expected_px, 0.25) << shift;
   // The envelope (the pattern without speckle) has not moved.
   const Eigen::Isometry3d Ta = without.trajectory().T_world_camera(1.0), Tb = without.trajectory().T_world_camera(1.0 + dt);
-  const cv::Mat ea = without.renderer().render(Ta, without.lighting(Ta)).radiance;
-  const cv::Mat eb = without.renderer().render(Tb, without.lighting(Tb)).radiance;
+  const cv::Mat ea = without.renderer().render(Ta, without.lights().at(Ta)).radiance;
+  const cv::Mat eb = without.renderer().render(Tb, without.lights().at(Tb)).radiance;
   EXPECT_LT(cv::norm(ea, eb, cv::NORM_L2) / cv::norm(ea, cv::NORM_L2), 0.01);
 }
 
@@ -293,7 +293,7 @@ cv::Mat darkFloorExposure(MotionBlurMethod method, int max_samples = 16,
   c.module.camera.exposure_s = 0.0095;
   c.module.camera.auto_exposure.aec = false;
   Scenario s(c);
-  return s.exposeAt(1.3).radiance.clone();
+  return s.exposure().at(1.3).radiance.clone();
 }
 
 double relativeRms(const cv::Mat& a, const cv::Mat& b) {

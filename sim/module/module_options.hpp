@@ -1,0 +1,42 @@
+#pragma once
+// The measuring module as a whole: its camera, flow computation, lights, rangefinder, gyro,
+// accelerometer, and the Teensy that reads them over I2C.
+
+#include <Eigen/Core>
+
+#include "sim/module/camera_sensor.hpp"
+#include "sim/module/gyro.hpp"
+#include "sim/module/imu.hpp"
+#include "sim/module/lidar.hpp"
+#include "sim/module/lights.hpp"
+#include "sim/module/px4flow_board.hpp"
+
+namespace tunnelsim::sim {
+
+struct ModuleOptions {
+  CameraOptions camera;            ///< MT9V034 and lens
+  FlowOptions flow;                ///< flow computation
+  LightingPreset lighting = LightingPreset::Custom;  ///< which module lights are on
+  LedOptions leds;                 ///< LEDs on the module
+  StructuredLightOptions structured_light;  ///< laser pattern projector on the module
+  LidarOptions lidar;              ///< rangefinder
+  Eigen::Vector3d lidar_offset_m{-0.04, 0.0, 0.0};  ///< from the lens, camera frame, parallel axis
+  GyroOptions gyro;                ///< PX4Flow's L3GD20
+  ImuOptions imu;                  ///< the Teensy's accelerometer
+  double readout_rate_hz = 10.0;   ///< Teensy reads the integral frame this often
+  /// Bytes the Teensy clocks out of register 0x16 per read: the whole padded frame (28) resets
+  /// the sensor's accumulation, fewer leave it running (see IntegralAccumulator::read).
+  int i2c_read_bytes = 28;
+  /// SCL of the Teensy's bus: a read of n bytes lasts (3 + n)·9 bits (address, register,
+  /// address again, the data, each with its ACK). 400 kHz is the PX4Flow's own setting; the
+  /// Teensy's Wire library starts at 100 kHz, where a 28-byte read outlasts a 2.5 ms frame.
+  double i2c_clock_hz = 400000.0;
+  /// How much faster the Teensy's crystal runs than the PX4Flow's (each within ±30 ppm): the
+  /// reads slide through the frames' phase instead of meeting every frame at the same instant.
+  double logger_clock_ppm = 30.0;
+};
+
+/// Which of the module's lights are on, after the lighting preset.
+inline ModuleLights lightsOn(const ModuleOptions& m) { return lightsOn(m.lighting, m.leds, m.structured_light); }
+
+}  // namespace tunnelsim::sim

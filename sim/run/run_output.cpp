@@ -1,0 +1,115 @@
+#include "sim/run/run_output.hpp"
+
+#include <fmt/format.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <vector>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace tunnelsim::sim {
+
+namespace fs = std::filesystem;
+
+nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result) {
+  nlohmann::json j;
+  j["truth_distance_m"] = result.truth_distance_m;
+  for (const auto& [name, s] : result.scores) {
+    j["estimators"][name] = {{"distance_m", s.distance_m},
+                             {"error_m", s.error_m},
+                             {"error_pct", s.error_pct},
+                             {"rmse_m", s.rmse_m}};
+  }
+  j["flow"] = {{"method", config.module.flow.method == FlowMethodKind::Klt ? "klt" : "px4flow"},
+               {"mean_quality", result.flow.mean_quality},
+               {"valid_readout_fraction", result.flow.valid_readout_fraction},
+               {"valid_frame_fraction", result.flow.valid_frame_fraction},
+               {"rotation_share", result.flow.rotation_share}};
+  j["lidar"] = {{"pulses", result.lidar.pulses},
+                {"no_return_fraction", result.lidar.no_return_fraction},
+                {"mean_excess_m", result.lidar.mean_excess_m}};
+  j["view"] = {{"mean_speed_mps", result.mean_speed_mps}, {"surface_speed_mps", result.surface_speed_mps}};
+  j["seed"] = config.seed;
+  j["readouts"] = result.log.size();
+  j["frames"] = result.times.frames;
+  return j;
+}
+
+void writeTruthCsv(std::ostream& out, const std::vector<TruthSample>& truth) {
+  out << "t_us,x_m,y_m,z_m,distance_m,speed_mps,range_m\n";
+  for (const TruthSample& s : truth) {
+    out << fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", s.t_us, s.p_world.x(),
+                       s.p_world.y(), s.p_world.z(), s.distance_m, s.speed_mps, s.range_m);
+  }
+}
+
+void writeEstimatesCsv(std::ostream& out, const RunResult& result) {
+  out << "t_us,truth_m";
+  for (const auto& [name, track] : result.tracks) out << "," << name << "_m";
+  out << "\n";
+  for (size_t i = 0; i < result.truth.size(); ++i) {
+    out << fmt::format("{},{:.6f}", result.truth[i].t_us, result.truth[i].distance_m);
+    for (const auto& [name, track] : result.tracks) out << fmt::format(",{:.6f}", track.distance_m.at(i));
+    out << "\n";
+  }
+}
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  const std::string temporary = path + ".tmp";
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw OutputError(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+  const char* data = content.data();
+  size_t left = content.size();
+  int error = 0;
+  while (left > 0 && !error) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) error = errno;
+    else data += n, left -= size_t(n);
+  }
+  if (::close(fd) != 0 && !error) error = errno;  // a full disk may show only at close
+  if (!error && ::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
+  if (error) {
+    ::unlink(temporary.c_str());
+    throw OutputError(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
+  }
+}
+
+void writeImageAtomic(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> png;
+  cv::imencode(".png", image, png);
+  writeFileAtomic(path, std::string(png.begin(), png.end()));
+}
+
+void createFolder(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
+}
+
+void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
+                     const cv::Mat& frame) {
+  createFolder(dir);
+  const fs::path base(dir);
+  std::error_code ec;
+  fs::remove(base / "result.json", ec);  // a stale result must not vouch for new files
+  if (ec) throw OutputError(fmt::format("{}: cannot remove: {}", (base / "result.json").string(), ec.message()));
+  std::ostringstream log, truth, estimates;
+  estimator::writeLog(log, result.log);
+  writeTruthCsv(truth, result.truth);
+  writeEstimatesCsv(estimates, result);
+  writeFileAtomic((base / "log.csv").string(), log.str());
+  writeFileAtomic((base / "truth.csv").string(), truth.str());
+  writeFileAtomic((base / "estimates.csv").string(), estimates.str());
+  if (!frame.empty()) writeImageAtomic((base / "frame.png").string(), frame);
+  writeFileAtomic((base / "result.json").string(), resultJson(config, result).dump(2) + "\n");
+}
+
+}  // namespace tunnelsim::sim

@@ -1,0 +1,41 @@
+#pragma once
+// A run's files: log.csv (what the module's logger writes), truth.csv, estimates.csv, result.json.
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "sim/run/scenario.hpp"
+
+namespace tunnelsim::sim {
+
+/// The result.json document (deterministic: no wall times in it).
+nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result);
+
+void writeTruthCsv(std::ostream& out, const std::vector<TruthSample>& truth);
+/// Each estimator's distance at each readout, beside the truth (for plots).
+void writeEstimatesCsv(std::ostream& out, const RunResult& result);
+
+/// Writes the four files, and frame.png when a frame is given, into `dir` (created if needed).
+/// Each file is written under a temporary name and renamed, and result.json comes last, so a
+/// directory with a result.json holds a complete run. Throws OutputError.
+void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
+                     const cv::Mat& frame = {});
+
+/// An output file that could not be written (a full disk, a read-only folder): the message
+/// names the file and the system's reason. Nothing already written under its name is touched.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Writes `content` to `path` atomically (temporary file in the same folder, then rename); on
+/// failure removes the temporary and throws OutputError.
+void writeFileAtomic(const std::string& path, const std::string& content);
+/// The same for an image, PNG-encoded.
+void writeImageAtomic(const std::string& path, const cv::Mat& image);
+/// Creates a folder and its parents; OutputError when it cannot.
+void createFolder(const std::string& dir);
+
+}  // namespace tunnelsim::sim

@@ -1,0 +1,274 @@
+#include "sim/run/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "render/water.hpp"
+#include "sim/module/px4flow_i2c.hpp"
+#include "sim/module/read_schedule.hpp"
+#include "sim/random.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+int64_t periodUs(double rate_hz) { return static_cast<int64_t>(std::llround(1e6 / rate_hz)); }
+
+/// Where the path starts from before it moves towards the faced surface: the tunnel's axis at
+/// start_x, offset across it.
+Eigen::Vector3d axisPoint(const render::Scene& scene, const TrajectoryOptions& t) {
+  return {t.start_x_m, t.lateral_offset_m, scene.axisHeight()};
+}
+
+/// The faced surface, from the axis point; throws when there is none.
+render::RayHit facedSurface(const render::Scene& scene, const TrajectoryOptions& t) {
+  const Eigen::Vector3d axis_point = axisPoint(scene, t);
+  const auto hit = scene.raycast(axis_point, Trajectory::facingDirection(t.facing));
+  if (!hit) throw ScenarioError("scenario: no surface in the facing direction from the tunnel axis");
+  return *hit;
+}
+
+/// Camera centre at t = 0: the axis point moved towards the faced surface until it is the
+/// standoff away from it.
+Eigen::Vector3d startPosition(const render::Scene& scene, const TrajectoryOptions& t, const render::RayHit& faced) {
+  const double standoff = t.standoff();
+  if (standoff >= faced.distance_m) {
+    throw ScenarioError(fmt::format(
+        "scenario: a standoff of {} m (trajectory.standoff_m or standoff_by_facing_m) puts the module "
+        "beyond the tunnel axis (the faced surface is {:.3f} m from it)", standoff, faced.distance_m));
+  }
+  return axisPoint(scene, t) + (faced.distance_m - standoff) * Trajectory::facingDirection(t.facing);
+}
+
+/// The trajectory plus one readout period to flush the last frames.
+double runDuration_s(double trajectory_s, double readout_rate_hz) {
+  const double readout_s = 1.0 / readout_rate_hz;
+  return (std::ceil(trajectory_s / readout_s) + 1) * readout_s;
+}
+
+}  // namespace
+
+Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
+    : config_(std::move(config)),
+      scene_(render::buildScene(config_.scene)),
+      camera_(config_.module.camera),
+      lidar_targets_(scene_) {
+  const TrajectoryOptions& t = config_.trajectory;
+  const render::RayHit faced = facedSurface(scene_, t);
+  trajectory_ = makeTrajectory(t, startPosition(scene_, t, faced), config_.seed);
+  // Along the tunnel a procedural surface is one material: the one faced at the start.
+  faced_flow_mps_ = render::surfaceSpeed(scene_.materials()[faced.material],
+                                         trajectory_->T_world_camera(0).translation().y());
+  const double end_x = t.start_x_m + t.distance_m;
+  if (t.start_x_m < 0 || end_x > scene_.length()) {
+    throw ScenarioError(fmt::format("scenario: the run spans x = {} .. {} m but the tunnel spans 0 .. {} m",
+                                    t.start_x_m, end_x, scene_.length()));
+  }
+  renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics(), 0.02, 500.0, render::GlBackend::Auto,
+                                                 config_.module.camera.surface_cache,
+                                                 render::Renderer::kLampFieldTolerance, workspace);
+  const ModuleOptions& m = config_.module;
+  lights_ = std::make_unique<ModuleLighting>(m.lighting, m.leds, m.structured_light, m.camera, t.standoff(),
+                                             config_.scene.ambient_irradiance_w_m2);
+  exposure_ = std::make_unique<Exposure>(*renderer_, scene_, *trajectory_, *lights_, camera_, m.camera, faced_flow_mps_);
+}
+
+Scenario::~Scenario() = default;
+
+double Scenario::duration_s() const {
+  return runDuration_s(trajectory_->duration_s(), config_.module.readout_rate_hz);
+}
+
+int64_t Scenario::nominalFrames(const ScenarioConfig& c) {
+  // Its timing needs no scene.
+  const std::unique_ptr<Trajectory> trajectory = makeTrajectory(c.trajectory, Eigen::Vector3d::Zero(), c.seed);
+  return static_cast<int64_t>(runDuration_s(trajectory->duration_s(), c.module.readout_rate_hz) *
+                              c.module.camera.frame_rate_hz);
+}
+
+Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
+  cv::RNG rng(streamSeed(config_.seed, "camera_noise"));
+  SensorView v;
+  const render::RenderedView* exposed = nullptr;
+  for (int i = 0; i <= settle_frames; ++i) {
+    exposed = &exposure_->at(t_s);
+    v.frame = camera_.capture(exposed->radiance, rng);
+  }
+  v.native.radiance = exposed->radiance.clone();  // ours: the caller may keep it
+  v.native.depth_m = exposed->depth_m.clone();
+  return v;
+}
+
+namespace {
+
+/// The row's accelerometer columns, at the resolution the logger writes them.
+void writeImuColumns(const ImuSum& sum, estimator::Readout& r) {
+  r.imu_samples = sum.samples;
+  r.imu_dv_x_mps = estimator::loggedImuDv(sum.dv_mps.x());
+  r.imu_dv_y_mps = estimator::loggedImuDv(sum.dv_mps.y());
+  r.imu_dv_z_mps = estimator::loggedImuDv(sum.dv_mps.z());
+}
+
+/// The accelerometer as fitted to this carrier: unless set, it shakes at the gait's heel strikes.
+ImuOptions accelerometerOf(const ScenarioConfig& c) {
+  ImuOptions o = c.module.imu;
+  if (o.vibration_hz <= 0) {
+    const TrajectoryOptions& t = c.trajectory;
+    o.vibration_hz = t.surge_fraction > 0 ? 2.0 * t.surge_frequency_hz : 0.0;
+  }
+  return o;
+}
+
+}  // namespace
+
+/// What the module carries through one run: its sensors, the board, the Teensy's reads, the
+/// faults' own streams, and the bus between them.
+struct Scenario::ModuleRun {
+  ModuleRun(const ScenarioConfig& c)
+      : camera_rng(streamSeed(c.seed, "camera_noise")),
+        gyro(c.module.gyro, c.faults.gyro, streamSeed(c.seed, "gyro")),
+        gyro_output(c.module.gyro),
+        lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar"),
+              streamSeed(c.seed, "lidar/glints")),
+        board(c.module.flow, static_cast<int16_t>(std::lround(c.module.gyro.temperature_degc * 100)), c.faults.px4flow),
+        reads(c.module.readout_rate_hz, c.module.logger_clock_ppm, c.faults.i2c, streamSeed(c.seed, "faults/i2c")),
+        flashes(c.faults.camera.flash_rate_hz, c.faults.camera.flash_s, streamSeed(c.seed, "faults/flash")),
+        drop_rng(streamSeed(c.seed, "faults/frame_drop")),
+        dropped(c.faults.camera.drop_probability),
+        transfer_us(transferDuration_us(c.module.i2c_read_bytes, c.module.i2c_clock_hz)),
+        lidar_us(periodUs(c.module.lidar.rate_hz)),
+        accelerometer(accelerometerOf(c), streamSeed(c.seed, "imu")),
+        imu_us(c.module.imu.enabled ? periodUs(c.module.imu.rate_hz) : 0),
+        next_imu_us(imu_us) {}
+  cv::RNG camera_rng;
+  Gyro gyro;
+  GyroOutputFilter gyro_output;
+  int64_t last_frame_us = 0;  ///< the previous frame's arrival: the firmware reads the gyro after it
+  LidarLite lidar;
+  Px4FlowBoard board;
+  ReadSchedule reads;
+  BurstProcess flashes;
+  std::mt19937_64 drop_rng;
+  std::bernoulli_distribution dropped;
+  const int64_t transfer_us, lidar_us;
+  int64_t next_lidar_us = 0;
+  int64_t lidar_pulses = 0, lidar_zeros = 0, lidar_echoes = 0;
+  double lidar_excess_m = 0;  ///< Σ over the echoes of how much farther than the surface they said
+  Accelerometer accelerometer;
+  const int64_t imu_us;       ///< 0: no accelerometer
+  int64_t next_imu_us;        ///< the first sample one period in
+  ImuSum imu_sum;             ///< what the Teensy has summed since its last row
+  int64_t read_ends_us = -1;  ///< -1: the bus is idle
+  int range_raw_cm = 0;
+  int64_t valid_frames = 0;
+  cv::Mat frame;
+};
+
+RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {
+  const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
+  ModuleRun module(config_);
+  RunResult result;
+  int64_t frame_us = camera_.framePeriod_us();
+  for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
+    if (cancel && cancel->load()) throw ScenarioCancelled();
+    if (frames_done) frames_done->fetch_add(1, std::memory_order_relaxed);
+    if (module.read_ends_us >= 0 && module.read_ends_us <= t_us) {
+      module.board.endRead(config_.module.i2c_read_bytes);
+      module.read_ends_us = -1;
+    }
+    if (module.board.rebootedBy(t_us)) camera_ = CameraSensor(config_.module.camera);
+    if (module.board.up(t_us)) captureFrame(t_us, module, result.times);
+    frame_us = camera_.framePeriod_us();  // AEC has set the next exposure
+    const auto t0 = Clock::now();
+    logReads(std::min(t_us + frame_us, end_us + 1), module, result);
+    result.times.other_s += seconds(t0, Clock::now());
+    ++result.times.frames;
+  }
+  result.flow = summariseFlow(result.log, module.valid_frames, result.times.frames);
+  result.lidar.pulses = module.lidar_pulses;
+  if (module.lidar_pulses > 0) result.lidar.no_return_fraction = double(module.lidar_zeros) / module.lidar_pulses;
+  if (module.lidar_echoes > 0) result.lidar.mean_excess_m = module.lidar_excess_m / module.lidar_echoes;
+  result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
+  result.mean_speed_mps = result.truth_distance_m / trajectory_->duration_s();
+  result.surface_speed_mps = faced_flow_mps_;
+  scoreRun(config_.estimators, result);
+  return result;
+}
+
+void Scenario::captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times) {
+  const FaultOptions& faults = config_.faults;
+  const double t = t_us * 1e-6;
+  const auto t0 = Clock::now();
+  const render::RenderedView& view = exposure_->at(t);
+  const auto t1 = Clock::now();
+  const double flash = module.flashes.active(t) ? faults.camera.flash_gain : 0.0;
+  camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), module.camera_rng,
+                  module.frame);
+  const auto t2 = Clock::now();
+  // The firmware read the gyro's register at the top of the loop that waited for this frame.
+  const int64_t read_us = std::min(t_us, module.last_frame_us + config_.module.flow.px4flow.gyro_read_after_frame_us);
+  module.last_frame_us = t_us;
+  const double t_read = read_us * 1e-6;
+  const Eigen::Vector3d omega =
+      module.gyro_output.at(t_read, [this](double s) { return trajectory_->omega_camera(s); });
+  const GyroRates rates = module.gyro.read(t_read, omega);
+  if (!module.dropped(module.drop_rng)) module.valid_frames += module.board.onFrame(t_us, module.frame, rates).quality > 0;
+  const auto t3 = Clock::now();
+  times.render_s += seconds(t0, t1);
+  times.camera_s += seconds(t1, t2);
+  times.flow_s += seconds(t2, t3);
+}
+
+void Scenario::fireLidar(int64_t t_us, ModuleRun& module) const {
+  for (; module.next_lidar_us <= t_us; module.next_lidar_us += module.lidar_us) {
+    const double tl = module.next_lidar_us * 1e-6;
+    const LidarTarget target = lidar_targets_.at(trajectory_->T_world_camera(tl), config_.module.lidar_offset_m, tl);
+    module.range_raw_cm = module.lidar.measure(tl, target);
+    ++module.lidar_pulses;
+    module.lidar_zeros += module.range_raw_cm == 0;
+    if (module.lidar.lastEchoRange() > 0) {
+      ++module.lidar_echoes;
+      module.lidar_excess_m += module.lidar.lastEchoRange() - target.range_m;
+    }
+  }
+}
+
+void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result) const {
+  const ModuleOptions& m = config_.module;
+  // Every read before the next frame sees the state this frame left.
+  while (module.reads.next().t_us < before_us) {
+    const ReadSchedule::Read read = module.reads.next();
+    module.reads.advance();
+    fireLidar(read.t_us, module);
+    sumAccelerometer(read.t_us, module);
+    if (read.missed || !module.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
+    if (module.read_ends_us >= 0) module.board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
+    result.log.push_back(toReadout(module.board.beginRead(), read.t_us, module.range_raw_cm));
+    writeImuColumns(module.imu_sum, result.log.back());
+    module.imu_sum = {};
+    module.read_ends_us = read.t_us + module.transfer_us;
+    const double tr = read.t_us * 1e-6;
+    const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
+    result.truth.push_back({read.t_us, Tr.translation(), trajectory_->alongTrack(tr), trajectory_->speed(tr),
+                            rangeAlong(scene_, Tr, Eigen::Vector3d::Zero())});
+  }
+}
+
+void Scenario::sumAccelerometer(int64_t until_us, ModuleRun& module) const {
+  if (module.imu_us == 0) return;
+  const double period_s = module.imu_us * 1e-6;
+  for (; module.next_imu_us <= until_us; module.next_imu_us += module.imu_us) {
+    const double t = module.next_imu_us * 1e-6;
+    module.imu_sum.dv_mps += module.accelerometer.sample(t, trajectory_->specificForce_camera(t)) * period_s;
+    ++module.imu_sum.samples;
+  }
+}
+
+}  // namespace tunnelsim::sim
