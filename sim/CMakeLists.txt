@@ -23,8 +23,13 @@ add_library(tunnelsim_sim
   module/lidar_target.cpp
   # every option as YAML, in and out
   config/binder.cpp
+  config/scene_keys.cpp
+  config/world_keys.cpp
+  config/module_keys.cpp
+  config/estimator_keys.cpp
   config/scenario_yaml.cpp
   config/flight_header.cpp
+  config/config_reference.cpp
   # one run
   run/scenario.cpp
   run/run_result.cpp
@@ -44,6 +49,7 @@ target_link_libraries(tunnelsim_sim
 add_library(tunnelsim_experiments
   experiments/batch_spec.cpp
   experiments/run_records.cpp
+  experiments/folder_lock.cpp
   experiments/worker_pool.cpp
   experiments/batch.cpp
   experiments/batch_tables.cpp

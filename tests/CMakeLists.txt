@@ -37,7 +37,8 @@ tunnelsim_test(experiments_tests
   experiments/test_tune.cpp
   experiments/test_report.cpp)
 tunnelsim_test(cli_tests
-  tools/test_cli.cpp)
+  tools/test_cli.cpp
+  tools/test_one_writer.cpp)
 add_dependencies(cli_tests tunnelsim)
 
 # A real single-node Slurm (installs slurm-wlm and munge, starts the daemons): labelled, so
@@ -61,6 +62,12 @@ add_test(NAME Flight.CortexMBuildsMatchTheHostOnStoredLogs
           ${CMAKE_CURRENT_SOURCE_DIR}/estimator/data/floor_no_leds_50m.csv
           ${CMAKE_CURRENT_SOURCE_DIR}/estimator/data/ceiling_leds_50m.csv)
 set_tests_properties(Flight.CortexMBuildsMatchTheHostOnStoredLogs PROPERTIES LABELS "flight" TIMEOUT 900)
+
+# Folder names a shell would run as code, through batch, plots, tune, parallel_batch and slurm_batch.
+add_test(NAME HostileNames.QuotesSpacesDollarsAndNewlinesAreOnlyNames
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/hostile_names_test
+          --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(HostileNames.QuotesSpacesDollarsAndNewlinesAreOnlyNames PROPERTIES TIMEOUT 600)
 
 add_test(NAME ReadmeCommands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test

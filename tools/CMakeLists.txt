@@ -1,5 +1,9 @@
 add_executable(tunnelsim
   main.cpp
+  cli.cpp
+  run_commands.cpp
+  experiment_commands.cpp
+  helper_process.cpp
   bench.cpp
 )
 target_compile_definitions(tunnelsim PRIVATE TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

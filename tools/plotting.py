@@ -1,4 +1,6 @@
-"""What the plot scripts share: Debian's matplotlib without a display, CSV rows, atomic saves."""
+"""What the plot scripts share: Debian's matplotlib without a display, CSV rows, atomic saves.
+
+Exit codes the CLI reads: 3 a file could not be written, 4 matplotlib is missing."""
 import csv
 import math
 import os
@@ -9,7 +11,8 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt  # noqa: F401  (the scripts take it from here)
 except ImportError:
-    sys.exit(f"{os.path.basename(sys.argv[0])}: python3-matplotlib is missing (tools/bootstrap installs it)")
+    sys.stderr.write(f"{os.path.basename(sys.argv[0])}: python3-matplotlib is missing (tools/bootstrap installs it)\n")
+    sys.exit(4)
 
 
 def rows(path):

@@ -37,6 +37,13 @@ std::optional<std::string> Bounds::violation(double v) const {
   return fmt::format("expected a number {}, got {}", range, number(v));
 }
 
+std::string Bounds::text() const {
+  if (std::isinf(lo) && std::isinf(hi)) return "";
+  if (std::isinf(hi)) return fmt::format("{} {}", lo_open ? ">" : ">=", number(lo));
+  if (std::isinf(lo)) return fmt::format("{} {}", hi_open ? "<" : "<=", number(hi));
+  return fmt::format("{}{}, {}{}", lo_open ? "(" : "[", number(lo), number(hi), hi_open ? ")" : "]");
+}
+
 Binder Binder::reader(YAML::Node node, std::string file, std::string path,
                       std::vector<ConfigIssue>* issues) {
   Binder b;
@@ -53,7 +60,32 @@ Binder Binder::writer(YAML::Node out) {
   return b;
 }
 
+Binder Binder::describer(std::vector<KeyDoc>* docs, std::string path) {
+  Binder b;
+  b.docs_ = docs;
+  b.path_ = std::move(path);
+  return b;
+}
+
+void Binder::write(const std::string& key, const YAML::Node& value, const std::string& kind,
+                   const std::string& allowed) {
+  if (!describing()) {
+    out_[key] = value;
+    return;
+  }
+  YAML::Emitter e;
+  e << YAML::Flow << value;
+  describe(key, kind, e.c_str(), allowed);
+}
+
+void Binder::describe(const std::string& key, const std::string& kind, const std::string& default_value,
+                      const std::string& allowed) {
+  docs_->push_back({join(key), kind, default_value, allowed, doc_});
+  doc_.clear();
+}
+
 void Binder::issue(const YAML::Node& at, const std::string& key, const std::string& message) {
+  if (!reading()) return;  // writing or describing: there is nothing to check
   const int line = at && at.Mark().line >= 0 ? at.Mark().line + 1
                                              : (node_.Mark().line >= 0 ? node_.Mark().line + 1 : 0);
   issues_->push_back({file_, line, join(key), message});
@@ -85,7 +117,7 @@ bool Binder::readScalar(const std::string& key, T& v, const char* expected) {
 template bool Binder::readScalar<std::string>(const std::string&, std::string&, const char*);
 
 void Binder::field(const std::string& key, double& v, Bounds b) {
-  if (!reading()) return write(key, YAML::Node(number(v)));
+  if (!reading()) return write(key, YAML::Node(number(v)), "number", b.text());
   double read = v;
   if (!readScalar(key, read, "a number")) return;
   if (auto bad = b.violation(read)) return issue(node_[key], key, *bad);
@@ -99,7 +131,7 @@ void Binder::field(const std::string& key, float& v, Bounds b) {
 }
 
 void Binder::field(const std::string& key, int& v, Bounds b) {
-  if (!reading()) return write(key, YAML::Node(v));
+  if (!reading()) return write(key, YAML::Node(v), "integer", b.text());
   int read = v;
   if (!readScalar(key, read, "an integer")) return;
   if (auto bad = b.violation(read)) return issue(node_[key], key, *bad);
@@ -107,17 +139,17 @@ void Binder::field(const std::string& key, int& v, Bounds b) {
 }
 
 void Binder::field(const std::string& key, uint64_t& v) {
-  if (!reading()) return write(key, YAML::Node(v));
+  if (!reading()) return write(key, YAML::Node(v), "integer", ">= 0");
   readScalar(key, v, "a non-negative integer");
 }
 
 void Binder::field(const std::string& key, bool& v) {
-  if (!reading()) return write(key, YAML::Node(v));
+  if (!reading()) return write(key, YAML::Node(v), "true/false");
   readScalar(key, v, "true or false");
 }
 
 void Binder::field(const std::string& key, std::string& v) {
-  if (!reading()) return write(key, YAML::Node(v));
+  if (!reading()) return write(key, YAML::Node(v), "string");
   readScalar(key, v, "a string");
 }
 
@@ -126,7 +158,7 @@ void Binder::field(const std::string& key, Eigen::Vector3d& v) {
     YAML::Node seq(YAML::NodeType::Sequence);
     seq.SetStyle(YAML::EmitterStyle::Flow);
     for (int i = 0; i < 3; ++i) seq.push_back(number(v[i]));
-    return write(key, seq);
+    return write(key, seq, "[x, y, z]");
   }
   known_.insert(key);
   const YAML::Node n = node_[key];
@@ -148,7 +180,7 @@ void Binder::field(const std::string& key, std::vector<Eigen::Vector3d>& v) {
       for (int i = 0; i < 3; ++i) item.push_back(number(p[i]));
       seq.push_back(item);
     }
-    return write(key, seq);
+    return write(key, seq, "list of [x, y, z]");
   }
   known_.insert(key);
   const YAML::Node n = node_[key];
@@ -171,7 +203,7 @@ void Binder::stringMap(const std::string& key, std::map<std::string, std::string
   if (!reading()) {
     YAML::Node child(YAML::NodeType::Map);
     for (const auto& [k, value] : m) child[k] = value;
-    return write(key, child);
+    return write(key, child, "map of names");
   }
   known_.insert(key);
   const YAML::Node n = node_[key];

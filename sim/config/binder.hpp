@@ -1,7 +1,9 @@
 #pragma once
-// One description per options struct, used both to read YAML (collecting every problem with
-// file:line and key path, rejecting unknown keys with a "did you mean") and to write the
-// resolved values back. A struct S is described by `void bind(Binder&, S&)`.
+// One description per options struct, used to read YAML (collecting every problem with
+// file:line and key path, rejecting unknown keys with a "did you mean"), to write the resolved
+// values back, and to describe every key with its default, its bounds and what it sets (the
+// configuration reference, docs/configuration.md). A struct S is described by
+// `void bind(Binder&, S&)`, each key's meaning given by `b.doc("...")` before it.
 
 #include <yaml-cpp/yaml.h>
 
@@ -45,6 +47,17 @@ struct Bounds {
   static Bounds atLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
   static Bounds between(double lo, double hi) { return {lo, hi}; }
   std::optional<std::string> violation(double v) const;
+  /// "> 0", ">= 1", "[0, 1]"; "" when any number goes.
+  std::string text() const;
+};
+
+/// One key as the description gives it.
+struct KeyDoc {
+  std::string path;           ///< dotted key path; a map's entries as <name>
+  std::string kind;           ///< number, integer, true/false, string, name, [x, y, z], list, section, map
+  std::string default_value;  ///< as `tunnelsim config` writes it ("" for a section or map)
+  std::string allowed;        ///< the bounds or the names ("" when anything of its kind goes)
+  std::string doc;            ///< what it sets
 };
 
 class Binder {
@@ -53,8 +66,16 @@ class Binder {
   static Binder reader(YAML::Node node, std::string file, std::string path, std::vector<ConfigIssue>* issues);
   /// Writes values into `out`.
   static Binder writer(YAML::Node out);
+  /// Describes every key it is shown (with the values bound as their defaults) into `docs`.
+  static Binder describer(std::vector<KeyDoc>* docs, std::string path = "");
 
   bool reading() const { return issues_ != nullptr; }
+  bool describing() const { return docs_ != nullptr; }
+  /// What the next key sets (kept by a describer, ignored otherwise).
+  Binder& doc(std::string text) {
+    doc_ = std::move(text);
+    return *this;
+  }
 
   void field(const std::string& key, double& v, Bounds b = {});
   void field(const std::string& key, float& v, Bounds b = {});
@@ -70,6 +91,12 @@ class Binder {
 
   template <class S>
   void section(const std::string& key, S& s) {
+    if (describing()) {
+      describe(key, "section", "", "");
+      Binder sub = describer(docs_, join(key));
+      bind(sub, s);
+      return;
+    }
     if (!reading()) {
       out_[key] = written(s);
       return;
@@ -89,6 +116,13 @@ class Binder {
   /// A map of user-named entries (e.g. materials), each a struct S.
   template <class S>
   void map(const std::string& key, std::map<std::string, S>& m) {
+    if (describing()) {
+      describe(key, "map", "", "");
+      S entry{};
+      Binder sub = describer(docs_, join(key) + ".<name>");
+      bind(sub, entry);
+      return;
+    }
     if (!reading()) {
       YAML::Node child(YAML::NodeType::Map);
       for (auto& [name, s] : m) child[name] = written(s);
@@ -138,20 +172,28 @@ class Binder {
   }
   template <class T>
   bool readScalar(const std::string& key, T& v, const char* expected);
-  void write(const std::string& key, const YAML::Node& value) { out_[key] = value; }
+  /// A value out: into the writer's map, or as the describer's record of the key.
+  void write(const std::string& key, const YAML::Node& value, const std::string& kind,
+             const std::string& allowed = "");
+  void describe(const std::string& key, const std::string& kind, const std::string& default_value,
+                const std::string& allowed);
 
   YAML::Node node_;
   YAML::Node out_;
   std::string file_, path_;
   std::vector<ConfigIssue>* issues_ = nullptr;
+  std::vector<KeyDoc>* docs_ = nullptr;
+  std::string doc_;  ///< what the next key sets
   std::set<std::string> known_;
 };
 
 template <class E>
 void Binder::choice(const std::string& key, E& v, const std::vector<std::pair<std::string, E>>& names) {
   if (!reading()) {
+    std::string list;
+    for (const auto& [name, value] : names) list += (list.empty() ? "" : ", ") + name;
     for (const auto& [name, value] : names)
-      if (value == v) out_[key] = name;
+      if (value == v) write(key, YAML::Node(name), "name", list);
     return;
   }
   std::string text;

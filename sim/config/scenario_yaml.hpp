@@ -30,7 +30,4 @@ EstimatorsOptions loadEstimators(const std::string& path);
 /// The options as an `estimators:` block, every default included.
 YAML::Node estimatorsYaml(const EstimatorsOptions& options);
 
-void bind(Binder& b, ScenarioConfig& c);
-void bind(Binder& b, render::SceneOptions& s);
-
 }  // namespace tunnelsim::sim
