@@ -37,12 +37,13 @@ void addFlat(std::vector<Section>& out, Eigen::Vector2d a, Eigen::Vector2d b, co
 
 /// A circular arc from angle0 to angle1 (counter-clockwise), smooth normals towards the centre.
 /// Facets whose middle is within 45° of straight up take the ceiling material, of straight down
-/// the floor material, the rest the wall material.
+/// the floor material, the rest the wall material. A whole circle closes on its first vertex
+/// exactly, so no ray slips through a rounding gap at the seam.
 void addArc(std::vector<Section>& out, Eigen::Vector2d centre, double radius, double angle0,
-            double angle1, int segments, const SurfaceMaterials& m) {
+            double angle1, int segments, const SurfaceMaterials& m, bool closed = false) {
   for (int i = 0; i < segments; ++i) {
     const double t0 = angle0 + (angle1 - angle0) * i / segments;
-    const double t1 = angle0 + (angle1 - angle0) * (i + 1) / segments;
+    const double t1 = closed && i + 1 == segments ? angle0 : angle0 + (angle1 - angle0) * (i + 1) / segments;
     const Eigen::Vector2d u0(std::cos(t0), std::sin(t0)), u1(std::cos(t1), std::sin(t1));
     const double up = std::sin(0.5 * (t0 + t1));
     const std::string& material = up > M_SQRT1_2 ? m.ceiling : up < -M_SQRT1_2 ? m.floor : m.walls;
@@ -72,7 +73,10 @@ std::vector<Section> crossSection(const TunnelOptions& t, const SurfaceMaterials
     case TunnelShape::Circular: {
       const double depth = t.water_depth_m;
       if (depth <= 0) {
-        addArc(out, {0, hw}, hw, -M_PI / 2, 1.5 * M_PI, 2 * t.arch_segments, m);
+        // Turned by half a facet, so that straight down (the floor), up and to either side a
+        // ray from the axis meets a facet's middle, not the edge between two.
+        const double half_facet = M_PI / (2 * t.arch_segments);
+        addArc(out, {0, hw}, hw, -M_PI / 2 - half_facet, 1.5 * M_PI - half_facet, 2 * t.arch_segments, m, true);
         break;
       }
       if (depth >= t.width_m) throw SceneError("circular tunnel: water_depth_m must be below its diameter");

@@ -28,6 +28,7 @@ tunnelsim_test(sim_tests
   sim/test_sensors.cpp
   sim/test_faults.cpp
   sim/test_end_to_end.cpp
+  sim/test_scenario_setup.cpp
   sim/test_realism.cpp
   sim/test_fuzz_regressions.cpp)
 tunnelsim_test(experiments_tests
@@ -68,6 +69,12 @@ add_test(NAME HostileNames.QuotesSpacesDollarsAndNewlinesAreOnlyNames
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/hostile_names_test
           --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(HostileNames.QuotesSpacesDollarsAndNewlinesAreOnlyNames PROPERTIES TIMEOUT 600)
+
+# A batch of 1,000 short runs through to its plots, every process of it under 1 GB.
+add_test(NAME ManyRuns.AThousandRunBatchStaysUnderAGigabyteAndPlotsItsSummary
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/many_runs_test
+          --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(ManyRuns.AThousandRunBatchStaysUnderAGigabyteAndPlotsItsSummary PROPERTIES TIMEOUT 900)
 
 add_test(NAME ReadmeCommands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test

@@ -8,10 +8,12 @@
 #include <iostream>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "estimator/estimators.hpp"
 #include "estimator/score.hpp"
 #include "sim/config/scenario_yaml.hpp"
+#include "render/gl_workspace.hpp"
 #include "sim/run/scenario.hpp"
 #include "sim/module/px4flow.hpp"
 #include "sim/module/px4flow_i2c.hpp"
@@ -24,6 +26,7 @@ namespace {
 /// the ambient (unlit: the tunnel lamps off too), built once.
 struct Scenarios {
   std::unique_ptr<sim::Scenario> lit, dark, unlit;
+  sim::ScenarioConfig config;  ///< the benchmarked scenario as loaded
 };
 Scenarios* g = nullptr;
 
@@ -128,6 +131,31 @@ void BM_IntegralAccumulator(benchmark::State& state) {
   }
 }
 
+/// A short run's set-up, to its first frame: the scene, the renderer, the programs its lights
+/// need and the surface cache's first bake. `kept`: as a batch worker pays it from its second
+/// run on, its GL context, programs and cache targets kept (render::GlWorkspace); else as a
+/// run alone pays it, all made anew.
+void BM_RunSetup(benchmark::State& state, bool kept) {
+  sim::ScenarioConfig config = g->config;
+  config.trajectory.distance_m = 0.05;
+  std::optional<render::GlWorkspace> workspace;
+  if (kept) {
+    workspace.emplace();
+    sim::Scenario(config, &*workspace).exposure().at(0.01);  // the worker's first run
+  }
+  for (auto _ : state) {
+    sim::Scenario s(config, kept ? &*workspace : nullptr);
+    benchmark::DoNotOptimize(s.exposure().at(0.01).radiance.data);
+  }
+}
+void BM_RunSetupFresh(benchmark::State& state) { BM_RunSetup(state, false); }
+void BM_RunSetupInWorker(benchmark::State& state) { BM_RunSetup(state, true); }
+
+/// The scene alone: geometry and its index built from the scene options.
+void BM_SceneBuild(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(render::buildScene(g->config.scene).vertices().data());
+}
+
 void BM_PredictionEstimator(benchmark::State& state) {
   estimator::PredictionEstimator p;
   estimator::Readout r;
@@ -226,6 +254,7 @@ constexpr FloorRow kFloorRows[] = {
     {"frame, dark: render + blur + capture", "frame/dark", "render/floor_clear_readback"},
     {"camera capture", "sim/camera_capture", "sim/camera_floor"},
     {"PX4Flow compute_flow (best kernel)", "sim/px4flow_compute_flow", "sim/px4flow_compute_flow_scalar"},
+    {"a short run's set-up in a batch worker", "run/setup_in_worker", "run/setup_fresh"},
 };
 
 void printFloorTable(const std::map<std::string, double>& t) {
@@ -248,7 +277,7 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   sim::ScenarioConfig unlit = dark;
   unlit.scene.lamps.spacing_m = 0.0;
   Scenarios scenarios{std::make_unique<sim::Scenario>(lit), std::make_unique<sim::Scenario>(dark),
-                      std::make_unique<sim::Scenario>(unlit)};
+                      std::make_unique<sim::Scenario>(unlit), lit};
   g = &scenarios;
   using benchmark::RegisterBenchmark;
   RegisterBenchmark("render/floor_clear_readback", BM_RenderFloor)->Unit(benchmark::kMicrosecond);
@@ -260,6 +289,9 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("render/unlit", BM_RenderUnlit)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/lit", BM_FrameLit)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/dark", BM_FrameDark)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("run/setup_fresh", BM_RunSetupFresh)->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("run/setup_in_worker", BM_RunSetupInWorker)->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("run/scene_build", BM_SceneBuild)->Unit(benchmark::kMillisecond);
   RegisterBenchmark("sim/camera_floor", BM_CameraFloor)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/camera_capture", BM_CameraCapture)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/px4flow_compute_flow_scalar", BM_Px4FlowScalar)->Unit(benchmark::kMicrosecond);

@@ -27,12 +27,34 @@ Eigen::Vector3d axisPoint(const render::Scene& scene, const TrajectoryOptions& t
   return {t.start_x_m, t.lateral_offset_m, scene.axisHeight()};
 }
 
-/// The faced surface, from the axis point; throws when there is none.
+const char* facingName(Facing f) {
+  switch (f) {
+    case Facing::Floor: return "floor";
+    case Facing::LeftWall: return "left_wall";
+    case Facing::RightWall: return "right_wall";
+    case Facing::Ceiling: return "ceiling";
+  }
+  return "";
+}
+
+/// The faced surface, from the axis point; throws when there is none, naming what the tunnel
+/// offers from there instead.
 render::RayHit facedSurface(const render::Scene& scene, const TrajectoryOptions& t) {
   const Eigen::Vector3d axis_point = axisPoint(scene, t);
-  const auto hit = scene.raycast(axis_point, Trajectory::facingDirection(t.facing));
-  if (!hit) throw ScenarioError("scenario: no surface in the facing direction from the tunnel axis");
-  return *hit;
+  if (const auto hit = scene.raycast(axis_point, Trajectory::facingDirection(t.facing))) return *hit;
+  std::string offered;
+  for (Facing f : {Facing::Floor, Facing::LeftWall, Facing::RightWall, Facing::Ceiling}) {
+    if (const auto hit = scene.raycast(axis_point, Trajectory::facingDirection(f))) {
+      offered += fmt::format("{}{} ({}, {:.2f} m away)", offered.empty() ? "" : ", ", facingName(f),
+                             scene.materialNames()[hit->material], hit->distance_m);
+    }
+  }
+  throw ScenarioError(fmt::format(
+      "scenario: trajectory.facing: {}: no surface that way from where the path starts (x = {:.2f}, y = {:.2f}, "
+      "z = {:.2f} m: the tunnel's axis, moved lateral_offset_m across); from there this tunnel offers {}. Face one "
+      "of those, or move the path (trajectory.lateral_offset_m)",
+      facingName(t.facing), axis_point.x(), axis_point.y(), axis_point.z(),
+      offered.empty() ? "no surface at all" : offered));
 }
 
 /// Camera centre at t = 0: the axis point moved towards the faced surface until it is the
