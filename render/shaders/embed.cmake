@@ -1,0 +1,30 @@
+# Writes OUT, a C++ header of the GLSL sources as string constants: each SHADERS entry is
+# NAME=file[,file...] (relative to this folder), the files joined in that order; entries are
+# separated by |.
+#   cmake -DOUT=header.hpp "-DSHADERS=kA=a.vert|kB=b.glsl,c.glsl" -P embed.cmake
+set(text "// Generated from render/shaders/*.glsl by render/shaders/embed.cmake: edit those.\n#pragma once\n\nnamespace tunnelsim::render::shaders {\n")
+string(REPLACE "|" ";" entries "${SHADERS}")
+foreach(entry IN LISTS entries)
+  string(REPLACE "=" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 files)
+  string(REPLACE "," ";" files "${files}")
+  set(body "")
+  foreach(file IN LISTS files)
+    file(READ "${CMAKE_CURRENT_LIST_DIR}/${file}" source)
+    string(FIND "${source}" ")glsl\"" clash)
+    if(NOT clash EQUAL -1)
+      message(FATAL_ERROR "${file} holds the raw string's end marker )glsl\"")
+    endif()
+    string(APPEND body "// ---- ${file}\n${source}")
+  endforeach()
+  string(APPEND text "\ninline constexpr const char* ${name} = R\"glsl(\n${body})glsl\";\n")
+endforeach()
+string(APPEND text "\n}  // namespace tunnelsim::render::shaders\n")
+# Rewritten only when it changes, so nothing recompiles for nothing.
+if(EXISTS "${OUT}")
+  file(READ "${OUT}" old)
+endif()
+if(NOT "${old}" STREQUAL "${text}")
+  file(WRITE "${OUT}" "${text}")
+endif()
