@@ -57,6 +57,7 @@ add_library(tunnelsim_experiments
   experiments/run_queue.cpp
   experiments/check.cpp
   experiments/fit.cpp
+  experiments/tune_spec.cpp
   experiments/tune.cpp
   experiments/report.cpp
 )

@@ -1,0 +1,186 @@
+// The tune file and the stored runs it tunes on.
+
+#include "sim/experiments/tune.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "sim/experiments/batch.hpp"
+#include "sim/experiments/batch_tables.hpp"
+#include "sim/experiments/run_records.hpp"
+#include "sim/config/scenario_yaml.hpp"
+
+namespace tunnelsim::sim {
+
+namespace fs = std::filesystem;
+
+// ---- the tune file -----------------------------------------------------------------------
+
+namespace {
+
+constexpr size_t kMaxGrid = 10000;
+
+/// A number as a YAML scalar that reads back to the same double.
+std::string scalar(double v) { return fmt::format("{}", v); }
+
+
+/// Values between min and max, evenly in value or in log(value).
+std::vector<std::string> spacedValues(double min, double max, int n, bool log) {
+  std::vector<std::string> out;
+  for (int i = 0; i < n; ++i) {
+    const double f = n > 1 ? double(i) / (n - 1) : 0.5;
+    out.push_back(scalar(log ? std::exp(std::log(min) + f * (std::log(max) - std::log(min))) : min + f * (max - min)));
+  }
+  return out;
+}
+
+TuneParameter parseParameter(const YAML::Node& node, size_t index, const YAML::Node& known, IssueList& p) {
+  const std::string where = fmt::format("parameters[{}]", index);
+  TuneParameter t;
+  if (!node.IsMap()) {
+    p.add(node, where, "expected a map: {key: ..., grid: [...]} or {key: ..., min: ..., max: ...}");
+    return t;
+  }
+  p.unknownKeys(node, {"key", "grid", "min", "max", "log"}, where);
+  if (!node["key"] || !node["key"].IsScalar()) {
+    p.add(node, where + ".key", "missing: name an option of the estimator");
+    return t;
+  }
+  t.key = node["key"].as<std::string>();
+  if (!known[t.key]) {
+    std::string list;
+    for (const auto& kv : known) list += (list.empty() ? "" : ", ") + kv.first.as<std::string>();
+    p.add(node["key"], where + ".key", fmt::format("'{}' is not an option of this estimator (its options: {})", t.key, list));
+  }
+  t.continuous = node["min"] || node["max"];
+  if (t.continuous) {
+    try {
+      t.min = node["min"].as<double>();
+      t.max = node["max"].as<double>();
+      t.log = node["log"] && node["log"].as<bool>();
+    } catch (const YAML::Exception&) {
+      p.add(node, where, "expected numbers for both min and max (and true or false for log)");
+      return t;
+    }
+    if (!(t.min < t.max) || (t.log && t.min <= 0)) {
+      p.add(node, where, fmt::format("expected min < max{}, got {} .. {}", t.log ? " and min > 0 with log" : "", t.min, t.max));
+    }
+  }
+  const YAML::Node grid = node["grid"];
+  if (grid && grid.IsSequence() && grid.size() > 0) {
+    for (const YAML::Node& v : grid) {
+      if (!v.IsScalar()) p.add(v, where + ".grid", "expected a list of single values");
+      else t.grid.push_back(v.Scalar());
+    }
+  } else if (t.continuous && (!grid || grid.IsScalar())) {
+    int n = 5;
+    try {
+      if (grid) n = grid.as<int>();
+    } catch (const YAML::Exception&) {
+      n = 0;
+    }
+    if (n < 1 || n > 100) p.add(grid, where + ".grid", "expected a list of values or a number of grid points (1 to 100)");
+    else t.grid = spacedValues(t.min, t.max, n, t.log);
+  } else {
+    p.add(grid ? grid : node, where + ".grid", "expected a non-empty list of values (or min and max)");
+  }
+  return t;
+}
+
+TuneSpec loadTuneUnchecked(const std::string& path) {
+  IssueList p{path, {}};
+  const YAML::Node root = loadYamlFile(path, "tune file");
+  if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of tune keys"}});
+  p.unknownKeys(root, {"runs", "estimator", "estimators", "parameters", "objective", "folds", "search"}, "");
+  TuneSpec spec;
+  spec.file = path;
+  if (!root["runs"] || !root["runs"].IsScalar()) {
+    p.add(root, "runs", "missing: name a batch's output folder (runs.jsonl and runs/)");
+  } else {
+    spec.runs_dir = (fs::path(path).parent_path() / root["runs"].as<std::string>()).lexically_normal().string();
+  }
+  const std::vector<std::string>& names = estimator::estimatorNames();
+  if (!root["estimator"] || !root["estimator"].IsScalar() ||
+      std::find(names.begin(), names.end(), root["estimator"].as<std::string>()) == names.end()) {
+    p.add(root["estimator"] ? root["estimator"] : root, "estimator",
+          fmt::format("expected one of {}", fmt::join(names, ", ")));
+    throw ConfigError(p.issues);
+  }
+  spec.estimator = root["estimator"].as<std::string>();
+  if (root["estimators"]) {
+    spec.base = root["estimators"];
+    try {
+      estimator::EstimatorsOptions check;
+      readEstimators(spec.base, path, check);
+    } catch (const ConfigError& e) {
+      p.issues.insert(p.issues.end(), e.issues().begin(), e.issues().end());
+    }
+  }
+  const YAML::Node known = estimatorsYaml({})[spec.estimator];
+  const YAML::Node params = root["parameters"];
+  if (!params || !params.IsSequence() || params.size() == 0) {
+    p.add(params ? params : root, "parameters", "expected a non-empty list of parameters");
+  } else {
+    size_t grid = 1;
+    for (size_t i = 0; i < params.size(); ++i) {
+      spec.parameters.push_back(parseParameter(params[i], i, known, p));
+      grid *= std::max<size_t>(1, spec.parameters.back().grid.size());
+    }
+    if (grid > kMaxGrid) p.add(params, "parameters", fmt::format("the grid has {} settings, more than {}: fewer grid values", grid, kMaxGrid));
+  }
+  if (const YAML::Node o = root["objective"]) {
+    p.unknownKeys(o, {"value", "statistic"}, "objective");
+    if (o["value"]) spec.value = o["value"].as<std::string>();
+    if (spec.value != "error_pct" && spec.value != "error_m" && spec.value != "rmse_m") {
+      p.add(o["value"], "objective.value", fmt::format("expected error_pct, error_m or rmse_m, got '{}'", spec.value));
+    }
+    const std::string s = o["statistic"] ? o["statistic"].as<std::string>() : "mean_abs";
+    if (s == "mean_abs") spec.statistic = TuneStatistic::MeanAbs;
+    else if (s == "max_abs") spec.statistic = TuneStatistic::MaxAbs;
+    else if (s == "p90_abs") spec.statistic = TuneStatistic::P90Abs;
+    else p.add(o["statistic"], "objective.statistic", fmt::format("expected mean_abs, max_abs or p90_abs, got '{}'", s));
+  }
+  if (const YAML::Node f = root["folds"]) {
+    p.unknownKeys(f, {"by"}, "folds");
+    if (f["by"]) spec.fold_by = f["by"].as<std::string>();
+  }
+  if (const YAML::Node s = root["search"]) {
+    p.unknownKeys(s, {"evaluations"}, "search");
+    if (s["evaluations"]) spec.evaluations = s["evaluations"].as<int>();
+    if (spec.evaluations < 0 || spec.evaluations > 100000) p.add(s["evaluations"], "search.evaluations", "expected 0 to 100000");
+  }
+  if (!p.issues.empty()) throw ConfigError(p.issues);
+  return spec;
+}
+
+}  // namespace
+
+TuneSpec loadTune(const std::string& path) {
+  return reportingYamlShape(path, [&] { return loadTuneUnchecked(path); });
+}
+
+std::vector<StoredRun> loadStoredRuns(const std::string& dir) {
+  if (!fs::is_regular_file(fs::path(dir) / "runs.jsonl")) {
+    throw ConfigError({{dir, 0, "runs", fmt::format("'{}' holds no runs.jsonl: name a batch's output folder", dir)}});
+  }
+  std::vector<StoredRun> runs;
+  for (const auto& [id, record] : readRuns(dir)) {
+    if (record.value("status", std::string()) != "ok") continue;
+    StoredRun run;
+    run.id = id;
+    for (const auto& [axis, label] : record.at("labels").items()) run.labels[axis] = label.get<std::string>();
+    const fs::path folder = fs::path(dir) / "runs" / id;
+    run.log = estimator::readLogFile((folder / "log.csv").string());
+    run.truth = estimator::readReferenceFile((folder / "truth.csv").string());
+    runs.push_back(std::move(run));
+  }
+  if (runs.empty()) throw ConfigError({{dir, 0, "runs", fmt::format("'{}' has no finished runs", dir)}});
+  return runs;
+}
+
+}  // namespace tunnelsim::sim
