@@ -1,8 +1,8 @@
 # What each sensor and bus fault does to each estimator: the field's best case (the passenger
 # tunnel's floor under the LEDs, 20 m) once healthy and once per fault, each cell the
-# estimator's error against the run's own truth. README's fault table is this batch's table.md:
+# estimator's error against the run's own truth. docs/faults.md's table is this batch's table.md:
 #   tools/tunnelsim batch configs/faults.yaml --out out/faults --jobs 2
-# Every fault's keys and units: README, "Faults".
+# Every fault's keys and units: docs/faults.md.
 base: passenger_tunnel.yaml
 overrides:
   trajectory.distance_m: 20.0

@@ -25,7 +25,7 @@ module:
   camera:
     # Batch speed: one rendered sample per binned pixel, the static surfaces drawn from a
     # surface cache (their noise baked once as the view passes, each pixel the mean of its
-    # footprint: README, "Speed"), motion blur in image space (the default).
+    # footprint: docs/performance.md), motion blur in image space (the default).
     render_samples_per_binned_px: 1
     surface_cache: true
     motion_blur_px_per_sample: 4

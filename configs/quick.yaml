@@ -1,5 +1,5 @@
-# A small batch for CI and first contact (a minute or two on two cores): the concrete
-# floor 1 m below, 1.5 m at 0.5 m/s, with and without the LEDs, two seeds.
+# configs/quick.yaml: a small batch for first contact and CI (seconds on two cores): the
+# concrete floor 1 m below, 1.5 m at 0.5 m/s, with and without the LEDs, two seeds.
 base: floor_leds.yaml
 overrides:
   trajectory.distance_m: 1.5

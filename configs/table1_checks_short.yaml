@@ -3,7 +3,7 @@
 # within the field's ±2.5 m. The order of conditions is checked on the full table only
 # (configs/table1_checks.yaml, also in .ci/run): on 6 m the one pair it asks for (ceiling LEDs
 # below LEDs + structured light, 13.0 vs 17.2 m in the field) reads 15.39 vs 15.29 m, and on 50 m
-# 14.93 vs 15.00 (the laser adds next to nothing beside the LEDs: scenes/README.md, "Calibration").
+# 14.93 vs 15.00 (the laser adds next to nothing beside the LEDs: docs/calibration.md).
 # The full 50 m, three-seed version is configs/table1_checks.yaml.
 batch: table1_short.yaml
 checks:

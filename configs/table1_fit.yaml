@@ -4,7 +4,7 @@
 # On configs/table1_short.yaml: 6 m (one lamp period) per cell instead of 50 m, compared as
 # fractions of their own truth scaled to the field's 50 m; the full 50 m batch
 # (configs/table1.yaml, three seeds) checks the result. The starts come from 1-D scans
-# (scenes/README.md, "Calibration"), where each parameter's physical reason is written down.
+# (docs/calibration.md), where each parameter's physical reason is written down.
 batch: table1_short.yaml
 tolerance_m: 2.5
 ordering_margin_m: 2.5

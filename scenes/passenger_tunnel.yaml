@@ -1,6 +1,6 @@
 # The field-test venue: a poorly lit pedestrian tunnel. Floor of textured concrete, side
 # walls of reflective white tiles, a white painted ceiling with some texture, dim lamps on the
-# ceiling every few metres. Values and their reasons: scenes/README.md.
+# ceiling every few metres. Values and their reasons: docs/calibration.md.
 tunnel:
   shape: rectangular
   width_m: 4.0

@@ -76,6 +76,17 @@ add_test(NAME ManyRuns.AThousandRunBatchStaysUnderAGigabyteAndPlotsItsSummary
           --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(ManyRuns.AThousandRunBatchStaysUnderAGigabyteAndPlotsItsSummary PROPERTIES TIMEOUT 900)
 
+# The configuration reference is the loader's own description of every key, written again.
+add_test(NAME Docs.ConfigurationReferenceIsCurrent
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/docs_current_test
+          --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})
+
+# docs/your_tunnel.md step by step: its files written, its commands run in order.
+add_test(NAME Docs.YourTunnelStepByStep
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/doc_steps_test
+          --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/docs/your_tunnel.md)
+set_tests_properties(Docs.YourTunnelStepByStep PROPERTIES TIMEOUT 900)
+
 add_test(NAME ReadmeCommands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test
           --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})

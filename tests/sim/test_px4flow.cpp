@@ -248,7 +248,7 @@ std::pair<cv::Mat, cv::Mat> faintTextureUnderStaticDots(int dot_dn, int col) {
   return {a, b};
 }
 
-// What a laser's dots do to the firmware (scenes/README.md, "The dot grid against the feature
+// What a laser's dots do to the firmware (docs/calibration.md, "The dot grid against the feature
 // windows"): the feature check reads only each tile's centre 4×4, the match all of its 8×8.
 TEST(Px4Flow, AFaintDotInTheCentreWindowLetsTheSurfacesTextureBeTracked) {
   {

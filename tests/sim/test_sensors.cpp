@@ -123,8 +123,8 @@ TEST(CameraSensor, MeanLevelFollowsTheModelAndSaturates) {
   EXPECT_EQ(cv::mean(bright)[0], 255.0);
   const cv::Mat dark = cam.capture(cv::Mat(256, 256, CV_32F, cv::Scalar(0.0)), rng);
   EXPECT_LT(cv::mean(dark)[0], 1.0);
-  // Linear to full scale, no knee: the firmware's HDR write reaches context B only (README,
-  // "What the emulator reproduces of the firmware").
+  // Linear to full scale, no knee: the firmware's HDR write reaches context B only
+  // (docs/px4flow_emulation.md).
   for (int dn : {25, 150, 200, 250, 254}) EXPECT_NEAR(cam.expectedDn8(radiance * dn / 100.0), dn, 1.0) << dn;
 }
 
