@@ -1,4 +1,4 @@
-#include "tools/experiment_commands.hpp"
+#include "tools/commands.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -166,7 +166,6 @@ void addBatchOptions(CLI::App* cmd, BatchArgs& a) {
   cmd->add_option("--run-plots", a.run_plots, "plot distance over time for the first N runs, or all (default 50)");
 }
 
-}  // namespace
 
 Subcommand addBatch(CLI::App& app) {
   auto a = std::make_shared<BatchArgs>();
@@ -329,5 +328,9 @@ Subcommand addTune(CLI::App& app) {
             return stopSignal() ? stoppedExitCode() : 0;
           }};
 }
+
+}  // namespace
+
+std::vector<Subcommand> addExperimentCommands(CLI::App& app) { return {addBatch(app), addMerge(app), addCheck(app), addFit(app), addTune(app)}; }
 
 }  // namespace tunnelsim::cli

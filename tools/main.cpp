@@ -7,8 +7,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "tools/experiment_commands.hpp"
-#include "tools/run_commands.hpp"
+#include "tools/commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace tunnelsim::cli;
@@ -18,9 +17,8 @@ int main(int argc, char** argv) {
   ::setenv("LP_NUM_THREADS", "0", 0);
   CLI::App app{"TunnelSim: optical-flow distance measurement in dark tunnels, simulated"};
   app.require_subcommand(1);
-  const std::vector<Subcommand> subcommands = {
-      addRun(app),   addRender(app), addConfig(app), addReplay(app), addBatch(app),        addMerge(app),
-      addCheck(app), addFit(app),    addTune(app),   addScene(app),  addFlightOptions(app), addBench(app)};
+  std::vector<Subcommand> subcommands = addRunCommands(app);
+  for (Subcommand& s : addExperimentCommands(app)) subcommands.push_back(s);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

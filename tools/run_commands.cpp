@@ -1,4 +1,4 @@
-#include "tools/run_commands.hpp"
+#include "tools/commands.hpp"
 
 #include <fmt/format.h>
 
@@ -104,7 +104,6 @@ int renderSheet(const RenderOptions& o) {
   return 0;
 }
 
-}  // namespace
 
 Subcommand addRun(CLI::App& app) {
   struct Options {
@@ -253,5 +252,9 @@ Subcommand addBench(CLI::App& app) {
   bench->allow_extras();
   return {bench, [config, bench] { return tools::runBenchmarks(*config, bench->remaining()); }};
 }
+
+}  // namespace
+
+std::vector<Subcommand> addRunCommands(CLI::App& app) { return {addRun(app), addRender(app), addConfig(app), addReplay(app), addScene(app), addFlightOptions(app), addBench(app)}; }
 
 }  // namespace tunnelsim::cli
