@@ -87,6 +87,10 @@ add_test(NAME Docs.YourTunnelStepByStep
           --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/docs/your_tunnel.md)
 set_tests_properties(Docs.YourTunnelStepByStep PROPERTIES TIMEOUT 900)
 
+# The GL headers reach only the render/ units that call GL.
+add_test(NAME Layers.OnlyWhatDrawsIncludesGl
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/gl_reach_test --build ${CMAKE_BINARY_DIR})
+
 add_test(NAME ReadmeCommands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test
           --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})

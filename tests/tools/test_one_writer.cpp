@@ -91,8 +91,12 @@ class Batches : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = test::freshTestDir("tunnelsim_batches");
+    writeBatch(1.5);
+  }
+  /// Six runs (seeds 1–6) of the lit concrete floor, `distance_m` each.
+  void writeBatch(double distance_m) {
     std::ofstream(dir_ / "batch.yaml") << "base: " << test::sourcePath("configs/floor_leds.yaml") << "\n"
-                                       << "overrides: {trajectory.distance_m: " << distance_m_ << "}\n"
+                                       << "overrides: {trajectory.distance_m: " << distance_m << "}\n"
                                        << "matrix:\n  - {name: seed, key: seed, values: [1, 2, 3, 4, 5, 6]}\n"
                                        << "table: {rows: seed, columns: seed}\n";
   }
@@ -103,7 +107,6 @@ class Batches : public ::testing::Test {
   }
   int runToEnd(const std::vector<std::string>& args) { return Cli(args, dir_ / "o.txt", dir_ / "e.txt").wait(); }
   fs::path dir_;
-  double distance_m_ = 1.5;
 };
 
 TEST_F(Batches, ASecondWriterOnTheFolderExitsTwoAtOnceNamingItsHolderAndLosesNothing) {
@@ -169,6 +172,21 @@ TEST_F(Batches, SigtermStopsTheWorkersKeepsEveryRecordAndResumeGivesTheUninterru
 TEST_F(Batches, SigintStopsLikeCtrlCWithExit130) {
   stopAndResume(*this, dir_, SIGINT, 130, [this](auto out, auto more) { return batch(out, more); },
                 [this](const auto& args) { return runToEnd(args); });
+}
+
+TEST_F(Batches, APlotStepThatFailsSaysSoAndKeepsEverythingElse) {
+  writeBatch(0.3);
+  const fs::path out = dir_ / "runs";
+  ASSERT_EQ(runToEnd(batch(out, {"--jobs", "2"})), 0) << slurp(dir_ / "e.txt");
+  fs::remove_all(out / "plots");
+  std::ofstream(out / "plots") << "a file where the plots' folder goes\n";  // the plot step cannot write
+  EXPECT_EQ(runToEnd(batch(out, {"--resume"})), 1);
+  const std::string err = slurp(dir_ / "e.txt");
+  EXPECT_NE(err.find("error: tools/plot_batch failed (exit 1); everything else is written"), std::string::npos) << err;
+  EXPECT_EQ(err.find("matplotlib"), std::string::npos) << "blamed a missing matplotlib: " << err;
+  EXPECT_EQ(lines(out / "runs.jsonl"), 6u);
+  EXPECT_TRUE(fs::exists(out / "table.md"));
+  EXPECT_TRUE(fs::exists(out / "contact_sheet.png"));
 }
 
 }  // namespace
