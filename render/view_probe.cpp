@@ -24,6 +24,22 @@ CameraTriangle inCamera(const Eigen::Vector3d (&p)[3]) {
   return t;
 }
 
+/// The pyramid of the probe's rays (through the outermost cells' centres) between the depths:
+/// a triangle wholly beyond one of its faces meets none of them. Each face is a plane through
+/// the camera (or a depth), so the test is exact whatever side of the camera a corner is on.
+struct RayBounds {
+  double x_min, x_max, y_min, y_max, near_m, far_m;
+  bool misses(const Eigen::Vector3d (&p)[3]) const {
+    const auto all = [&](auto beyond) { return beyond(p[0]) && beyond(p[1]) && beyond(p[2]); };
+    return all([&](const Eigen::Vector3d& q) { return q.x() < x_min * q.z(); }) ||
+           all([&](const Eigen::Vector3d& q) { return q.x() > x_max * q.z(); }) ||
+           all([&](const Eigen::Vector3d& q) { return q.y() < y_min * q.z(); }) ||
+           all([&](const Eigen::Vector3d& q) { return q.y() > y_max * q.z(); }) ||
+           all([&](const Eigen::Vector3d& q) { return q.z() < near_m; }) ||
+           all([&](const Eigen::Vector3d& q) { return q.z() > far_m; });
+  }
+};
+
 }  // namespace
 
 ProbedPoints probeView(const ProbeTriangles& triangles, const Eigen::Isometry3d& T_world_camera, const Intrinsics& k,
@@ -43,11 +59,13 @@ ProbedPoints probeView(const ProbeTriangles& triangles, const Eigen::Isometry3d&
   }
   const Eigen::Vector3d camera = T_world_camera.translation();
   const Eigen::Matrix3d R_camera_world = T_world_camera.linear().transpose();
+  const RayBounds bounds{rays[0].x(), rays[cells - 1].x(), rays[0].y(), rays[cells - 1].y(), near_m, far_m};
   for (size_t s = 0; s < triangles.spans.size(); ++s) {
     const float material = float(triangles.spans[s].material + 1);
     for (size_t t = triangles.in_view[s].first; t < triangles.in_view[s].second; ++t) {
       Eigen::Vector3d p[3];
       for (int c = 0; c < 3; ++c) p[c] = R_camera_world * (triangles.corners[3 * t + c] - camera);
+      if (bounds.misses(p)) continue;
       const CameraTriangle tri = inCamera(p);
       for (int i = 0; i < cells; ++i) {
         const Eigen::Vector2d& d = rays[i];
