@@ -23,10 +23,12 @@ namespace tunnelsim::tools {
 namespace {
 
 /// The scenario under LEDs (lit), without module lights (dark), and with no light at all but
-/// the ambient (unlit: the tunnel lamps off too), built once.
+/// the ambient (unlit: the tunnel lamps off too); and the sewer's views as configs/dtss.yaml
+/// renders them (the water, the wall, the crown); built once.
 struct Scenarios {
   std::unique_ptr<sim::Scenario> lit, dark, unlit;
   sim::ScenarioConfig config;  ///< the benchmarked scenario as loaded
+  std::unique_ptr<sim::Scenario> water, wall, crown;
 };
 Scenarios* g = nullptr;
 
@@ -37,13 +39,17 @@ std::pair<cv::Mat, cv::Mat> framePair(sim::Scenario& s) {
   return {a, s.view(1.0 + dt).frame};
 }
 
-void renderFrames(benchmark::State& state, sim::Scenario& s) {
+/// Frames along the trajectory from 1 s on, a frame period apart; `turn` turns each pose (an
+/// oblique view of what the path faces).
+void renderFrames(benchmark::State& state, sim::Scenario& s,
+                  const Eigen::Matrix3d& turn = Eigen::Matrix3d::Identity()) {
   s.view(1.0, 40);  // exposure settled, programs compiled
   render::RenderedView view;
   double t = 1.0;
   for (auto _ : state) {
-    const Eigen::Isometry3d T = s.trajectory().T_world_camera(t);
-    s.renderer().render(T, s.lights().at(T), view);
+    Eigen::Isometry3d T = s.trajectory().T_world_camera(t);
+    T.linear() = T.linear() * turn;
+    s.renderer().render(T, s.lights().at(T), view, t);
     benchmark::DoNotOptimize(view.radiance.data);
     t += 0.0025;
   }
@@ -53,6 +59,15 @@ void BM_RenderDark(benchmark::State& state) { renderFrames(state, *g->dark); }
 /// The same draw with no light to shade: geometry, surface cache and material, the least a
 /// shaded frame of this scene costs on this GL.
 void BM_RenderUnlit(benchmark::State& state) { renderFrames(state, *g->unlit); }
+
+/// The sewer's views, flown as configs/dtss.yaml flies them.
+void BM_RenderSewerWater(benchmark::State& state) { renderFrames(state, *g->water); }
+void BM_RenderSewerWall(benchmark::State& state) { renderFrames(state, *g->wall); }
+void BM_RenderSewerCrown(benchmark::State& state) { renderFrames(state, *g->crown); }
+/// The wall seen 30° off square, looking ahead along the pipe.
+void BM_RenderSewerOblique(benchmark::State& state) {
+  renderFrames(state, *g->wall, Eigen::AngleAxisd(30.0 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix());
+}
 
 /// The OSMesa floor: clear the same targets and read them back, drawing nothing.
 void BM_RenderFloor(benchmark::State& state) {
@@ -255,6 +270,10 @@ constexpr FloorRow kFloorRows[] = {
     {"camera capture", "sim/camera_capture", "sim/camera_floor"},
     {"PX4Flow compute_flow (best kernel)", "sim/px4flow_compute_flow", "sim/px4flow_compute_flow_scalar"},
     {"a short run's set-up in a batch worker", "run/setup_in_worker", "run/setup_fresh"},
+    {"sewer: the water, against the flat floor", "render/sewer_water", "render/lit"},
+    {"sewer: the wall, against the flat floor", "render/sewer_wall", "render/lit"},
+    {"sewer: the crown, against the flat floor", "render/sewer_crown", "render/lit"},
+    {"sewer: the wall 30° off square, against the flat floor", "render/sewer_oblique", "render/lit"},
 };
 
 void printFloorTable(const std::map<std::string, double>& t) {
@@ -276,8 +295,19 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   dark.module.lighting = sim::LightingPreset::NoLeds;
   sim::ScenarioConfig unlit = dark;
   unlit.scene.lamps.spacing_m = 0.0;
-  Scenarios scenarios{std::make_unique<sim::Scenario>(lit), std::make_unique<sim::Scenario>(dark),
-                      std::make_unique<sim::Scenario>(unlit), lit};
+  const sim::ScenarioConfig sewer = sim::loadScenario(std::string(TUNNELSIM_SOURCE_DIR) + "/configs/dtss_flight.yaml");
+  auto facing = [&](sim::Facing f) {
+    sim::ScenarioConfig c = sewer;
+    c.trajectory.facing = f;
+    return std::make_unique<sim::Scenario>(c);
+  };
+  Scenarios scenarios{std::make_unique<sim::Scenario>(lit),
+                      std::make_unique<sim::Scenario>(dark),
+                      std::make_unique<sim::Scenario>(unlit),
+                      lit,
+                      facing(sim::Facing::Floor),
+                      facing(sim::Facing::LeftWall),
+                      facing(sim::Facing::Ceiling)};
   g = &scenarios;
   using benchmark::RegisterBenchmark;
   RegisterBenchmark("render/floor_clear_readback", BM_RenderFloor)->Unit(benchmark::kMicrosecond);
@@ -287,6 +317,10 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("render/lit_walk", BM_RenderLit)->Unit(benchmark::kMicrosecond)->Iterations(8000);
   RegisterBenchmark("render/dark", BM_RenderDark)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("render/unlit", BM_RenderUnlit)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("render/sewer_water", BM_RenderSewerWater)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("render/sewer_wall", BM_RenderSewerWall)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("render/sewer_crown", BM_RenderSewerCrown)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("render/sewer_oblique", BM_RenderSewerOblique)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/lit", BM_FrameLit)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("frame/dark", BM_FrameDark)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("run/setup_fresh", BM_RunSetupFresh)->Unit(benchmark::kMillisecond);
