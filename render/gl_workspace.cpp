@@ -80,12 +80,6 @@ FloatTarget GlWorkspace::Shared::acquireTarget(int width, int height, GLint wrap
   }
   const FloatTarget t = spare.back();
   spare.pop_back();
-  const GlApi& gl = api();
-  const GLfloat zero[4] = {0.f, 0.f, 0.f, 0.f};
-  gl.BindFramebuffer(GL_FRAMEBUFFER, t.fbo);
-  gl.DrawBuffers(1, kOutputs);
-  gl.Viewport(0, 0, width, height);
-  gl.ClearBufferfv(GL_COLOR, 0, zero);
   return t;
 }
 

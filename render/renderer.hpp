@@ -88,8 +88,8 @@ class Renderer {
   /// What the view sees of each material, for the surface cache: a coarse grid of rays cast on
   /// the CPU. Bakes each material that needs it; returns the materials drawn from a cache.
   std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera);
-  /// Bakes `columns` of the material's region (its fine grid, then the box means).
-  void bake(int material, const ColumnSpan& columns);
+  /// Bakes a step of the material's region (its fine grid, then the box means).
+  void bake(int material, const BakeStep& step);
   /// Binds the context and targets and clears them.
   void beginFrame(bool laser_targets);
   void readTargets(RenderedView& into, bool laser_targets);

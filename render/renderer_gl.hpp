@@ -46,6 +46,10 @@ using ProgramKey = std::array<int, 9>;
 /// The probe the surface cache reads the view from: this many rays a side.
 constexpr int kProbeSide = 16;
 
+/// Columns a bake reaches beyond what the view needs, the way the view is going (a fresh bake
+/// either way): a walk's next quarter metre of floor in one draw, not a draw every frame.
+constexpr int64_t kBakeLookahead = 256;
+
 /// Vertex positions go to the GPU as a chunk index along x and a float offset within it.
 constexpr double kChunkM = 16.0;
 
@@ -92,7 +96,8 @@ struct Renderer::Gl {
 
   /// A material's surface cache: the fine grid the bake samples and its box means.
   struct CacheSlot {
-    std::optional<CacheRegion> region;  ///< what the textures hold (none: nothing baked yet)
+    std::optional<CacheRegion> region;  ///< where the textures are (none: nothing baked yet)
+    ColumnSpan baked;                    ///< the region's columns whose box means are baked
     double baked_at_v = 0, swing_m = 0;   ///< the view's centre along v at the bake, and how far it strayed since
     FloatTarget fine, filtered;  ///< the fine grid, and its box means (texture 0: not made yet)
     GLuint bake_program = 0;
@@ -148,9 +153,10 @@ void floatTarget(const GlApi& gl, int width, int height, GLuint& texture, GLuint
 
 
 /// The context and the programs and targets its renderers have made. A renderer acquires what
-/// it draws with and releases it all when it goes; what is acquired again is in the state a
-/// fresh one has (a program's uniforms all 0, a target's texels all 0), so a run draws the same
-/// frames whatever was drawn before it.
+/// it draws with and releases it all when it goes. A program acquired again is in the state a
+/// fresh link leaves (its uniforms all 0); a target acquired again holds what was drawn into it
+/// last, which no renderer reads: a surface cache samples only the columns it baked itself. So
+/// a run draws the same frames whatever was drawn before it (GlWorkspace tests).
 struct GlWorkspace::Shared {
   explicit Shared(GlBackend backend);
   ~Shared();
@@ -158,7 +164,7 @@ struct GlWorkspace::Shared {
   /// A program of these sources: a released one, reset, or one linked now.
   GLuint acquireProgram(const std::string& vertex, const std::string& fragment);
   void releaseProgram(GLuint program);
-  /// A float target of that size and wrap: a released one, cleared, or one made now.
+  /// A float target of that size and wrap: a released one as it was left, or one made now.
   FloatTarget acquireTarget(int width, int height, GLint wrap_s);
   void releaseTarget(int width, int height, GLint wrap_s, FloatTarget target);
 

@@ -77,12 +77,45 @@ std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCac
   return r;
 }
 
-ColumnSpan bakeSpan(const std::optional<CacheRegion>& held, const CacheRegion& next, const SurfaceCacheShape& shape) {
-  const ColumnSpan all{next.i0, next.i0 + shape.width};
-  if (!held || held->bucket != next.bucket || held->j0 != next.j0 || held->rows != next.rows) return all;
-  if (next.i0 >= held->i0 + shape.width || held->i0 >= next.i0 + shape.width) return all;
-  if (next.i0 >= held->i0) return {held->i0 + shape.width, next.i0 + shape.width};
-  return {next.i0, held->i0};
+ColumnSpan bakeableColumns(const CacheRegion& region, const SurfaceCacheShape& shape) {
+  return {region.i0 + 1, region.i0 + shape.width};
+}
+
+ColumnSpan neededColumns(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape) {
+  const TexelSpan n = needed(view, region.bucket);
+  const ColumnSpan bakeable = bakeableColumns(region, shape);
+  return {std::max(bakeable.begin, n.i_min - shape.margin), std::min(bakeable.end, n.i_max + shape.margin + 1)};
+}
+
+ColumnSpan keptColumns(const std::optional<CacheRegion>& held, const ColumnSpan& baked, const CacheRegion& next,
+                       const SurfaceCacheShape& shape) {
+  if (!held || held->bucket != next.bucket || held->j0 != next.j0 || held->rows != next.rows) return {};
+  const ColumnSpan bakeable = bakeableColumns(next, shape);
+  const ColumnSpan kept{std::max(baked.begin, bakeable.begin), std::min(baked.end, bakeable.end)};
+  return kept.empty() ? ColumnSpan{} : kept;
+}
+
+std::optional<BakeStep> bakeStep(const CacheRegion& region, const ColumnSpan& baked, const ColumnSpan& needed,
+                                 int64_t lookahead, const SurfaceCacheShape& shape) {
+  if (needed.empty() || (!baked.empty() && baked.begin <= needed.begin && needed.end <= baked.end)) return std::nullopt;
+  const ColumnSpan bakeable = bakeableColumns(region, shape);
+  auto clamp = [&](int64_t i) { return std::clamp(i, bakeable.begin, bakeable.end); };
+  BakeStep step;
+  if (baked.empty() || needed.end < baked.begin || needed.begin > baked.end) {
+    step.means = {clamp(needed.begin - lookahead), clamp(needed.end + lookahead)};
+    step.fine = {step.means.begin - 1, step.means.end};
+    step.baked = step.means;
+  } else if (needed.end > baked.end) {  // growing along +u: the fine column before is baked
+    step.means = {baked.end, clamp(needed.end + lookahead)};
+    step.fine = step.means;
+    step.baked = {baked.begin, step.means.end};
+  } else {  // along −u: the first baked column's mean reads the new fine column before it
+    const int64_t begin = clamp(needed.begin - lookahead);
+    step.fine = {begin - 1, baked.begin};
+    step.means = {begin, baked.begin + 1};
+    step.baked = {begin, baked.end};
+  }
+  return step;
 }
 
 int64_t ringColumn(int64_t i, int width) { return ((i % width) + width) % width; }

@@ -59,10 +59,33 @@ std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCac
 /// Columns [begin, end) of the bucket's grid.
 struct ColumnSpan {
   int64_t begin = 0, end = 0;
+  bool empty() const { return begin >= end; }
 };
-/// What must be baked for `next` when the texture holds `held`: the columns new to it when
-/// both share bucket and rows and overlap, else all of it.
-ColumnSpan bakeSpan(const std::optional<CacheRegion>& held, const CacheRegion& next, const SurfaceCacheShape& shape);
+
+/// The columns a region's bake reaches: its box means at [i0 + 1, i0 + width), each over the
+/// fine grid's column before it too, all of which the ring holds at once.
+ColumnSpan bakeableColumns(const CacheRegion& region, const SurfaceCacheShape& shape);
+/// The columns whose box means `view` samples in `region`: its texels with the shape's margin.
+ColumnSpan neededColumns(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape);
+/// What stays baked of `baked` (box means of `held`) when the texture moves on to `next`: the
+/// columns both share when they share bucket and rows (a column sits at the same ring column in
+/// both), else nothing.
+ColumnSpan keptColumns(const std::optional<CacheRegion>& held, const ColumnSpan& baked, const CacheRegion& next,
+                       const SurfaceCacheShape& shape);
+
+/// One bake: the fine grid's columns to evaluate, then the box means to compute from it (a box
+/// mean reads the fine column before its own), and what is baked after it.
+struct BakeStep {
+  ColumnSpan fine, means, baked;
+};
+/// What to bake so that the box means of `needed` are there, `baked` being there already:
+/// nothing when it is; the columns before or after it otherwise, `lookahead` more than needed
+/// the way it grows; `needed` with `lookahead` either side when it does not touch `baked`.
+/// Within the region's bakeable columns. Bakes are only ever of what a view needs, so a short
+/// run does not pay for a whole region, and every column's means are those a bake of the whole
+/// region gives (the noise is anchored to the ring, not to where a bake starts).
+std::optional<BakeStep> bakeStep(const CacheRegion& region, const ColumnSpan& baked, const ColumnSpan& needed,
+                                 int64_t lookahead, const SurfaceCacheShape& shape);
 /// Where column i lives in a ring of `width` columns.
 int64_t ringColumn(int64_t i, int width);
 

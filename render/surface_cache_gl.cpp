@@ -31,18 +31,23 @@ std::array<bool, Renderer::kMaxMaterials> Renderer::prepareCaches(const Placemen
     if (!slot.region || !covers(*slot.region, *view, gl_->cache_shape)) {
       const auto region = regionFor(*view, gl_->cache_shape, slot.region, slot.region ? slot.swing_m : 0.0);
       if (!region) continue;
-      const ColumnSpan columns = bakeSpan(slot.region, *region, gl_->cache_shape);
+      slot.baked = keptColumns(slot.region, slot.baked, *region, gl_->cache_shape);
       slot.region = region;
       slot.baked_at_v = v_centre;
       slot.swing_m = 0;
-      bake(int(m), columns);
+    }
+    // Only what the view needs, and a stretch ahead: growing both ways takes two steps.
+    const ColumnSpan needed = neededColumns(*slot.region, *view, gl_->cache_shape);
+    while (const auto step = bakeStep(*slot.region, slot.baked, needed, kBakeLookahead, gl_->cache_shape)) {
+      bake(int(m), *step);
+      slot.baked = step->baked;
     }
     cached[m] = true;
   }
   return cached;
 }
 
-void Renderer::bake(int material, const ColumnSpan& columns) {
+void Renderer::bake(int material, const BakeStep& step) {
   const GlApi& gl = workspace_->context->api();
   const Material& m = gl_->materials[material];
   Gl::CacheSlot& c = gl_->caches[material];
@@ -76,21 +81,20 @@ void Renderer::bake(int material, const ColumnSpan& columns) {
   gl.DrawBuffers(1, kOutputs);
   gl.UseProgram(c.bake_program);
   gl.Uniform4f(c.bake_params, float(tau), float(v0), float(0.5 * bucketFootprint(bucket)), 0.f);
-  runs(columns.begin, columns.end, [&](int64_t first, int x0, int n) {
+  runs(step.fine.begin, step.fine.end, [&](int64_t first, int x0, int n) {
     const Lattices anchored = lattices(m, 0.0, double(first - x0) * tau);
     gl.Uniform1iv(c.lattice_cell, kNoiseFields, anchored.cell);
     gl.Uniform1fv(c.lattice_frac, kNoiseFields, anchored.frac);
     gl.Viewport(x0, 0, n, rows);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
   });
-  // ... then its means over each pixel-sized box, which reach a column back into what was
-  // baked before.
+  // ... then its means over each pixel-sized box, each over its own fine column and the one
+  // before.
   gl.BindFramebuffer(GL_FRAMEBUFFER, c.filtered.fbo);
   gl.DrawBuffers(1, kOutputs);
   gl.UseProgram(gl_->filter_program);
   gl.BindTexture(GL_TEXTURE_2D, c.fine.texture);
-  const int64_t reach = columns.end - columns.begin < shape.width ? 1 : 0;
-  runs(columns.begin - reach, columns.end, [&](int64_t, int x0, int n) {
+  runs(step.means.begin, step.means.end, [&](int64_t, int x0, int n) {
     gl.Viewport(x0, 0, n, rows);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
   });

@@ -17,7 +17,8 @@ tunnelsim_test(render_tests
   render/test_renderer.cpp
   render/test_far_from_origin.cpp
   render/test_surface_cache.cpp
-  render/test_view_probe.cpp)
+  render/test_view_probe.cpp
+  render/test_gl_workspace.cpp)
 tunnelsim_test(sim_tests
   sim/test_px4flow.cpp
   sim/test_px4flow_kernels.cpp

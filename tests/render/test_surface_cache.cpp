@@ -141,27 +141,56 @@ TEST(Renderer, DrawsOnlyTheSurfacesInView) {
   EXPECT_EQ(renderer.spansDrawn(), 3);
 }
 
-TEST(SurfaceCache, AMovingRegionBakesOnlyItsNewColumns) {
+TEST(SurfaceCache, ABakeIsOnlyOfWhatTheViewNeedsAndWhatItNeedsNext) {
   const SurfaceCacheShape shape;
-  const CacheRegion held{-140, 1000, -200, 320};
-  CacheRegion next = held;
-  next.i0 += 3000;  // on along +u: the 3,000 columns past the held ones
-  EXPECT_EQ(bakeSpan(held, next, shape).begin, held.i0 + shape.width);
-  EXPECT_EQ(bakeSpan(held, next, shape).end, next.i0 + shape.width);
-  next.i0 = held.i0 - 500;  // back along −u
-  EXPECT_EQ(bakeSpan(held, next, shape).begin, next.i0);
-  EXPECT_EQ(bakeSpan(held, next, shape).end, held.i0);
-  // Anything else bakes it whole: nothing held, another bucket, other rows, no overlap.
-  for (const auto& [h, n] : std::vector<std::pair<std::optional<CacheRegion>, CacheRegion>>{
-           {std::nullopt, held},
-           {held, {-139, held.i0 + 10, held.j0, held.rows}},
-           {held, {held.bucket, held.i0 + 10, held.j0 + 1, held.rows}},
-           {held, {held.bucket, held.i0 + shape.width, held.j0, held.rows}}}) {
-    EXPECT_EQ(bakeSpan(h, n, shape).begin, n.i0);
-    EXPECT_EQ(bakeSpan(h, n, shape).end, n.i0 + shape.width);
-  }
+  const CacheRegion region{-140, 1000, -200, 320};
+  const int64_t ahead = 256;
+  // Nothing baked: the view's columns with the lookahead either side, the fine grid one more.
+  const auto first = bakeStep(region, {}, {2000, 2140}, ahead, shape);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->means.begin, 2000 - ahead);
+  EXPECT_EQ(first->means.end, 2140 + ahead);
+  EXPECT_EQ(first->fine.begin, first->means.begin - 1) << "a box mean reads the fine column before its own";
+  EXPECT_EQ(first->fine.end, first->means.end);
+  EXPECT_FALSE(bakeStep(region, first->baked, {2010, 2150}, ahead, shape)) << "held: nothing to bake";
+  // On along +u: the columns past the baked ones, a lookahead further.
+  const auto on = bakeStep(region, first->baked, {2300, 2440}, ahead, shape);
+  ASSERT_TRUE(on);
+  EXPECT_EQ(on->fine.begin, first->baked.end);
+  EXPECT_EQ(on->means.begin, first->baked.end);
+  EXPECT_EQ(on->means.end, 2440 + ahead);
+  EXPECT_EQ(on->baked.begin, first->baked.begin);
+  // Back along −u: the first baked column's mean is made again over its new fine neighbour.
+  const auto back = bakeStep(region, first->baked, {1700, 1840}, ahead, shape);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->means.begin, 1700 - ahead);
+  EXPECT_EQ(back->means.end, first->baked.begin + 1);
+  EXPECT_EQ(back->fine.begin, back->means.begin - 1);
+  EXPECT_EQ(back->fine.end, first->baked.begin);
+  // Never past the region's bakeable columns (the ring holds the fine column before the first).
+  const auto edge = bakeStep(region, {}, {region.i0 + 1, region.i0 + 60}, ahead, shape);
+  ASSERT_TRUE(edge);
+  EXPECT_EQ(edge->fine.begin, region.i0);
+  EXPECT_EQ(bakeableColumns(region, shape).end - bakeableColumns(region, shape).begin, shape.width - 1);
   EXPECT_EQ(ringColumn(-1, shape.width), shape.width - 1);
   EXPECT_EQ(ringColumn(2 * shape.width + 5, shape.width), 5);
+}
+
+TEST(SurfaceCache, AMovingRegionKeepsTheColumnsItShares) {
+  const SurfaceCacheShape shape;
+  const CacheRegion held{-140, 1000, -200, 320};
+  const ColumnSpan baked{3000, 4000};
+  CacheRegion next = held;
+  next.i0 += 2500;  // on along +u: columns 3501 … held past the new region's start stay
+  EXPECT_EQ(keptColumns(held, baked, next, shape).begin, next.i0 + 1);
+  EXPECT_EQ(keptColumns(held, baked, next, shape).end, baked.end);
+  // Another bucket, other rows, or nothing in common: nothing kept.
+  for (const CacheRegion& n : {CacheRegion{-139, held.i0, held.j0, held.rows},
+                               CacheRegion{held.bucket, held.i0, held.j0 + 1, held.rows},
+                               CacheRegion{held.bucket, baked.end + 10, held.j0, held.rows}}) {
+    EXPECT_TRUE(keptColumns(held, baked, n, shape).empty());
+  }
+  EXPECT_TRUE(keptColumns(std::nullopt, baked, held, shape).empty());
 }
 
 TEST(SurfaceCache, AWalkOnABucketsEdgeKeepsItsBucket) {
@@ -181,8 +210,8 @@ TEST(SurfaceCache, AWalkOnABucketsEdgeKeepsItsBucket) {
   const auto next = regionFor(ahead, shape, first);
   ASSERT_TRUE(next);
   EXPECT_EQ(next->bucket, first->bucket);
-  const ColumnSpan baked = bakeSpan(first, *next, shape);
-  EXPECT_LT(baked.end - baked.begin, shape.width) << "only the columns new to it";
+  EXPECT_FALSE(keptColumns(first, bakeableColumns(*first, shape), *next, shape).empty())
+      << "it keeps the columns both share";
   // Past a whole step from it, the view gets its own bucket.
   ahead.footprint_m = bucketFootprint(first->bucket) * std::exp2(1.1 / 16);
   EXPECT_EQ(regionFor(ahead, shape, first)->bucket, first->bucket + 1);
