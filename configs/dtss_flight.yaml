@@ -32,7 +32,8 @@ module:
     vibration_mps2: 1.5
     vibration_hz: 160.0
   camera:
-    render_samples_per_binned_px: 2
+    render_samples_per_binned_px: 1
+    surface_cache: true
     motion_blur_px_per_sample: 4
 estimators:
   compare_gyro_compensation: true

@@ -39,7 +39,7 @@ namespace tunnelsim::render {
   X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer) X(PFNGLUNIFORM1IPROC, Uniform1i) \
   X(PFNGLUNIFORM1IVPROC, Uniform1iv) X(PFNGLUNIFORM1FVPROC, Uniform1fv)                 \
   X(PFNGLTEXPARAMETERIPROC, TexParameteri) X(PFNGLUNIFORM4FVPROC, Uniform4fv)                 \
-  X(PFNGLGETACTIVEUNIFORMPROC, GetActiveUniform)
+  X(PFNGLGETACTIVEUNIFORMPROC, GetActiveUniform) X(PFNGLACTIVETEXTUREPROC, ActiveTexture)
 
 /// One pointer per function, named without the `gl` prefix: `gl.DrawArrays(...)`.
 struct GlApi {

@@ -62,9 +62,13 @@ Renderer::Program& Renderer::program(int material, const Lighting& lighting, Lam
   p.flow_phases = u("u_flow_phases");
   p.flow_shifts = u("u_flow_shifts");
   p.cache_map = u("u_cache_map");
+  p.cache_map_b = u("u_cache_map_b");
 
   setMaterialUniforms(gl, p.id, m);
-  gl.Uniform1i(u("u_cache"), 0);  // texture unit 0 (-1 location when not cached: ignored)
+  // A cache's texture units: 0, and 1 for water's second phase (-1 locations when not cached:
+  // ignored).
+  gl.Uniform1i(u("u_cache"), 0);
+  gl.Uniform1i(u("u_cache_b"), 1);
   gl.Uniform1f(p.lamp_intensity, float(gl_->lamps.intensity_w_sr));
   gl.Uniform1f(u("u_fog"), float(gl_->fog_per_m));
   setProjection(gl, p.id, intrinsics_, near_m_, far_m_);
@@ -158,11 +162,13 @@ Renderer::~Renderer() {
   // Programs and cache targets go back to the workspace for the next renderer.
   for (auto& [key, p] : gl_->programs) workspace_->releaseProgram(p.id);
   const SurfaceCacheShape& shape = gl_->cache_shape;
-  for (Gl::CacheSlot& c : gl_->caches) {
-    if (c.bake_program) workspace_->releaseProgram(c.bake_program);
-    if (!c.fine.texture) continue;
-    workspace_->releaseTarget(shape.width, shape.height, GL_REPEAT, c.fine);
-    workspace_->releaseTarget(shape.width, shape.height, GL_REPEAT, c.filtered);
+  for (auto& phases : gl_->caches) {
+    for (Gl::CacheSlot& c : phases) {
+      if (c.bake_program) workspace_->releaseProgram(c.bake_program);
+      for (const FloatTarget& t : {c.fine, c.filtered}) {
+        if (t.texture) workspace_->releaseTarget(shape.width, shape.height, GL_REPEAT, t);
+      }
+    }
   }
   if (gl_->filter_program) workspace_->releaseProgram(gl_->filter_program);
   gl.DeleteFramebuffers(1, &gl_->fbo);
@@ -212,7 +218,7 @@ void Renderer::render(const Eigen::Isometry3d& T_world_camera, const Lighting& l
   const Placement placement(T_world_camera);
   cull(T_world_camera);
   std::array<bool, kMaxMaterials> cached{};
-  if (surface_cache_) cached = prepareCaches(placement);
+  if (surface_cache_) cached = prepareCaches(placement, time_s);
   beginFrame(lighting.projector.has_value());
   gl.BindVertexArray(gl_->vao);
   const FrameLights lights = frameLights(lighting, placement.position, surface_cache_ ? &gl_->probed : nullptr);
@@ -353,18 +359,27 @@ void Renderer::setSurface(const Program& p, int material, double camera_x, doubl
   gl.Uniform1fv(p.lattice_frac, kNoiseFields, anchored.frac);
   gl.Uniform2f(p.phase, float(phaseIn(origin_m, m.tile_size_m)), float(phaseIn(origin_m, m.seam_pitch_m)));
   if (!cached) return;
-  const Gl::CacheSlot& c = gl_->caches[material];
+  bindCache(material, 0, origin_m, 0, p.cache_map);
+  if (shears(m)) bindCache(material, 1, origin_m, 1, p.cache_map_b);
+}
+
+void Renderer::bindCache(int material, int phase, double origin_m, int unit, GLint map) const {
+  const GlApi& gl = workspace_->context->api();
+  const Gl::CacheSlot& c = gl_->caches[material][phase];
   const double tau = texelPitch(c.region->bucket);
   // Column i at ring column i mod width: counted from the multiple of the width below i0.
   const int64_t ring_origin = c.region->i0 - ringColumn(c.region->i0, gl_->cache_shape.width);
+  gl.ActiveTexture(GL_TEXTURE0 + unit);
   gl.BindTexture(GL_TEXTURE_2D, c.filtered.texture);
-  // Texture coordinates of v_surface (u from the camera's x): texel centre (i, j) at
-  // (i·τ − camera_x, j·τ), normalised by the texture's size; along u modulo the ring, which
-  // repeats, so that float keeps the fraction of a texel.
+  gl.ActiveTexture(GL_TEXTURE0);
+  // Texture coordinates of a texture coordinate (u from `origin_m`, where the surface's
+  // texture has the camera's x): texel centre (i, j) at (i·τ − origin, j·τ), normalised by the
+  // texture's size; along u modulo the ring, which repeats, so that float keeps the fraction
+  // of a texel.
   const SurfaceCacheShape& shape = gl_->cache_shape;
   const double su = 1.0 / (tau * shape.width), sv = 1.0 / (tau * shape.height);
-  const double u0 = (camera_x - double(ring_origin) * tau) * su + 0.5 / shape.width;
-  gl.Uniform4f(p.cache_map, float(su), float(sv), float(u0 - std::floor(u0)),
+  const double u0 = (origin_m - double(ring_origin) * tau) * su + 0.5 / shape.width;
+  gl.Uniform4f(map, float(su), float(sv), float(u0 - std::floor(u0)),
                float(-double(c.region->j0) * tau * sv + 0.5 / shape.height));
 }
 

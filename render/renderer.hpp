@@ -85,11 +85,17 @@ class Renderer {
   /// The material's placement on its surface at the camera's x, and its cache when drawn from one.
   void setSurface(const Program& p, int material, double camera_x, double time_s, double speckle_cell_m,
                   bool cached) const;
+  /// Binds a phase's cache to a texture unit and sets its map (u_cache_map: a texture
+  /// coordinate, u from `origin_m`, to the cache's).
+  void bindCache(int material, int phase, double origin_m, int unit, int map) const;
   /// What the view sees of each material, for the surface cache: a coarse grid of rays cast on
   /// the CPU. Bakes each material that needs it; returns the materials drawn from a cache.
-  std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera);
-  /// Bakes a step of the material's region (its fine grid, then the box means).
-  void bake(int material, const BakeStep& step);
+  std::array<bool, kMaxMaterials> prepareCaches(const Placement& camera, double time_s);
+  /// Keeps one phase's cache of a material on what the view sees of it (`probe`, in the phase's
+  /// texture coordinates, u from `origin_m`); false when the view is one it cannot serve.
+  bool prepareCache(int material, int phase, const float* probe, double origin_m);
+  /// Bakes a step of the material's region in one phase (its fine grid, then the box means).
+  void bake(int material, int phase, const BakeStep& step);
   /// Binds the context and targets and clears them.
   void beginFrame(bool laser_targets);
   void readTargets(RenderedView& into, bool laser_targets);

@@ -156,9 +156,7 @@ void setProjection(const GlApi& gl, GLuint program, const Intrinsics& k, double 
   gl.Uniform2f(u("u_near_far"), float(near_m), float(far_m));
 }
 
-bool cacheable(const Material& m) {
-  return m.flow_mps == 0 && ((m.contrast != 0 && m.octaves > 0) || m.relief_m > 0);
-}
+bool cacheable(const Material& m) { return (m.contrast != 0 && m.octaves > 0) || m.relief_m > 0; }
 
 void floatTarget(const GlApi& gl, int width, int height, GLuint& texture, GLuint& fbo, GLint wrap_s) {
   gl.GenTextures(1, &texture);

@@ -27,7 +27,7 @@ struct Renderer::Program {
   GLuint id = 0;
   GLint R_camera_world, camera_chunk, camera_local, ambient, spot_pos, spot_axis, spot_beam, lamp_pos,
       far_lamp_pos, lamp_field_w, lamp_field_j, lamp_intensity, sl_R, sl_pos, sl_shape, sl_extra, lattice_cell, lattice_frac, phase, flow_phases, flow_shifts,
-      cache_map;
+      cache_map, cache_map_b;
 };
 
 /// The colour attachments, in the order the fragment shader's outputs are declared.
@@ -46,9 +46,16 @@ using ProgramKey = std::array<int, 9>;
 /// The probe the surface cache reads the view from: this many rays a side.
 constexpr int kProbeSide = 16;
 
-/// Columns a bake reaches beyond what the view needs, the way the view is going (a fresh bake
-/// either way): a walk's next quarter metre of floor in one draw, not a draw every frame.
-constexpr int64_t kBakeLookahead = 256;
+/// A surface texture's phases: one for a surface that stays put or moves as one, two for water
+/// whose speed varies across it (render/water.hpp), each phase with its own cache.
+constexpr int kCachePhases = 2;
+
+/// How far a bake reaches beyond what the view needs: along u the way the view is going, a
+/// walk's next quarter metre of floor in one draw rather than a draw every frame; along v a few
+/// rows either side, what a carrier's sway or a hover's rocking takes the view across.
+constexpr BakeReach kBakeReach{256, 8};
+/// Rows a moving surface's region keeps beside the view, at least (a static one: the shape's).
+constexpr int kMovingSlack = 128;
 
 /// Vertex positions go to the GPU as a chunk index along x and a float offset within it.
 constexpr double kChunkM = 16.0;
@@ -97,16 +104,18 @@ struct Renderer::Gl {
   /// A material's surface cache: the fine grid the bake samples and its box means.
   struct CacheSlot {
     std::optional<CacheRegion> region;  ///< where the textures are (none: nothing baked yet)
-    ColumnSpan baked;                    ///< the region's columns whose box means are baked
+    CacheArea baked;                     ///< the region's texels whose box means are baked
     double baked_at_v = 0, swing_m = 0;   ///< the view's centre along v at the bake, and how far it strayed since
+    Eigen::Vector2d shift_m = Eigen::Vector2d::Zero();  ///< a water phase's lattice patch (render/water.hpp)
     FloatTarget fine, filtered;  ///< the fine grid, and its box means (texture 0: not made yet)
     GLuint bake_program = 0;
     GLint bake_params = -1, lattice_cell = -1, lattice_frac = -1;
   };
-  std::array<CacheSlot, kMaxMaterials> caches;
+  std::array<std::array<CacheSlot, kCachePhases>, kMaxMaterials> caches;  ///< per material and phase
   SurfaceCacheShape cache_shape;
   GLuint filter_program = 0;
   std::array<float, 4 * kProbeSide * kProbeSide> probe{};  ///< what the view sees (render/view_probe.hpp)
+  std::array<float, 4 * kProbeSide * kProbeSide> phase_probe{};  ///< the same in a moving texture's phase
   ProbedPoints probed;  ///< and where it lies
 };
 
@@ -144,7 +153,8 @@ std::string glsl(const std::string& body);
 std::string sceneVertexShader(const std::string& defines);
 /// The camera's intrinsics and depth range (u_intrinsics, u_size, u_near_far) of a program.
 void setProjection(const GlApi& gl, GLuint program, const Intrinsics& k, double near_m, double far_m);
-/// A material worth a surface cache: it stays put, and it has noise to bake.
+/// A material worth a surface cache: it has noise to bake (a moving one in its texture's own
+/// coordinates, where the texture stays put).
 bool cacheable(const Material& m);
 /// A float texture of `width` × `height` texels, filtered bilinearly, with a framebuffer
 /// drawing into it.

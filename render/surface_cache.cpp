@@ -77,43 +77,76 @@ std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCac
   return r;
 }
 
-ColumnSpan bakeableColumns(const CacheRegion& region, const SurfaceCacheShape& shape) {
-  return {region.i0 + 1, region.i0 + shape.width};
+CacheArea bakeableArea(const CacheRegion& region, const SurfaceCacheShape& shape) {
+  return {{region.i0 + 1, region.i0 + shape.width}, {1, region.rows}};
 }
 
-ColumnSpan neededColumns(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape) {
+namespace {
+ColumnSpan intersect(const ColumnSpan& a, const ColumnSpan& b) {
+  const ColumnSpan s{std::max(a.begin, b.begin), std::min(a.end, b.end)};
+  return s.empty() ? ColumnSpan{} : s;
+}
+CacheArea intersect(const CacheArea& a, const CacheArea& b) {
+  const CacheArea s{intersect(a.columns, b.columns), intersect(a.rows, b.rows)};
+  return s.empty() ? CacheArea{} : s;
+}
+/// The fine grid a bake of box means reads: one column and one row more before.
+CacheArea fineUnder(const CacheArea& means) {
+  return {{means.columns.begin - 1, means.columns.end}, {means.rows.begin - 1, means.rows.end}};
+}
+}  // namespace
+
+CacheArea neededArea(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape) {
   const TexelSpan n = needed(view, region.bucket);
-  const ColumnSpan bakeable = bakeableColumns(region, shape);
-  return {std::max(bakeable.begin, n.i_min - shape.margin), std::min(bakeable.end, n.i_max + shape.margin + 1)};
+  return intersect(bakeableArea(region, shape),
+                   {{n.i_min - shape.margin, n.i_max + shape.margin + 1},
+                    {n.j_min - shape.margin - region.j0, n.j_max + shape.margin + 1 - region.j0}});
 }
 
-ColumnSpan keptColumns(const std::optional<CacheRegion>& held, const ColumnSpan& baked, const CacheRegion& next,
-                       const SurfaceCacheShape& shape) {
+CacheArea keptArea(const std::optional<CacheRegion>& held, const CacheArea& baked, const CacheRegion& next,
+                   const SurfaceCacheShape& shape) {
   if (!held || held->bucket != next.bucket || held->j0 != next.j0 || held->rows != next.rows) return {};
-  const ColumnSpan bakeable = bakeableColumns(next, shape);
-  const ColumnSpan kept{std::max(baked.begin, bakeable.begin), std::min(baked.end, bakeable.end)};
-  return kept.empty() ? ColumnSpan{} : kept;
+  return intersect(baked, bakeableArea(next, shape));
 }
 
-std::optional<BakeStep> bakeStep(const CacheRegion& region, const ColumnSpan& baked, const ColumnSpan& needed,
-                                 int64_t lookahead, const SurfaceCacheShape& shape) {
-  if (needed.empty() || (!baked.empty() && baked.begin <= needed.begin && needed.end <= baked.end)) return std::nullopt;
-  const ColumnSpan bakeable = bakeableColumns(region, shape);
-  auto clamp = [&](int64_t i) { return std::clamp(i, bakeable.begin, bakeable.end); };
+std::optional<BakeStep> bakeStep(const CacheRegion& region, const CacheArea& baked, const CacheArea& needed,
+                                 const BakeReach& reach, const SurfaceCacheShape& shape) {
+  if (needed.empty() || baked.holds(needed)) return std::nullopt;
+  const CacheArea bakeable = bakeableArea(region, shape);
+  auto column = [&](int64_t i) { return std::clamp(i, bakeable.columns.begin, bakeable.columns.end); };
+  auto row = [&](int64_t j) { return std::clamp(j, bakeable.rows.begin, bakeable.rows.end); };
+  const RowSpan rows{row(needed.rows.begin - reach.rows), row(needed.rows.end + reach.rows)};
+  const ColumnSpan& have = baked.columns;
   BakeStep step;
-  if (baked.empty() || needed.end < baked.begin || needed.begin > baked.end) {
-    step.means = {clamp(needed.begin - lookahead), clamp(needed.end + lookahead)};
-    step.fine = {step.means.begin - 1, step.means.end};
+  if (baked.empty() || needed.columns.end < have.begin || needed.columns.begin > have.end) {
+    step.means = {needed.columns, rows};  // which way the view goes is not known yet
+    step.fine = fineUnder(step.means);
     step.baked = step.means;
-  } else if (needed.end > baked.end) {  // growing along +u: the fine column before is baked
-    step.means = {baked.end, clamp(needed.end + lookahead)};
-    step.fine = step.means;
-    step.baked = {baked.begin, step.means.end};
+  } else if (!baked.rows.holds(needed.rows)) {
+    // The rows the view now needs, over the baked columns near it (those far behind it are
+    // dropped rather than baked again): below the baked rows the first baked row's mean reads
+    // the new fine row before it; above, the fine row before is baked. One side at a time.
+    const ColumnSpan near{std::max(have.begin, needed.columns.begin - reach.columns),
+                          std::min(have.end, needed.columns.end + reach.columns)};
+    const ColumnSpan fine_columns{near.begin - 1, near.end};
+    if (needed.rows.begin < baked.rows.begin) {
+      step.fine = {fine_columns, {rows.begin - 1, baked.rows.begin}};
+      step.means = {near, {rows.begin, baked.rows.begin + 1}};
+      step.baked = {near, {rows.begin, baked.rows.end}};
+    } else {
+      step.fine = {fine_columns, {baked.rows.end, rows.end}};
+      step.means = {near, {baked.rows.end, rows.end}};
+      step.baked = {near, {baked.rows.begin, rows.end}};
+    }
+  } else if (needed.columns.end > have.end) {  // along +u: the fine column before is baked
+    step.means = {{have.end, column(needed.columns.end + reach.columns)}, baked.rows};
+    step.fine = {step.means.columns, fineUnder(step.means).rows};
+    step.baked = {{have.begin, step.means.columns.end}, baked.rows};
   } else {  // along −u: the first baked column's mean reads the new fine column before it
-    const int64_t begin = clamp(needed.begin - lookahead);
-    step.fine = {begin - 1, baked.begin};
-    step.means = {begin, baked.begin + 1};
-    step.baked = {begin, baked.end};
+    const int64_t begin = column(needed.columns.begin - reach.columns);
+    step.fine = {{begin - 1, have.begin}, fineUnder(baked).rows};
+    step.means = {{begin, have.begin + 1}, baked.rows};
+    step.baked = {{begin, have.end}, baked.rows};
   }
   return step;
 }

@@ -56,36 +56,55 @@ bool covers(const CacheRegion& region, const ViewOnSurface& view, const SurfaceC
 std::optional<CacheRegion> regionFor(const ViewOnSurface& view, const SurfaceCacheShape& shape,
                                      const std::optional<CacheRegion>& previous, double swing_m = 0.0);
 
-/// Columns [begin, end) of the bucket's grid.
+/// Columns [begin, end) of the bucket's grid, or rows [begin, end) of a region.
 struct ColumnSpan {
   int64_t begin = 0, end = 0;
   bool empty() const { return begin >= end; }
+  bool holds(const ColumnSpan& s) const { return begin <= s.begin && s.end <= end; }
+};
+using RowSpan = ColumnSpan;
+
+/// Texels of a region: columns of the bucket's grid by rows of the region (0 at its j0).
+struct CacheArea {
+  ColumnSpan columns;
+  RowSpan rows;
+  bool empty() const { return columns.empty() || rows.empty(); }
+  bool holds(const CacheArea& a) const { return !empty() && columns.holds(a.columns) && rows.holds(a.rows); }
 };
 
-/// The columns a region's bake reaches: its box means at [i0 + 1, i0 + width), each over the
-/// fine grid's column before it too, all of which the ring holds at once.
-ColumnSpan bakeableColumns(const CacheRegion& region, const SurfaceCacheShape& shape);
-/// The columns whose box means `view` samples in `region`: its texels with the shape's margin.
-ColumnSpan neededColumns(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape);
+/// The texels a region's bake reaches: box means at columns [i0 + 1, i0 + width) and rows
+/// [1, rows), each over the fine grid's column and row before it too, all of which the ring
+/// holds at once.
+CacheArea bakeableArea(const CacheRegion& region, const SurfaceCacheShape& shape);
+/// The texels whose box means `view` samples in `region`: its own with the shape's margin.
+CacheArea neededArea(const CacheRegion& region, const ViewOnSurface& view, const SurfaceCacheShape& shape);
 /// What stays baked of `baked` (box means of `held`) when the texture moves on to `next`: the
-/// columns both share when they share bucket and rows (a column sits at the same ring column in
+/// texels both share when they share bucket and rows (a column sits at the same ring column in
 /// both), else nothing.
-ColumnSpan keptColumns(const std::optional<CacheRegion>& held, const ColumnSpan& baked, const CacheRegion& next,
-                       const SurfaceCacheShape& shape);
+CacheArea keptArea(const std::optional<CacheRegion>& held, const CacheArea& baked, const CacheRegion& next,
+                   const SurfaceCacheShape& shape);
 
-/// One bake: the fine grid's columns to evaluate, then the box means to compute from it (a box
-/// mean reads the fine column before its own), and what is baked after it.
+/// How far a bake reaches beyond what the view needs: along u the way the view grows, along v
+/// either side (a view's swing across the surface).
+struct BakeReach {
+  int64_t columns = 256, rows = 8;
+};
+
+/// One bake: the fine grid's texels to evaluate, then the box means to compute from it (a box
+/// mean reads the fine texels before its own along u and v), and what is baked after it.
 struct BakeStep {
-  ColumnSpan fine, means, baked;
+  CacheArea fine, means, baked;
 };
 /// What to bake so that the box means of `needed` are there, `baked` being there already:
-/// nothing when it is; the columns before or after it otherwise, `lookahead` more than needed
-/// the way it grows; `needed` with `lookahead` either side when it does not touch `baked`.
-/// Within the region's bakeable columns. Bakes are only ever of what a view needs, so a short
-/// run does not pay for a whole region, and every column's means are those a bake of the whole
-/// region gives (the noise is anchored to the ring, not to where a bake starts).
-std::optional<BakeStep> bakeStep(const CacheRegion& region, const ColumnSpan& baked, const ColumnSpan& needed,
-                                 int64_t lookahead, const SurfaceCacheShape& shape);
+/// nothing when it is. Rows first: the rows they lack, `reach.rows` more, over the baked columns
+/// within `reach.columns` of the view's (one side of the rows at a time); then columns: those before or after the baked ones, `reach.columns` more
+/// than needed the way it grows. `needed` alone (rows with their reach) when it does not touch
+/// `baked` (which way the view goes is not known yet). Within the region's bakeable area. Bakes
+/// are only ever of what a view needs, so a short run does not pay for a whole region, and
+/// every texel's box mean is what a bake of the whole region gives (the noise is anchored to
+/// the ring, not to where a bake starts).
+std::optional<BakeStep> bakeStep(const CacheRegion& region, const CacheArea& baked, const CacheArea& needed,
+                                 const BakeReach& reach, const SurfaceCacheShape& shape);
 /// Where column i lives in a ring of `width` columns.
 int64_t ringColumn(int64_t i, int width);
 

@@ -54,7 +54,7 @@ ProbedPoints probeView(const ProbeTriangles& triangles, const Eigen::Isometry3d&
   std::fill(nearest.begin(), nearest.begin() + cells, std::numeric_limits<double>::infinity());
   for (int y = 0; y < side; ++y) {
     for (int x = 0; x < side; ++x) {
-      rays[y * side + x] = {((x + 0.5) * k.width / side - k.cx) / k.fx, ((y + 0.5) * k.height / side - k.cy) / k.fy};
+      rays[y * side + x] = probeRay(x, y, side, k);
     }
   }
   const Eigen::Vector3d camera = T_world_camera.translation();

@@ -28,6 +28,11 @@ struct ProbedPoints {
   int hits = 0;
 };
 
+/// The direction (x, y, 1), camera frame, of the ray through the centre of probe cell (x, y).
+inline Eigen::Vector2d probeRay(int x, int y, int side, const Intrinsics& k) {
+  return {((x + 0.5) * k.width / side - k.cx) / k.fx, ((y + 0.5) * k.height / side - k.cy) / k.fy};
+}
+
 /// The most cells a probe has (32 a side).
 constexpr int kMaxProbeCells = 1024;
 

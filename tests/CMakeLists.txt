@@ -18,7 +18,8 @@ tunnelsim_test(render_tests
   render/test_far_from_origin.cpp
   render/test_surface_cache.cpp
   render/test_view_probe.cpp
-  render/test_gl_workspace.cpp)
+  render/test_gl_workspace.cpp
+  render/test_surface_cache_sewer.cpp)
 tunnelsim_test(sim_tests
   sim/test_px4flow.cpp
   sim/test_px4flow_kernels.cpp

@@ -34,13 +34,20 @@ vec2 reliefNoise(vec2 uv, float footprint) { return fbm(uv, u_m1.y, 3, max(footp
 #if SURFACE_CACHE
 uniform sampler2D u_cache;   // per texel: box means of reflectance, slope (u, v) and slope²
 in vec2 v_cache;             // where v_surface is in it (affine in the position: interpolated exactly)
+#if SHEAR                    // water's second phase has a cache of its own; each phase's texture
+uniform sampler2D u_cache_b; // coordinate is worked out per pixel, so are its caches'
+uniform vec4 u_cache_map, u_cache_map_b;
+#endif
+// A cached surface gets its fields from the caller: the texels at uv.
+#define CACHED(x) , x
+#else
+#define CACHED(x)
 #endif
 
-Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint) {
+Surface surfaceAt(vec2 uv, vec3 n, vec3 t_u, float footprint CACHED(vec4 baked)) {
   Surface s;
   s.slope_var = 0.0;
 #if SURFACE_CACHE
-  vec4 baked = texture(u_cache, v_cache);  // a cached surface does not move: uv is v_surface
   s.rho = baked.x;
   float relief = 1.0;  // the baked slope has the relief's height in it
 #else

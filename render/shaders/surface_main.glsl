@@ -25,8 +25,10 @@ void main() {
 #if SHEAR  // the water slows towards the banks: two phases of its texture, cross-faded
   float xi = min(1.0, abs(v_y) / u_flow.z);
   float deviation = -u_flow.x * (1.0 - u_flow.y) * xi * xi;  // from the centre line's speed
-  Surface a = surfaceAt(v_surface + u_flow_shifts.xy - vec2(deviation * u_flow_phases.x, 0.0), n, t_u, footprint);
-  Surface b = surfaceAt(v_surface + u_flow_shifts.zw - vec2(deviation * u_flow_phases.y, 0.0), n, t_u, footprint);
+  vec2 uv_a = v_surface + u_flow_shifts.xy - vec2(deviation * u_flow_phases.x, 0.0);
+  vec2 uv_b = v_surface + u_flow_shifts.zw - vec2(deviation * u_flow_phases.y, 0.0);
+  Surface a = surfaceAt(uv_a, n, t_u, footprint CACHED(texture(u_cache, uv_a * u_cache_map.xy + u_cache_map.zw)));
+  Surface b = surfaceAt(uv_b, n, t_u, footprint CACHED(texture(u_cache_b, uv_b * u_cache_map_b.xy + u_cache_map_b.zw)));
   float wa = u_flow_phases.z, wb = u_flow_phases.w;
   Surface s;
   // Two independent textures blended keep their contrast only if rescaled: σ·√(wa² + wb²).
@@ -36,7 +38,8 @@ void main() {
   s.n = normalize(wa * a.n + wb * b.n);
   s.slope_var = 0.0;
 #else
-  Surface s = surfaceAt(v_surface, n, t_u, footprint);
+  // A cached surface that moves as one (or not at all) is where the vertices put it: v_cache.
+  Surface s = surfaceAt(v_surface, n, t_u, footprint CACHED(texture(u_cache, v_cache)));
 #endif
 #if FOG  // Beer–Lambert: every light dims over its path to the surface, and then over the view's
   float view_loss = exp(-u_fog * length(v_camera));

@@ -144,53 +144,81 @@ TEST(Renderer, DrawsOnlyTheSurfacesInView) {
 TEST(SurfaceCache, ABakeIsOnlyOfWhatTheViewNeedsAndWhatItNeedsNext) {
   const SurfaceCacheShape shape;
   const CacheRegion region{-140, 1000, -200, 320};
-  const int64_t ahead = 256;
-  // Nothing baked: the view's columns with the lookahead either side, the fine grid one more.
-  const auto first = bakeStep(region, {}, {2000, 2140}, ahead, shape);
+  const BakeReach reach{256, 8};
+  const auto fine = [](const CacheArea& means) {  // a box mean reads the fine texels before its own
+    return CacheArea{{means.columns.begin - 1, means.columns.end}, {means.rows.begin - 1, means.rows.end}};
+  };
+  // Nothing baked: the view's texels (which way it goes is not known yet), a few rows either
+  // side, and the fine grid one column and one row more.
+  const auto first = bakeStep(region, {}, {{2000, 2140}, {100, 240}}, reach, shape);
   ASSERT_TRUE(first);
-  EXPECT_EQ(first->means.begin, 2000 - ahead);
-  EXPECT_EQ(first->means.end, 2140 + ahead);
-  EXPECT_EQ(first->fine.begin, first->means.begin - 1) << "a box mean reads the fine column before its own";
-  EXPECT_EQ(first->fine.end, first->means.end);
-  EXPECT_FALSE(bakeStep(region, first->baked, {2010, 2150}, ahead, shape)) << "held: nothing to bake";
-  // On along +u: the columns past the baked ones, a lookahead further.
-  const auto on = bakeStep(region, first->baked, {2300, 2440}, ahead, shape);
+  EXPECT_EQ(first->means.columns.begin, 2000);
+  EXPECT_EQ(first->means.columns.end, 2140);
+  EXPECT_EQ(first->means.rows.begin, 92);
+  EXPECT_EQ(first->means.rows.end, 248);
+  EXPECT_EQ(first->fine.columns.begin, 1999);
+  EXPECT_EQ(first->fine.rows.begin, 91);
+  EXPECT_FALSE(bakeStep(region, first->baked, {{2010, 2130}, {95, 245}}, reach, shape)) << "held: nothing to bake";
+  // On along +u: the columns past the baked ones, the reach further, over the baked rows.
+  const auto on = bakeStep(region, first->baked, {{2100, 2240}, {100, 240}}, reach, shape);
   ASSERT_TRUE(on);
-  EXPECT_EQ(on->fine.begin, first->baked.end);
-  EXPECT_EQ(on->means.begin, first->baked.end);
-  EXPECT_EQ(on->means.end, 2440 + ahead);
-  EXPECT_EQ(on->baked.begin, first->baked.begin);
+  EXPECT_EQ(on->fine.columns.begin, 2140);
+  EXPECT_EQ(on->means.columns.begin, 2140);
+  EXPECT_EQ(on->means.columns.end, 2240 + reach.columns);
+  EXPECT_EQ(on->means.rows.begin, first->baked.rows.begin);
+  EXPECT_EQ(on->fine.rows.begin, first->baked.rows.begin - 1);
+  EXPECT_EQ(on->baked.columns.begin, 2000);
   // Back along −u: the first baked column's mean is made again over its new fine neighbour.
-  const auto back = bakeStep(region, first->baked, {1700, 1840}, ahead, shape);
+  const auto back = bakeStep(region, first->baked, {{1900, 2040}, {100, 240}}, reach, shape);
   ASSERT_TRUE(back);
-  EXPECT_EQ(back->means.begin, 1700 - ahead);
-  EXPECT_EQ(back->means.end, first->baked.begin + 1);
-  EXPECT_EQ(back->fine.begin, back->means.begin - 1);
-  EXPECT_EQ(back->fine.end, first->baked.begin);
-  // Never past the region's bakeable columns (the ring holds the fine column before the first).
-  const auto edge = bakeStep(region, {}, {region.i0 + 1, region.i0 + 60}, ahead, shape);
+  EXPECT_EQ(back->means.columns.begin, 1900 - reach.columns);
+  EXPECT_EQ(back->means.columns.end, 2001);
+  EXPECT_EQ(back->fine.columns.begin, back->means.columns.begin - 1);
+  EXPECT_EQ(back->fine.columns.end, 2000);
+  // Across v: the rows the view now lacks, over the baked columns; below, the first baked
+  // row's mean again over its new fine row.
+  const auto up = bakeStep(region, first->baked, {{2000, 2140}, {150, 260}}, reach, shape);
+  ASSERT_TRUE(up);
+  EXPECT_EQ(up->means.rows.begin, 248);
+  EXPECT_EQ(up->means.rows.end, 268);
+  EXPECT_EQ(up->fine.rows.begin, 248);
+  EXPECT_EQ(up->means.columns.begin, 2000);
+  const auto down = bakeStep(region, first->baked, {{2000, 2140}, {60, 200}}, reach, shape);
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->means.rows.begin, 52);
+  EXPECT_EQ(down->means.rows.end, 93);
+  EXPECT_EQ(down->fine.rows.begin, 51);
+  EXPECT_EQ(down->fine.rows.end, 92);
+  // Never past the region's bakeable texels (the ring holds the fine column before the first,
+  // the texture the fine row before the first).
+  const auto edge = bakeStep(region, {}, {{region.i0 + 1, region.i0 + 60}, {1, 50}}, reach, shape);
   ASSERT_TRUE(edge);
-  EXPECT_EQ(edge->fine.begin, region.i0);
-  EXPECT_EQ(bakeableColumns(region, shape).end - bakeableColumns(region, shape).begin, shape.width - 1);
+  EXPECT_EQ(edge->fine.columns.begin, region.i0);
+  EXPECT_EQ(edge->fine.rows.begin, 0);
+  const CacheArea bakeable = bakeableArea(region, shape);
+  EXPECT_EQ(bakeable.columns.end - bakeable.columns.begin, shape.width - 1);
+  EXPECT_EQ(bakeable.rows.end - bakeable.rows.begin, region.rows - 1);
+  EXPECT_FALSE(first->baked.holds(fine(first->means))) << "the fine grid reaches before the means";
   EXPECT_EQ(ringColumn(-1, shape.width), shape.width - 1);
   EXPECT_EQ(ringColumn(2 * shape.width + 5, shape.width), 5);
 }
 
-TEST(SurfaceCache, AMovingRegionKeepsTheColumnsItShares) {
+TEST(SurfaceCache, AMovingRegionKeepsTheTexelsItShares) {
   const SurfaceCacheShape shape;
   const CacheRegion held{-140, 1000, -200, 320};
-  const ColumnSpan baked{3000, 4000};
+  const CacheArea baked{{3000, 4000}, {20, 200}};
   CacheRegion next = held;
   next.i0 += 2500;  // on along +u: columns 3501 … held past the new region's start stay
-  EXPECT_EQ(keptColumns(held, baked, next, shape).begin, next.i0 + 1);
-  EXPECT_EQ(keptColumns(held, baked, next, shape).end, baked.end);
+  EXPECT_EQ(keptArea(held, baked, next, shape).columns.begin, next.i0 + 1);
+  EXPECT_EQ(keptArea(held, baked, next, shape).columns.end, baked.columns.end);
+  EXPECT_EQ(keptArea(held, baked, next, shape).rows.begin, baked.rows.begin);
   // Another bucket, other rows, or nothing in common: nothing kept.
   for (const CacheRegion& n : {CacheRegion{-139, held.i0, held.j0, held.rows},
                                CacheRegion{held.bucket, held.i0, held.j0 + 1, held.rows},
-                               CacheRegion{held.bucket, baked.end + 10, held.j0, held.rows}}) {
-    EXPECT_TRUE(keptColumns(held, baked, n, shape).empty());
+                               CacheRegion{held.bucket, baked.columns.end + 10, held.j0, held.rows}}) {
+    EXPECT_TRUE(keptArea(held, baked, n, shape).empty());
   }
-  EXPECT_TRUE(keptColumns(std::nullopt, baked, held, shape).empty());
+  EXPECT_TRUE(keptArea(std::nullopt, baked, held, shape).empty());
 }
 
 TEST(SurfaceCache, AWalkOnABucketsEdgeKeepsItsBucket) {
@@ -210,8 +238,7 @@ TEST(SurfaceCache, AWalkOnABucketsEdgeKeepsItsBucket) {
   const auto next = regionFor(ahead, shape, first);
   ASSERT_TRUE(next);
   EXPECT_EQ(next->bucket, first->bucket);
-  EXPECT_FALSE(keptColumns(first, bakeableColumns(*first, shape), *next, shape).empty())
-      << "it keeps the columns both share";
+  EXPECT_FALSE(keptArea(first, bakeableArea(*first, shape), *next, shape).empty()) << "it keeps the texels both share";
   // Past a whole step from it, the view gets its own bucket.
   ahead.footprint_m = bucketFootprint(first->bucket) * std::exp2(1.1 / 16);
   EXPECT_EQ(regionFor(ahead, shape, first)->bucket, first->bucket + 1);
