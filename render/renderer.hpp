@@ -38,8 +38,8 @@ class Renderer {
   static constexpr double kLampFieldTolerance = 1e-3;
 
   /// Creates its own headless GL context and uploads the scene; throws GlError / SceneError.
-  /// `surface_cache`: a static material seen square on is baked into a texture in its own
-  /// coordinates as the view passes (render/surface_cache.hpp) and each pixel fetches the
+  /// `surface_cache`: each material (flat or curved, seen square on or obliquely; moving water
+  /// in its own frame) is baked into a texture in its own coordinates as the view passes (render/surface_cache.hpp) and each pixel fetches the
   /// means of its footprint from it, instead of evaluating the noise: what lets one sample per
   /// binned pixel keep the fine texture.
   /// `lamp_field_tolerance`: with the surface cache, the tunnel lamps far enough from the view

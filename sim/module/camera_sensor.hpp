@@ -33,9 +33,10 @@ struct CameraOptions {
   /// pixel; 2 draws one sample per 2×2 native pixels (a quarter of the shading work, for
   /// batches: the texture is band-limited to the sample's footprint either way).
   int render_samples_per_binned_px = 4;
-  /// Draw static surfaces seen square on from a surface cache (render/surface_cache.hpp): their
-  /// noise baked once as the view passes, each sample the mean of its footprint. With one sample
-  /// per binned pixel, what keeps the fine texture at a quarter of the shading.
+  /// Draw the surfaces from a surface cache (render/surface_cache.hpp): each material's noise
+  /// baked in its own coordinates as the view passes (flat or curved, square on or oblique;
+  /// moving water in its own frame), each sample the mean of its footprint. With one sample per
+  /// binned pixel, what keeps the fine texture at a quarter of the shading.
   bool surface_cache = false;
   double frame_rate_hz = 400.0;        ///< camera frames per second
   double exposure_s = 0.001;           ///< integration time (fixed, or AEC's starting value)
