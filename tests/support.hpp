@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -52,6 +53,14 @@ inline cv::Mat randomTexture(int rows, int cols, uint64_t seed) {
   cv::RNG rng(seed);
   rng.fill(m, cv::RNG::UNIFORM, 0, 256);
   return m;
+}
+
+/// The RMS of an image's difference from a reference, in the reference's standard deviations
+/// (the texture's contrast): 0 is the same image.
+inline double rmsInReferenceStds(const cv::Mat& image, const cv::Mat& reference) {
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(reference, mean, stddev);
+  return cv::norm(image, reference, cv::NORM_L2) / std::sqrt(double(image.total())) / stddev[0];
 }
 
 }  // namespace tunnelsim::test

@@ -39,13 +39,6 @@ cv::Mat binnedFloor(const Scene& scene, int samples, bool cache, const Eigen::Is
   return binned;
 }
 
-/// RMS of the difference against the reference's std: 0 is the same image.
-double relativeRms(const cv::Mat& a, const cv::Mat& reference) {
-  cv::Scalar mean, stddev;
-  cv::meanStdDev(reference, mean, stddev);
-  return cv::norm(a, reference, cv::NORM_L2) / std::sqrt(double(a.total())) / stddev[0];
-}
-
 /// The LEDs beside the lens, and a tunnel lamp 3 m along the ceiling: grazing light on the
 /// relief.
 Lighting ledsAndALamp(const Eigen::Isometry3d& T) {
@@ -71,9 +64,9 @@ TEST(SurfaceCache, ABinnedPixelOfTheCacheIsWhatEveryNativePixelBinnedGives) {
   const Eigen::Isometry3d T = overTheFloor(20.0);
   for (const Lighting& light : {Lighting{1.0, {}, std::nullopt}, ledsAndALamp(T)}) {
     const cv::Mat reference = binnedFloor(scene, 4, false, T, light);  // every native pixel
-    const double cached = relativeRms(binnedFloor(scene, 1, true, T, light), reference);
-    const double plain = relativeRms(binnedFloor(scene, 1, false, T, light), reference);
-    const double batches_before = relativeRms(binnedFloor(scene, 2, false, T, light), reference);
+    const double cached = test::rmsInReferenceStds(binnedFloor(scene, 1, true, T, light), reference);
+    const double plain = test::rmsInReferenceStds(binnedFloor(scene, 1, false, T, light), reference);
+    const double batches_before = test::rmsInReferenceStds(binnedFloor(scene, 2, false, T, light), reference);
     // Measured: 0.203–0.205 cached (0.197–0.199 with the fine grid at a quarter pixel), 0.395–0.399
     // plain, 0.203–0.205 with 2×2 samples.
     EXPECT_LT(cached, 0.25) << "one cached sample per binned pixel against 16 native pixels binned";
@@ -118,7 +111,7 @@ TEST(SurfaceCache, AViewReachedByWalkingIsTheViewBakedAfresh) {
     const cv::Mat a = walked.render(T, light).radiance;
     if (step < 40 || step % 2) continue;  // the second region's whole length, every 10 cm
     Renderer fresh(scene, k, 0.02, 500.0, GlBackend::Auto, true);
-    worst = std::max(worst, relativeRms(a, fresh.render(T, light).radiance));
+    worst = std::max(worst, test::rmsInReferenceStds(a, fresh.render(T, light).radiance));
     ++compared;
   }
   EXPECT_EQ(compared, 21);

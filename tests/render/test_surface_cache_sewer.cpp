@@ -48,21 +48,15 @@ cv::Mat binned(const Scene& scene, int samples, bool cache, const Eigen::Isometr
   return out;
 }
 
-double relativeRms(const cv::Mat& a, const cv::Mat& reference) {
-  cv::Scalar mean, stddev;
-  cv::meanStdDev(reference, mean, stddev);
-  return cv::norm(a, reference, cv::NORM_L2) / std::sqrt(double(a.total())) / stddev[0];
-}
-
 struct Errors {
   double cached, two_by_two, plain;
 };
 /// Each way of drawing the view against every native pixel rendered and binned.
 Errors against(const Scene& scene, const Eigen::Isometry3d& T, const Lighting& light, double t) {
   const cv::Mat reference = binned(scene, 4, false, T, light, t);
-  return {relativeRms(binned(scene, 1, true, T, light, t), reference),
-          relativeRms(binned(scene, 2, false, T, light, t), reference),
-          relativeRms(binned(scene, 1, false, T, light, t), reference)};
+  return {test::rmsInReferenceStds(binned(scene, 1, true, T, light, t), reference),
+          test::rmsInReferenceStds(binned(scene, 2, false, T, light, t), reference),
+          test::rmsInReferenceStds(binned(scene, 1, false, T, light, t), reference)};
 }
 
 /// The flat cache's promise (SurfaceCache.ABinnedPixelOfTheCacheIsWhatEveryNativePixelBinnedGives:
