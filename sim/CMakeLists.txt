@@ -11,6 +11,7 @@ add_library(tunnelsim_sim
   module/px4flow.cpp
   module/px4flow_avx2.cpp
   module/px4flow_i2c.cpp
+  module/px4flow_gyro.cpp
   module/klt_flow.cpp
   module/lidar.cpp
   module/gyro.cpp

@@ -62,7 +62,7 @@ void bind(Binder& b, Px4FlowOptions& p) {
   b.doc("BFLOW_V_THLD: a tile's best SAD must be below it").field("value_threshold", p.value_threshold, Bounds::atLeast(0));
   b.doc("BFLOW_GYRO_COM").field("gyro_compensation", p.gyro_compensation);
   b.doc("GYRO_COMP_THR, rad/s").field("gyro_compensation_threshold", p.gyro_compensation_threshold, Bounds::atLeast(0));
-  b.doc("LENS_FOCAL_LEN").field("focal_length_mm", p.focal_length_mm, Bounds::positive());
+  b.doc("LENS_FOCAL_LEN: the firmware's focal length in pixels is this × (1000/24) in its own float arithmetic (6 µm pixels, binned 4×)").field("focal_length_mm", p.focal_length_mm, Bounds::positive());
   b.doc("The firmware reads the gyro at the top of its main loop, before it waits for the next frame: this long after the previous frame arrived (compute_flow, the integral, the I2C buffer). An estimate: under one 400 Hz frame period, since the firmware keeps 400 Hz.").field("gyro_read_after_frame_us", p.gyro_read_after_frame_us, Bounds::between(0, 100000));
 }
 
@@ -137,8 +137,8 @@ void requireSetting(Binder& b, const std::string& key, double value, const std::
 }  // namespace
 
 void bind(Binder& b, GyroOptions& g) {
-  b.doc("white noise σ per frame sample").field("noise_rad_s", g.noise_rad_s, Bounds::atLeast(0));
-  b.doc("constant bias, camera frame").field("bias_rad_s", g.bias_rad_s);
+  b.doc("white noise σ per read (rad/s, before the register rounds it to digits)").field("noise_rad_s", g.noise_rad_s, Bounds::atLeast(0));
+  b.doc("constant bias, camera frame (rad/s). The firmware learns a constant offset and removes it, with a time constant of 10,000 reads (25 s at 400 Hz); a board up for `faults.px4flow.boot_time_s` before the run has learnt it for that long.").field("bias_rad_s", g.bias_rad_s);
   b.doc("reported gyro temperature").field("temperature_degc", g.temperature_degc, Bounds::between(-40, 85));
   b.doc("GYRO_SENS_DPS (the firmware's 250, 500 or 2000 dps): the L3GD20 then reads at most 32767 digits of 8.75, 17.5 or 70 mdps, 1.147 × the setting.").field("range_dps", g.range_dps);
   b.doc("The L3GD20's output data rate and low-pass bandwidth as the firmware sets them (760 Hz, 30 Hz): its output lags a changing rate by about 1/(2π·30 Hz) ≈ 5 ms. 0: the true rate.").field("output_rate_hz", g.output_rate_hz, Bounds::between(0, 10000));

@@ -1,6 +1,7 @@
 #pragma once
-// The PX4Flow's L3GD20 gyro: the true rotation rate plus bias, white noise and faults, clipped
-// to the full scale of its range setting.
+// The PX4Flow's L3GD20 gyro: the true rotation rate plus bias, white noise and faults, in the
+// chip's own axes as its output registers hold it (signed digits, saturating at int16). The
+// firmware's reading of those registers is sim/module/px4flow_gyro.hpp.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <random>
 
 #include "sim/module/faults.hpp"
-#include "sim/module/flow_method.hpp"
 
 namespace tunnelsim::sim {
 
@@ -23,8 +23,21 @@ struct GyroOptions {
   /// 30 Hz): its output lags a changing rate by about 1/(2π·30 Hz) ≈ 5 ms. 0: the true rate.
   double output_rate_hz = 760.0;
   double bandwidth_hz = 30.0;
+  /// One digit of the output registers at range_dps (8.75, 17.5 or 70 mdps), in rad/s.
+  double digit_rad_s() const;
   double fullScale_rad_s() const;
 };
+
+/// The L3GD20's OUT_X, OUT_Y and OUT_Z registers: two's complement digits in the chip's axes.
+struct GyroRegisters {
+  int16_t x = 0, y = 0, z = 0;
+};
+
+/// A rate in the camera frame (x along the image's rows, y down its columns, z the optical axis:
+/// the frame the flow is measured in) as the chip's axes see it on the PX4Flow board. The
+/// firmware's main loop undoes it (flow x = chip y, flow y = −chip x), so the board's mounting is
+/// that mapping's inverse.
+Eigen::Vector3d chipFromCamera(const Eigen::Vector3d& camera_rad_s);
 
 /// The L3GD20's output register: the true rate sampled at output_rate_hz through a one-pole
 /// low-pass at bandwidth_hz (the datasheet gives the cut-off, not the order: one pole is our
@@ -53,8 +66,12 @@ class GyroOutputFilter {
 class Gyro {
  public:
   Gyro(GyroOptions options, GyroFaults faults, uint64_t seed);
-  /// The rates the firmware reads with the frame at t, for a true rate in the camera frame.
-  GyroRates read(double t_s, const Eigen::Vector3d& true_rad_s);
+  /// The output registers the firmware reads at t, for a true rate in the camera frame: rate,
+  /// bias and noise in digits, rounded to the nearest (the datasheet gives the sensitivity, not
+  /// the rounding: nearest is our assumption; the noise is 13 digits, so it does not show).
+  GyroRegisters read(double t_s, const Eigen::Vector3d& true_rad_s);
+  /// The registers for a steady rate, with the bias and without noise or faults.
+  GyroRegisters steady(const Eigen::Vector3d& true_rad_s) const;
 
  private:
   GyroOptions o_;

@@ -34,6 +34,10 @@ float clampFlow(float v, int search) {
 
 }  // namespace
 
+float px4flowFocalLengthPx(float focal_length_mm) {
+  return focal_length_mm * (1000.0f / 24.0f);
+}
+
 uint32_t px4flowComputeDiff(const uint8_t* image, int x, int y, int row) {
   const int off = (y + 2) * row + (x + 2);
   uint32_t acc = 0;
@@ -176,13 +180,15 @@ FlowOutput px4flowComputeFlow(const uint8_t* image1, const uint8_t* image2, cons
   out.flow_x_px = hist_x;
   out.flow_y_px = hist_y;
   if (o.gyro_compensation) {
-    const float focal_px = o.focal_length_mm / (4.0f * 6.0f) * 1000.0f;
-    const float dt_s = float(dt_us) / 1000000.0f;
+    // `hist + rate · (dt / 1e6) · f_px`, as the M4F build computes it: f_px · 1e-6 · rate
+    // rounded at each step, then one fused multiply-add of dt onto the mean.
+    const float px_per_rad_us = px4flowFocalLengthPx(o.focal_length_mm) * 1e-6f;
+    const float dt = float(dt_us);
     if (std::fabs(gyro.y) > o.gyro_compensation_threshold) {
-      out.flow_x_px = clampFlow(hist_x + gyro.y * dt_s * focal_px, S);
+      out.flow_x_px = clampFlow(std::fma(dt, px_per_rad_us * gyro.y, hist_x), S);
     }
     if (std::fabs(gyro.x) > o.gyro_compensation_threshold) {
-      out.flow_y_px = clampFlow(hist_y - gyro.x * dt_s * focal_px, S);
+      out.flow_y_px = clampFlow(std::fma(-dt, px_per_rad_us * gyro.x, hist_y), S);
     }
   }
   out.quality = static_cast<uint8_t>(meancount * 255 / (G::kNumBlocks * G::kNumBlocks));

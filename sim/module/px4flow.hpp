@@ -25,6 +25,10 @@ struct Px4FlowOptions {
   int gyro_read_after_frame_us = 1500;
 };
 
+/// LENS_FOCAL_LEN in binned pixels (4 × 6 µm), as the firmware build computes `f / (4 · 6) · 1000`:
+/// one multiply by the float nearest 1000/24 (its compiler folds the divide and the multiply).
+float px4flowFocalLengthPx(float focal_length_mm);
+
 /// The firmware's frame geometry: 64×64 frames, 8×8 tiles on a 5×5 grid.
 struct Px4FlowGeometry {
   static constexpr int kFrameSize = 64;
@@ -67,7 +71,8 @@ enum class Px4FlowKernel {
 Px4FlowKernel px4flowResolveKernel(Px4FlowKernel kernel, const Px4FlowOptions& options);
 const char* px4flowKernelName(Px4FlowKernel kernel);
 
-/// One compute_flow call on two 64×64 8-bit frames (image1 = previous, image2 = current).
+/// One compute_flow call on two 64×64 8-bit frames (image1 = previous, image2 = current);
+/// `gyro` in the flow's axes, `dt_us` the camera's interval between the two images.
 FlowOutput px4flowComputeFlow(const uint8_t* image1, const uint8_t* image2, const GyroRates& gyro,
                               uint32_t dt_us, const Px4FlowOptions& options,
                               Px4FlowDetail* detail = nullptr, Px4FlowKernel kernel = Px4FlowKernel::Best);

@@ -1,6 +1,6 @@
 #pragma once
-// The PX4Flow board as its logger sees it: the flow firmware, the integral frame behind its I2C
-// register, its uint32 microsecond boot clock, and resets.
+// The PX4Flow board as its logger sees it: the flow firmware with its gyro read, the integral
+// frame behind its I2C register, its uint32 microsecond boot clock, and resets.
 
 #include <cstdint>
 #include <memory>
@@ -9,6 +9,7 @@
 #include "sim/module/faults.hpp"
 #include "sim/module/klt_flow.hpp"
 #include "sim/module/px4flow.hpp"
+#include "sim/module/px4flow_gyro.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 
 namespace tunnelsim::sim {
@@ -25,15 +26,23 @@ std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& options);
 
 class Px4FlowBoard {
  public:
-  Px4FlowBoard(FlowOptions flow, int16_t gyro_temperature_centi_degc, Px4FlowFaults faults);
+  /// `gyro`: its range setting (GYRO_SENS_DPS) and the temperature the board reports.
+  Px4FlowBoard(FlowOptions flow, const GyroOptions& gyro, Px4FlowFaults faults);
 
   /// Whether the board runs at t: false from a reset until it has booted again.
   bool up(int64_t t_us) const;
   /// True once, for the first time asked at or after a reset's end: the camera restarts then.
   bool rebootedBy(int64_t t_us);
-  /// One camera frame at run time t: compute_flow against the previous frame it received, then
-  /// update_TX_buffer stamped with the board's clock.
-  FlowOutput onFrame(int64_t t_us, const cv::Mat& frame, const GyroRates& gyro);
+  /// When the main loop that waits for the frame at t read the gyro: at its top, soon after the
+  /// last frame the board received (across a frame the DMA lost, it waited for two).
+  int64_t gyroReadTime_us(int64_t t_us) const;
+  /// One camera frame at run time t, with the gyro registers the main loop read before it:
+  /// gyro_read, compute_flow against the previous frame it received (over the camera's interval
+  /// between the two), then update_TX_buffer stamped with the board's clock.
+  FlowOutput onFrame(int64_t t_us, const cv::Mat& frame, const GyroRegisters& gyro);
+  /// A board up since before the run (Px4FlowFaults::boot_time_s) has read its gyro at rest once
+  /// a frame all that while: its offsets settled on `at_rest`.
+  void settleGyro(const GyroRegisters& at_rest, double frame_rate_hz);
   /// A read of register 0x16 (see IntegralAccumulator::beginRead).
   I2cIntegralFrame beginRead() { return integral_.beginRead(); }
   void endRead(int bytes) { integral_.endRead(bytes); }
@@ -42,8 +51,10 @@ class Px4FlowBoard {
 
  private:
   FlowOptions flow_options_;
+  double gyro_range_dps_;
   Px4FlowFaults faults_;
   std::unique_ptr<FlowMethod> flow_;
+  Px4FlowGyroRead gyro_read_;
   IntegralAccumulator integral_;
   int64_t power_up_us_;           ///< run time of the last power-up (negative: before the run)
   int64_t last_frame_us_ = 0;     ///< run time of the last frame the firmware received

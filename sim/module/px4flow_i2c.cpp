@@ -1,5 +1,7 @@
 #include "sim/module/px4flow_i2c.hpp"
 
+#include "sim/module/px4flow.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -15,7 +17,7 @@ int16_t armFloatToInt16(float value) {
 }
 
 void IntegralAccumulator::onFrame(uint32_t now_us, const FlowOutput& flow, const GyroRates& gyro) {
-  const float focal_px = focal_length_mm_ / (4.0f * 6.0f) * 1000.0f;
+  const float focal_px = px4flowFocalLengthPx(focal_length_mm_);
   if (stop_accumulation_) {
     integration_timespan_ = 0;
     accumulated_flow_x_ = accumulated_flow_y_ = 0;
@@ -27,15 +29,16 @@ void IntegralAccumulator::onFrame(uint32_t now_us, const FlowOutput& flow, const
   if (flow.quality > 0) {  // quality-0 frames are left out of sums and of the timespan
     const uint32_t delta = now_us - last_time_;
     integration_timespan_ += delta;
-    // Milliradians, as the firmware accumulates them (axes swapped: x flow is rotation about y).
-    accumulated_flow_x_ += flow.flow_y_px * 1000.0f / focal_px * 1.0f;
-    accumulated_flow_y_ += flow.flow_x_px * 1000.0f / focal_px * -1.0f;
-    // `acc += rate * dt * 0.001f`: arm-none-eabi-gcc -O3 (the firmware's flags, GNU C's default
-    // -ffp-contract=fast) emits VMUL then VFMA for it, one rounding fewer than a multiply-add.
+    // Milliradians, as the firmware accumulates them (axes swapped: x flow is rotation about y;
+    // `· -1.0f` is the build's subtraction).
+    accumulated_flow_x_ += flow.flow_y_px * 1000.0f / focal_px;
+    accumulated_flow_y_ -= flow.flow_x_px * 1000.0f / focal_px;
+    // `acc += rate * dt * 0.001f`, as the M4F build computes it: rate · 0.001f rounded, then one
+    // fused multiply-add of dt onto the sum.
     const float dt = float(delta);
-    accumulated_gyro_x_ = std::fma(gyro.x * dt, 0.001f, accumulated_gyro_x_);
-    accumulated_gyro_y_ = std::fma(gyro.y * dt, 0.001f, accumulated_gyro_y_);
-    accumulated_gyro_z_ = std::fma(gyro.z * dt, 0.001f, accumulated_gyro_z_);
+    accumulated_gyro_x_ = std::fma(dt, gyro.x * 0.001f, accumulated_gyro_x_);
+    accumulated_gyro_y_ = std::fma(dt, gyro.y * 0.001f, accumulated_gyro_y_);
+    accumulated_gyro_z_ = std::fma(dt, gyro.z * 0.001f, accumulated_gyro_z_);
     ++accumulated_framecount_;
     accumulated_quality_ = static_cast<uint16_t>(accumulated_quality_ + flow.quality);
   }

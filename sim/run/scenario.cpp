@@ -159,7 +159,7 @@ struct Scenario::ModuleRun {
         gyro_output(c.module.gyro),
         lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar"),
               streamSeed(c.seed, "lidar/glints")),
-        board(c.module.flow, static_cast<int16_t>(std::lround(c.module.gyro.temperature_degc * 100)), c.faults.px4flow),
+        board(c.module.flow, c.module.gyro, c.faults.px4flow),
         reads(c.module.readout_rate_hz, c.module.logger_clock_ppm, c.faults.i2c, streamSeed(c.seed, "faults/i2c")),
         flashes(c.faults.camera.flash_rate_hz, c.faults.camera.flash_s, streamSeed(c.seed, "faults/flash")),
         drop_rng(streamSeed(c.seed, "faults/frame_drop")),
@@ -168,11 +168,12 @@ struct Scenario::ModuleRun {
         lidar_us(periodUs(c.module.lidar.rate_hz)),
         accelerometer(accelerometerOf(c), streamSeed(c.seed, "imu")),
         imu_us(c.module.imu.enabled ? periodUs(c.module.imu.rate_hz) : 0),
-        next_imu_us(imu_us) {}
+        next_imu_us(imu_us) {
+    board.settleGyro(gyro.steady(Eigen::Vector3d::Zero()), c.module.camera.frame_rate_hz);
+  }
   cv::RNG camera_rng;
   Gyro gyro;
   GyroOutputFilter gyro_output;
-  int64_t last_frame_us = 0;  ///< the previous frame's arrival: the firmware reads the gyro after it
   LidarLite lidar;
   Px4FlowBoard board;
   ReadSchedule reads;
@@ -234,14 +235,13 @@ void Scenario::captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times) 
   camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), module.camera_rng,
                   module.frame);
   const auto t2 = Clock::now();
-  // The firmware read the gyro's register at the top of the loop that waited for this frame.
-  const int64_t read_us = std::min(t_us, module.last_frame_us + config_.module.flow.px4flow.gyro_read_after_frame_us);
-  module.last_frame_us = t_us;
-  const double t_read = read_us * 1e-6;
-  const Eigen::Vector3d omega =
-      module.gyro_output.at(t_read, [this](double s) { return trajectory_->omega_camera(s); });
-  const GyroRates rates = module.gyro.read(t_read, omega);
-  if (!module.dropped(module.drop_rng)) module.valid_frames += module.board.onFrame(t_us, module.frame, rates).quality > 0;
+  if (!module.dropped(module.drop_rng)) {
+    const double t_read = module.board.gyroReadTime_us(t_us) * 1e-6;
+    const Eigen::Vector3d omega =
+        module.gyro_output.at(t_read, [this](double s) { return trajectory_->omega_camera(s); });
+    const GyroRegisters gyro = module.gyro.read(t_read, omega);
+    module.valid_frames += module.board.onFrame(t_us, module.frame, gyro).quality > 0;
+  }
   const auto t3 = Clock::now();
   times.render_s += seconds(t0, t1);
   times.camera_s += seconds(t1, t2);

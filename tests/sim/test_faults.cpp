@@ -125,7 +125,7 @@ TEST(Faults, AReadTakesItsBitsOnTheBus) {
   EXPECT_EQ(transferDuration_us(28, 100000), 2790);  // longer than a 2.5 ms frame
 }
 
-TEST(Faults, GyroSaturatesAtItsFullScaleSticksAndStepsItsBias) {
+TEST(Faults, GyroSaturatesItsRegistersSticksAndStepsItsBias) {
   GyroOptions o;
   o.noise_rad_s = 0;
   GyroFaults f;
@@ -136,20 +136,21 @@ TEST(Faults, GyroSaturatesAtItsFullScaleSticksAndStepsItsBias) {
   Gyro gyro(o, f, 1);
   const double full_scale = 286.7 * M_PI / 180;  // 32767 × 8.75 mdps at the firmware's 250 dps
   EXPECT_NEAR(o.fullScale_rad_s(), full_scale, 1e-3);
-  const GyroRates spun = gyro.read(0.0, {10.0, -10.0, 1.0});
-  EXPECT_FLOAT_EQ(spun.x, float(o.fullScale_rad_s()));
-  EXPECT_FLOAT_EQ(spun.y, -float(o.fullScale_rad_s()));
-  EXPECT_FLOAT_EQ(spun.z, 1.0f);
-  EXPECT_FLOAT_EQ(gyro.read(1.2, {0.0, 0.0, 0.0}).z, float(o.fullScale_rad_s()));
-  EXPECT_FLOAT_EQ(gyro.read(1.6, {0.0, 0.0, 0.0}).z, 0.0f);
-  EXPECT_FLOAT_EQ(gyro.read(1.9, {0.0, 0.0, 0.0}).y, 0.0f);
-  EXPECT_FLOAT_EQ(gyro.read(2.1, {0.0, 0.0, 0.0}).y, 0.1f);
+  // Camera (10, 10, 1) rad/s is chip (−10, 10, 1): both ends of int16, and 1 rad/s in digits.
+  const GyroRegisters spun = gyro.read(0.0, {10.0, 10.0, 1.0});
+  EXPECT_EQ(spun.x, -32768);
+  EXPECT_EQ(spun.y, 32767);
+  EXPECT_EQ(spun.z, 6548);  // 1 / (8.75 mdps in rad/s) = 6548.05
+  EXPECT_EQ(gyro.read(1.2, {0.0, 0.0, 0.0}).z, 32767);  // stuck: the register's top
+  EXPECT_EQ(gyro.read(1.6, {0.0, 0.0, 0.0}).z, 0);
+  EXPECT_EQ(gyro.read(1.9, {0.0, 0.0, 0.0}).x, 0);
+  EXPECT_EQ(gyro.read(2.1, {0.0, 0.0, 0.0}).x, -655);  // camera y 0.1 rad/s = chip x −654.8 digits
 }
 
 TEST(Faults, BoardClockWrapsAsTheFirmwaresUint32) {
   Px4FlowFaults f;
   f.boot_time_s = 4294.0;  // 0.967 s before the wrap
-  Px4FlowBoard board({}, 2500, f);
+  Px4FlowBoard board({}, GyroOptions{}, f);
   EXPECT_EQ(board.clock_us(0), 4294000000u);
   EXPECT_EQ(board.clock_us(1'000'000), uint32_t(4295000000ull - (1ull << 32)));
 }
@@ -158,7 +159,7 @@ TEST(Faults, RebootRestartsTheBoardsCountersAndClock) {
   Px4FlowFaults f;
   f.reboot_at_s = 1.0;
   f.reboot_s = 0.5;
-  Px4FlowBoard board({}, 2500, f);
+  Px4FlowBoard board({}, GyroOptions{}, f);
   EXPECT_TRUE(board.up(999'999));
   EXPECT_FALSE(board.up(1'000'000));
   EXPECT_FALSE(board.up(1'499'999));

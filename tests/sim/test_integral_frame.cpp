@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 
 #include "sim/module/px4flow_i2c.hpp"
@@ -41,24 +42,36 @@ TEST(IntegralFrame, AccumulatesMilliradiansAndScalesByTenAsTheFirmwareDoes) {
   EXPECT_EQ(armFloatToInt16(8.0f / kFocalPx * 10000.0f), 119);  // the other way, for the record
 }
 
-TEST(IntegralFrame, GyroIntegralFusesTheMultiplyAddAsTheFirmwareBuildDoes) {
-  // arm-none-eabi-gcc -O3 -mfpu=fpv4-sp-d16 compiles `acc += rate * dt * 0.001f` to VMUL +
-  // VFMA. Find a rate whose fused and unfused sums differ in float after 40 frames, and check
-  // the accumulator follows the fused one (to the LSB the int16 keeps).
-  for (float rate = 0.1234f; rate < 2.0f; rate += 0.0173f) {
-    float fused = 0, unfused = 0;
-    for (int k = 0; k < 40; ++k) {
-      fused = std::fma(rate * 2500.0f, 0.001f, fused);
-      volatile float product = rate * 2500.0f * 0.001f;  // rounded before the add
-      unfused = unfused + product;
-    }
-    if (armFloatToInt16(fused * 10.0f) == armFloatToInt16(unfused * 10.0f)) continue;
+// The cases below are the Cortex-M4F build of the firmware's i2c.c (its own flags), run under
+// QEMU: see docs/px4flow_emulation.md. Each separates the board's arithmetic from the source's.
+
+float fromBits(uint32_t bits) { return std::bit_cast<float>(bits); }
+
+TEST(IntegralFrame, GyroIntegralIsOneFusedMultiplyAddOfRateAndTheIntervalInMilliseconds) {
+  // The build computes `acc += rate * dt * 0.001f` as fma(float(dt), rate · 0.001f, acc): one
+  // quality-255 frame after a fresh accumulator, then a read. Rounding rate · dt first (the
+  // source's order) gives 56, −62 and 130.
+  struct Case {
+    uint32_t rate_bits;
+    uint32_t dt_us;
+    int16_t integral;
+  };
+  for (const Case c : {Case{0x400f5c28, 2500, 55}, Case{0xbfea2576, 3444, -63}, Case{0x4014186c, 5618, 129}}) {
     IntegralAccumulator acc;
-    for (int k = 1; k <= 40; ++k) acc.onFrame(2500 * k, {0.0f, 0.0f, 255}, {0.0f, 0.0f, rate});
-    EXPECT_EQ(acc.read().gyro_z_rate_integral, armFloatToInt16(fused * 10.0f)) << "rate " << rate;
-    return;
+    acc.onFrame(c.dt_us, {0.0f, 0.0f, 255}, {0.0f, fromBits(c.rate_bits), 0.0f});
+    EXPECT_EQ(acc.read().gyro_y_rate_integral, c.integral) << std::hex << c.rate_bits << std::dec << ", " << c.dt_us;
   }
-  GTEST_SKIP() << "no rate in the sweep separates fused from unfused";
+}
+
+TEST(IntegralFrame, FlowIntegralUsesTheFocalLengthInPixelsAsTheBuildRoundsIt) {
+  // 25 mm is 1041.66675 px on the board (1041.66663 rounded once): 0.3125 px is 2.9999998 in
+  // mrad × 10, truncated to 2 (3 with the once-rounded focal length). 2.8 mm likewise: 5, not 6.
+  IntegralAccumulator long_lens(25.0f);
+  long_lens.onFrame(2500, {0.0f, 0.3125f, 255}, {});
+  EXPECT_EQ(long_lens.read().pixel_flow_x_integral, 2);
+  IntegralAccumulator wide_lens(2.8f);
+  wide_lens.onFrame(2500, {0.0f, fromBits(0x3d8f5c29), 255}, {});  // 0.07 px
+  EXPECT_EQ(wide_lens.read().pixel_flow_x_integral, 5);
 }
 
 TEST(IntegralFrame, ArmConversionWrapsPastInt16) {

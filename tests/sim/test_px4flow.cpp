@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <opencv2/imgproc.hpp>
 #include <set>
+#include <vector>
 
 #include "sim/module/px4flow.hpp"
 #include "support.hpp"
@@ -210,7 +212,7 @@ TEST(Px4Flow, GyroCompensationAddsRotationAboveThresholdAndClamps) {
   auto [a, b] = shiftedPair(2, 1);
   Px4FlowOptions o;
   o.gyro_compensation = true;
-  const float f = 16.0f / 24.0f * 1000.0f;
+  const float f = px4flowFocalLengthPx(16.0f);
   // 1 rad/s about y over 2.5 ms is 1.667 px of x flow; x rate 0.005 is below the 0.01 threshold.
   FlowOutput out = flow(a, b, o, nullptr, {0.005f, 1.0f, 0.0f});
   EXPECT_FLOAT_EQ(out.flow_x_px, 2.0f + 1.0f * 0.0025f * f);
@@ -220,6 +222,48 @@ TEST(Px4Flow, GyroCompensationAddsRotationAboveThresholdAndClamps) {
   EXPECT_EQ(out.flow_y_px, 8.5f);
   out = flow(a, b, {}, nullptr, {-20.0f, 20.0f, 0.0f});  // off by default
   EXPECT_EQ(out.flow_x_px, 2.0f);
+}
+
+float fromBits(uint32_t bits) { return std::bit_cast<float>(bits); }
+
+// The pinned values below are the Cortex-M4F build of the firmware's flow.c (its own flags),
+// run under QEMU: see docs/px4flow_emulation.md.
+
+TEST(Px4Flow, FocalLengthInPixelsIsTheBuildsFloat) {
+  // `focal_length_mm / (4 · 6 µm) · 1000` folded to mm · (1000/24): 1 ulp off the value rounded
+  // once at 2.8, 3.6 and 25 mm (116.666664, 149.999985, 1041.66663 the other way).
+  EXPECT_EQ(px4flowFocalLengthPx(2.8f), fromBits(0x42e95556));  // 116.666672
+  EXPECT_EQ(px4flowFocalLengthPx(3.6f), 150.0f);
+  EXPECT_EQ(px4flowFocalLengthPx(16.0f), fromBits(0x4426aaab));  // 666.666687
+  EXPECT_EQ(px4flowFocalLengthPx(25.0f), fromBits(0x44823556));  // 1041.66675
+}
+
+TEST(Px4Flow, GyroCompensationIsTheBoardsArithmeticAtSeveralLenses) {
+  // A smooth pattern moved by (−1, −2) px, so every tile matches, with rates over both
+  // thresholds. The source's order (rate · dt/1e6 · f_px, then the add) is 1 ulp off in these.
+  std::vector<uint8_t> a(N * N), b(N * N);
+  auto pattern = [](int x, int y) { return uint8_t((x * x * 7 + y * 13 + x * y * 3) % 251); };
+  for (int y = 0; y < N; ++y) {
+    for (int x = 0; x < N; ++x) a[y * N + x] = pattern(x, y), b[y * N + x] = pattern(x + 1, y + 2);
+  }
+  struct Case {
+    uint32_t rate_x, rate_y, dt_us;
+    float lens_mm;
+    uint32_t flow_x, flow_y;
+  };
+  for (const Case& c : {Case{0xbfd425cb, 0xbf86c0c6, 7410, 3.6f, 0xc00ae395, 0xbe21955e},
+                        Case{0xbe8e12e5, 0x3eb1c373, 6902, 6.0f, 0xbecd44e5, 0xbfc2b681},
+                        Case{0xbf5cfa5f, 0x3f181cc2, 6569, 8.0f, 0x3e9a268e, 0xbde10df2},
+                        Case{0xbfff3cb1, 0x3ff26963, 2500, 8.0f, 0x3f1404f9, 0xbead35b4}}) {
+    Px4FlowOptions o;
+    o.gyro_compensation = true;
+    o.focal_length_mm = c.lens_mm;
+    const FlowOutput out = px4flowComputeFlow(a.data(), b.data(), {fromBits(c.rate_x), fromBits(c.rate_y), 0.0f},
+                                              c.dt_us, o);
+    EXPECT_EQ(out.quality, 255);
+    EXPECT_EQ(out.flow_x_px, fromBits(c.flow_x)) << c.lens_mm << " mm, " << c.dt_us << " us";
+    EXPECT_EQ(out.flow_y_px, fromBits(c.flow_y)) << c.lens_mm << " mm, " << c.dt_us << " us";
+  }
 }
 
 TEST(Px4Flow, FirstFrameOnlyPrimes) {
