@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 
 #include "estimator/estimators.hpp"
@@ -15,6 +16,7 @@
 #include "sim/config/scenario_yaml.hpp"
 #include "render/gl_workspace.hpp"
 #include "sim/run/scenario.hpp"
+#include "sim/module/lens.hpp"
 #include "sim/module/px4flow.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 #include "sim/random.hpp"
@@ -102,6 +104,30 @@ void BM_CameraCapture(benchmark::State& state) {
     benchmark::DoNotOptimize(frame.data);
   }
 }
+
+/// The lens on the lit view: focused 40 % short of the floor (blur circles of about 4 binned
+/// pixels, 16 samples at the default 4 samples a binned pixel) and the cos⁴ fall-off; `samples`
+/// per binned pixel (1: a batch's draw, the view area-averaged to it).
+void BM_Lens(benchmark::State& state, int samples) {
+  const sim::Scenario& s = *g->lit;
+  const render::RenderedView view = g->lit->view(1.0, 40).native;
+  sim::CameraOptions camera = s.config().module.camera;
+  camera.focus_m = 0.6 * view.depth_m.at<float>(view.depth_m.rows / 2, view.depth_m.cols / 2);
+  camera.natural_vignetting = true;
+  const int side = view.radiance.rows * samples / camera.render_samples_per_binned_px;
+  cv::Mat radiance, depth, work;
+  cv::resize(view.radiance, radiance, cv::Size(side, side), 0, 0, cv::INTER_AREA);
+  cv::resize(view.depth_m, depth, cv::Size(side, side), 0, 0, cv::INTER_AREA);
+  const double binned_f = camera.focal_length_mm * 1e3 / (camera.binning * camera.pixel_pitch_um);
+  sim::LensOptics lens(camera, render::Intrinsics::centred(side, binned_f * samples), samples);
+  for (auto _ : state) {
+    radiance.copyTo(work);
+    lens.apply(work, depth);
+    benchmark::DoNotOptimize(work.data);
+  }
+}
+void BM_LensNative(benchmark::State& state) { BM_Lens(state, 4); }
+void BM_LensBatch(benchmark::State& state) { BM_Lens(state, 1); }
 
 /// The camera's floor: one pass over the radiance samples and the 64×64 noise draws, the
 /// least any capture must do.
@@ -268,6 +294,8 @@ constexpr FloorRow kFloorRows[] = {
     {"frame, lit: render + blur + capture", "frame/lit", "render/floor_clear_readback"},
     {"frame, dark: render + blur + capture", "frame/dark", "render/floor_clear_readback"},
     {"camera capture", "sim/camera_capture", "sim/camera_floor"},
+    {"lens: defocus + vignetting, every native pixel, against the lit render", "sim/lens_native", "render/lit"},
+    {"lens: defocus + vignetting, a batch's draw, against the lit render", "sim/lens_batch", "render/lit"},
     {"PX4Flow compute_flow (best kernel)", "sim/px4flow_compute_flow", "sim/px4flow_compute_flow_scalar"},
     {"a short run's set-up in a batch worker", "run/setup_in_worker", "run/setup_fresh"},
     {"sewer: the water, against the flat floor", "render/sewer_water", "render/lit"},
@@ -328,6 +356,8 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("run/scene_build", BM_SceneBuild)->Unit(benchmark::kMillisecond);
   RegisterBenchmark("sim/camera_floor", BM_CameraFloor)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/camera_capture", BM_CameraCapture)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/lens_native", BM_LensNative)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/lens_batch", BM_LensBatch)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/px4flow_compute_flow_scalar", BM_Px4FlowScalar)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/px4flow_compute_flow", BM_Px4FlowBest)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/klt_flow_two_frames", BM_KltFlow)->Unit(benchmark::kMicrosecond);

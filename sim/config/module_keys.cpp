@@ -20,6 +20,11 @@ void bind(Binder& b, CameraOptions& c) {
   b.doc("integration time (fixed, or AEC's starting value)").field("exposure_s", c.exposure_s, Bounds::positive());
   b.doc("multiplies the conversion gain (fixed, or AGC's start)").field("analog_gain", c.analog_gain, Bounds::between(1, 16));
   b.doc("lens aperture").field("f_number", c.f_number, Bounds::positive());
+  b.doc("The distance the lens is focused at (m, along its axis). A point at another depth draws a blur circle A·f·|d − s| / (d·(s − f)) on the sensor (a thin lens; A = f / f_number), and each sample is blurred by its own depth's. 0: every depth in focus, as a pinhole draws it.").field("focus_m", c.focus_m, Bounds::between(0, 1000));
+  if (c.focus_m > 0 && c.focus_m <= c.focal_length_mm * 1e-3) {
+    b.issue(b.raw("focus_m"), "focus_m", fmt::format("expected 0 or a distance beyond the focal length ({} mm)", c.focal_length_mm));
+  }
+  b.doc("The cos⁴ fall-off of a lens's illumination off its axis (natural vignetting): at the corners of the 256-pixel window 0.9 % behind the 16 mm lens, 6 % at 6 mm, 16 % at 3.6 mm. Off: every sample lit as on the axis.").field("natural_vignetting", c.natural_vignetting);
   b.doc("fraction of light through the lens and IR filter").field("lens_transmission", c.lens_transmission, Bounds::between(0, 1));
   b.doc("electrons per photon at the wavelength below").field("quantum_efficiency", c.quantum_efficiency, Bounds::between(0, 1));
   b.doc("effective wavelength (the sensor is monochrome)").field("wavelength_nm", c.wavelength_nm, Bounds::between(300, 1100));

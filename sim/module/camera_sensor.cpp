@@ -14,8 +14,8 @@ constexpr double kLightSpeed = 299792458.0;
 
 CameraSensor::CameraSensor(CameraOptions options)
     : o_(options), exposure_s_(options.exposure_s), gain_(options.analog_gain) {
-  // Image-plane irradiance of a Lambertian scene: E = π·L·τ / (4·N²) (on axis; at the 5.5° field
-  // of view the cos⁴ fall-off is under 1 % and left out).
+  // Image-plane irradiance of a Lambertian scene: E = π·L·τ / (4·N²) on the axis; its cos⁴
+  // fall-off off the axis is the lens's (sim/module/lens.hpp, natural_vignetting).
   const double irradiance_per_radiance = M_PI * o_.lens_transmission / (4 * o_.f_number * o_.f_number);
   const double pixel_area = std::pow(o_.pixel_pitch_um * 1e-6, 2);
   const double photon_energy = kPlanck * kLightSpeed / (o_.wavelength_nm * 1e-9);

@@ -42,6 +42,8 @@ struct CameraOptions {
   double exposure_s = 0.001;           ///< integration time (fixed, or AEC's starting value)
   double analog_gain = 1.0;            ///< multiplies the conversion gain (fixed, or AGC's start)
   double f_number = 1.4;               ///< lens aperture
+  double focus_m = 0.0;                ///< focus distance (sim/module/lens.hpp); 0: all in focus
+  bool natural_vignetting = false;     ///< cos⁴ fall-off off the axis (sim/module/lens.hpp)
   double lens_transmission = 0.9;      ///< fraction of light through the lens and IR filter
   double quantum_efficiency = 0.4;     ///< electrons per photon at the wavelength below
   double wavelength_nm = 550.0;        ///< effective wavelength (the sensor is monochrome)

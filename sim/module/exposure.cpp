@@ -16,7 +16,8 @@ Exposure::Exposure(render::Renderer& renderer, const render::Scene& scene, const
                    const ModuleLighting& lights, const CameraSensor& camera, const CameraOptions& options,
                    double faced_flow_mps)
     : renderer_(renderer), scene_(scene), trajectory_(trajectory), lights_(lights), camera_(camera),
-      options_(options), faced_flow_mps_(faced_flow_mps) {}
+      options_(options), faced_flow_mps_(faced_flow_mps),
+      lens_(options, camera.renderIntrinsics(), options.render_samples_per_binned_px) {}
 
 const render::RenderedView& Exposure::at(double t_s) {
   if (options_.motion_blur == MotionBlurMethod::Renders) {
@@ -25,6 +26,7 @@ const render::RenderedView& Exposure::at(double t_s) {
     byImageBlur(t_s);
   }
   addFogVeil(t_s);
+  if (lens_.active()) lens_.apply(exposed_.radiance, exposed_.depth_m);
   return exposed_;
 }
 

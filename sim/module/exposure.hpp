@@ -1,12 +1,14 @@
 #pragma once
 // What the sensor integrates over one exposure: the view the module's lights draw, smeared by
-// the module's motion while the shutter is open, and veiled by the light the fog scatters back.
+// the module's motion while the shutter is open, veiled by the light the fog scatters back, and
+// as the lens passes it on (defocus, vignetting).
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "render/renderer.hpp"
 #include "sim/module/camera_sensor.hpp"
+#include "sim/module/lens.hpp"
 #include "sim/module/lights.hpp"
 #include "sim/world/trajectory.hpp"
 
@@ -21,7 +23,8 @@ class Exposure {
            double faced_flow_mps);
 
   /// Radiance over the exposure that ends at t (the camera's current exposure time), with
-  /// motion blur and the fog's veil; kept here and valid until the next call.
+  /// motion blur, the fog's veil and the lens's defocus and fall-off; kept here and valid until
+  /// the next call.
   const render::RenderedView& at(double t_s);
 
  private:
@@ -41,6 +44,7 @@ class Exposure {
   const CameraSensor& camera_;
   CameraOptions options_;
   double faced_flow_mps_;
+  LensOptics lens_;
   render::RenderedView exposed_, sub_exposure_;  ///< kept between frames: no per-frame allocation
   render::Lighting lighting_;
   cv::Mat blurred_laser_, laser_share_;          ///< image blur's laser buffers, kept between frames
