@@ -26,6 +26,7 @@ tunnelsim_test(sim_tests
   sim/test_integral_frame.cpp
   sim/test_px4flow_gyro.cpp
   sim/test_lens.cpp
+  sim/test_parts.cpp
   sim/test_config.cpp
   sim/test_trajectory.cpp
   sim/test_quadrotor.cpp

@@ -165,6 +165,22 @@ void bind(Binder& b, ImuOptions& a) {
   requireSetting(b, "range_g", a.range_g, {2, 4, 8, 16}, "the accelerometer's full-scale settings");
 }
 
+void bind(Binder& b, PartCost& p) {
+  b.doc("electrical power while the module runs (W)").field("power_w", p.power_w, Bounds::atLeast(0));
+  b.doc("mass (g)").field("mass_g", p.mass_g, Bounds::atLeast(0));
+}
+
+void bind(Binder& b, PartsOptions& p) {
+  b.doc("The PX4Flow board without its lens. Power: 115 mA at 5 V (PX4 user guide, PX4FLOW). Mass: an estimate (a 45.5 × 35 mm board with its parts and image sensor).").section("px4flow", p.px4flow);
+  b.doc("An M12 lens with its share of the holder. An estimate: M12 lenses from 2.8 to 16 mm weigh a few grams; one mass for all.").section("lens", p.lens);
+  b.doc("Garmin Lidar Lite v3. Power: 135 mA at 5 V ranging continuously; mass 22 g (its operation manual's specifications).").section("lidar_lite_v3", p.lidar_lite_v3);
+  b.doc("The Teensy logger with its accelerometer. An estimate (a 3.2 at 72 MHz draws a few tens of mA at 5 V; the board is a few grams).").section("logger", p.logger);
+  b.doc("An LED's luminous flux per electrical watt at its drive: 118 for the XHP-50 (about 2250 lm at 19 W, its datasheet); a lower drive is more efficient, so this errs high on power.").field("led_lm_per_electrical_w", p.led_lm_per_electrical_w, Bounds::positive());
+  b.doc("An LED on its star with its share of the heat sink and driver. An estimate.").field("led_mass_g", p.led_mass_g, Bounds::atLeast(0));
+  b.doc("The laser module's optical power per electrical watt, with its driver. An estimate: a red diode at a few mW with a linear driver, about 5 %.").field("laser_wall_plug_efficiency", p.laser_wall_plug_efficiency, Bounds::between(0.001, 1));
+  b.doc("The laser module with its diffractive element. An estimate.").field("laser_mass_g", p.laser_mass_g, Bounds::atLeast(0));
+}
+
 void bind(Binder& b, ModuleOptions& m) {
   b.doc("MT9V034 and lens").section("camera", m.camera);
   b.doc("flow computation").section("flow", m.flow);
@@ -188,6 +204,7 @@ void bind(Binder& b, ModuleOptions& m) {
   }
   b.doc("SCL of the Teensy's bus: a read of n bytes lasts (3 + n)·9 bits (address, register, address again, the data, each with its ACK). 400 kHz is the PX4Flow's own setting; the Teensy's Wire library starts at 100 kHz, where a 28-byte read outlasts a 2.5 ms frame.").field("i2c_clock_hz", m.i2c_clock_hz, Bounds::between(1000, 1e6));
   b.doc("How much faster the Teensy's crystal runs than the PX4Flow's (each within ±30 ppm): the reads slide through the frames' phase instead of meeting every frame at the same instant.").field("logger_clock_ppm", m.logger_clock_ppm, Bounds::between(-1000, 1000));
+  b.doc("What each part costs in power and mass: the parts table (a run reports the module's total in result.json)").section("parts", m.parts);
 }
 
 void bind(Binder& b, LidarFaults& f) {

@@ -68,6 +68,13 @@ void accumulate(RunDiagnostics& sum, const RunDiagnostics& d, double w) {
   sum.lidar_no_return += w * d.lidar_no_return;
   sum.surface_speed_mps += w * d.surface_speed_mps;
   sum.mean_speed_mps += w * d.mean_speed_mps;
+  sum.module_power_w += w * d.module_power_w;
+  sum.module_mass_g += w * d.module_mass_g;
+}
+
+/// The module's power and mass, "—" for runs from before result.json reported them.
+std::string moduleText(const RunDiagnostics& d) {
+  return d.module_mass_g > 0 ? fmt::format("{:.1f} W, {:.0f} g", d.module_power_w, d.module_mass_g) : "—";
 }
 
 std::string score(const AlgorithmScore& a) {
@@ -79,7 +86,8 @@ std::string score(const AlgorithmScore& a) {
 RunDiagnostics diagnosticsOf(const nlohmann::json& r) {
   return {number(r, "flow", "valid_frame_fraction"), number(r, "flow", "mean_quality"),
           number(r, "flow", "rotation_share"),       number(r, "lidar", "no_return_fraction"),
-          number(r, "view", "surface_speed_mps"),    number(r, "view", "mean_speed_mps")};
+          number(r, "view", "surface_speed_mps"),    number(r, "view", "mean_speed_mps"),
+          number(r, "module", "power_w"),            number(r, "module", "mass_g")};
 }
 
 std::string dominantReason(const RunDiagnostics& d) {
@@ -154,28 +162,30 @@ Report makeReport(const BatchSpec& spec, const std::map<std::string, nlohmann::j
                     "seeds (± spread, worst signed). The reason is the mechanism the runs' own diagnostics "
                     "make largest.\n\n",
                     conditions.size(), fmt::join(condition_axes, " × "));
-  md += "| condition | best | its error | runner-up | worst | its error | dominant reason |\n|---|---|---|---|---|---|---|\n";
+  md += "| condition | best | its error | runner-up | worst | its error | dominant reason | module |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   out.csv = "condition,algorithm,rank,mean_abs_error_pct,spread_pct,worst_pct,runs,valid_frame_fraction,mean_quality,"
-            "rotation_share,lidar_no_return_fraction,surface_speed_mps,mean_speed_mps\n";
+            "rotation_share,lidar_no_return_fraction,surface_speed_mps,mean_speed_mps,module_power_w,module_mass_g\n";
   std::map<std::string, std::vector<double>> overall;  // algorithm -> mean |error| per condition
   std::map<std::string, int> wins;
   for (const Condition& c : conditions) {
     const auto ranked = c.ranked();
     if (ranked.empty()) {
-      md += fmt::format("| {} | — | all {} runs failed | | | | |\n", c.name, c.failed);
+      md += fmt::format("| {} | — | all {} runs failed | | | | | |\n", c.name, c.failed);
       continue;
     }
     ++wins[ranked.front()->name];
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", c.name, ranked.front()->name, score(*ranked.front()),
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.name, ranked.front()->name, score(*ranked.front()),
                       ranked.size() > 1 ? ranked[1]->name : "—", ranked.back()->name, score(*ranked.back()),
-                      dominantReason(c.mean));
+                      dominantReason(c.mean), moduleText(c.mean));
     for (size_t k = 0; k < ranked.size(); ++k) {
       const AlgorithmScore& a = *ranked[k];
       overall[a.name].push_back(a.meanAbs());
-      out.csv += fmt::format("\"{}\",{},{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.2f},{:.4f},{:.4f},{:.3f},{:.3f}\n", c.name,
-                             a.name, k + 1, a.meanAbs(), a.spread(), a.worst(), a.errors_pct.size(),
+      out.csv += fmt::format("\"{}\",{},{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.2f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.1f}\n",
+                             c.name, a.name, k + 1, a.meanAbs(), a.spread(), a.worst(), a.errors_pct.size(),
                              c.mean.valid_frame_fraction, c.mean.mean_quality, c.mean.rotation_share,
-                             c.mean.lidar_no_return, c.mean.surface_speed_mps, c.mean.mean_speed_mps);
+                             c.mean.lidar_no_return, c.mean.surface_speed_mps, c.mean.mean_speed_mps,
+                             c.mean.module_power_w, c.mean.module_mass_g);
     }
   }
 
@@ -211,10 +221,11 @@ Report makeReport(const BatchSpec& spec, const std::map<std::string, nlohmann::j
   md += "\n## Every algorithm, condition by condition\n";
   for (const Condition& c : conditions) {
     md += fmt::format("\n### {}\n\n{} runs{}; valid frames {:.0f} %, mean quality {:.0f}, rotation {:.0f} % of the flow, "
-                      "lidar no-return {:.0f} %, surface {:+.2f} m/s under a {:.2f} m/s flight.\n\n",
+                      "lidar no-return {:.0f} %, surface {:+.2f} m/s under a {:.2f} m/s flight; module {}.\n\n",
                       c.name, c.runs, c.failed ? fmt::format(" ({} failed)", c.failed) : "",
                       100 * c.mean.valid_frame_fraction, c.mean.mean_quality, 100 * c.mean.rotation_share,
-                      100 * c.mean.lidar_no_return, c.mean.surface_speed_mps, c.mean.mean_speed_mps);
+                      100 * c.mean.lidar_no_return, c.mean.surface_speed_mps, c.mean.mean_speed_mps,
+                      moduleText(c.mean));
     md += "| rank | algorithm | mean |error| | spread | worst |\n|---|---|---|---|---|\n";
     const auto ranked = c.ranked();
     for (size_t k = 0; k < ranked.size(); ++k) {

@@ -18,6 +18,7 @@ namespace tunnelsim::sim {
 struct RunDiagnostics {
   double valid_frame_fraction = 0, mean_quality = 0, rotation_share = 0, lidar_no_return = 0;
   double surface_speed_mps = 0, mean_speed_mps = 0;
+  double module_power_w = 0, module_mass_g = 0;  ///< what the module's parts cost (result.json's module)
 };
 RunDiagnostics diagnosticsOf(const nlohmann::json& result);
 

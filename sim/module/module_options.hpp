@@ -1,6 +1,6 @@
 #pragma once
 // The measuring module as a whole: its camera, flow computation, lights, rangefinder, gyro,
-// accelerometer, and the Teensy that reads them over I2C.
+// accelerometer, the Teensy that reads them over I2C, and what its parts cost.
 
 #include <Eigen/Core>
 
@@ -9,6 +9,7 @@
 #include "sim/module/imu.hpp"
 #include "sim/module/lidar.hpp"
 #include "sim/module/lights.hpp"
+#include "sim/module/parts.hpp"
 #include "sim/module/px4flow_board.hpp"
 
 namespace tunnelsim::sim {
@@ -34,6 +35,7 @@ struct ModuleOptions {
   /// How much faster the Teensy's crystal runs than the PX4Flow's (each within ±30 ppm): the
   /// reads slide through the frames' phase instead of meeting every frame at the same instant.
   double logger_clock_ppm = 30.0;
+  PartsOptions parts;              ///< what each part costs in power and mass
 };
 
 /// Which of the module's lights are on, after the lighting preset.

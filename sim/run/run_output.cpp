@@ -36,6 +36,12 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
                 {"no_return_fraction", result.lidar.no_return_fraction},
                 {"mean_excess_m", result.lidar.mean_excess_m}};
   j["view"] = {{"mean_speed_mps", result.mean_speed_mps}, {"surface_speed_mps", result.surface_speed_mps}};
+  const ModuleCost cost = moduleCost(config.module);
+  j["module"] = {{"power_w", cost.power_w}, {"mass_g", cost.mass_g}, {"parts", nlohmann::json::array()}};
+  for (const PartLine& part : cost.parts) {
+    j["module"]["parts"].push_back(
+        {{"part", part.part}, {"count", part.count}, {"power_w", part.power_w}, {"mass_g", part.mass_g}});
+  }
   j["seed"] = config.seed;
   j["readouts"] = result.log.size();
   j["frames"] = result.times.frames;

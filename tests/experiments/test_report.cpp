@@ -73,6 +73,22 @@ TEST(Report, RanksEachConditionsAlgorithmsAndNamesTheDominantMechanism) {
   EXPECT_NE(report.csv.find("\"floor\",standard (derotated),1,10.000,0.000,10.000,2,"), std::string::npos) << report.csv;
 }
 
+TEST(Report, EachConditionSaysWhatItsModuleCostsInPowerAndMass) {
+  const BatchSpec spec = twoFacings();
+  std::map<std::string, nlohmann::json> runs;
+  for (int i = 0; i < 2; ++i) {
+    runs[fmt::format("r{}", i)] = run(i, "floor", "raw", i + 1, {{"standard", 5.0}}, 1.0, 0.0);
+    runs[fmt::format("r{}", i)]["result"]["module"] = {{"power_w", 18.0 + i}, {"mass_g", 64.0}};
+  }
+  runs["r2"] = run(2, "ceiling", "raw", 1, {{"standard", 5.0}}, 1.0, 0.0);  // a record from before: no module
+  const Report report = makeReport(spec, runs);
+  EXPECT_NE(report.markdown.find("| dominant reason | module |"), std::string::npos) << report.markdown;
+  EXPECT_NE(report.markdown.find("| 18.5 W, 64 g |"), std::string::npos) << report.markdown;  // the mean of the seeds
+  EXPECT_NE(report.markdown.find("module 18.5 W, 64 g."), std::string::npos);
+  EXPECT_NE(report.markdown.find("module —."), std::string::npos);
+  EXPECT_NE(report.csv.find(",18.500,64.0\n"), std::string::npos) << report.csv;
+}
+
 TEST(Report, AFailedRunIsCountedAndTheRestReported) {
   const BatchSpec spec = twoFacings();
   std::map<std::string, nlohmann::json> runs;
