@@ -28,4 +28,7 @@ module:
     # footprint: docs/performance.md), motion blur in image space (the default).
     render_samples_per_binned_px: 1
     surface_cache: true
+    # Where the carrier focused the 16 mm f/1.4 lens, by hand, on the surfaces walked (fitted:
+    # docs/calibration.md): between the ceiling's 1.23 m and the floor's 1.40 m.
+    focus_m: 1.35
     motion_blur_px_per_sample: 4

@@ -74,3 +74,8 @@ parameters:
     min: 0.3
     max: 1.0
     step: 0.05
+  - key: module.camera.focus_m                    # where the carrier focused the M12 lens by hand
+    start: 1.35
+    min: 1.0
+    max: 2.0
+    step: 0.05
