@@ -60,6 +60,23 @@ TEST(Config, CompandingIsTwelveBitsIntoTheTenBitOutput) {
   EXPECT_EQ(issues[0].rfind("s.yaml:3: module.camera.adc_companding: expected adc_bits 10", 0), 0u) << issues[0];
 }
 
+TEST(Config, TheLensFocusAndThePartsTableAreReadWithTheirBounds) {
+  const ScenarioConfig c =
+      fromText(kScene + "module:\n  camera: {focus_m: 1.35, natural_vignetting: true}\n  parts: {led_mass_g: 12, lidar_lite_v3: {mass_g: 25}}\n");
+  EXPECT_EQ(c.module.camera.focus_m, 1.35);
+  EXPECT_TRUE(c.module.camera.natural_vignetting);
+  EXPECT_EQ(c.module.parts.led_mass_g, 12);
+  EXPECT_EQ(c.module.parts.lidar_lite_v3.mass_g, 25);
+  EXPECT_EQ(c.module.parts.lidar_lite_v3.power_w, 0.675);  // the rest of the part keeps its default
+  auto issues = issuesOf(kScene + "module:\n  camera: {focus_m: 0.01}\n");  // inside the 16 mm focal length
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].rfind("s.yaml:3: module.camera.focus_m: expected 0 or a distance beyond the focal length", 0), 0u)
+      << issues[0];
+  issues = issuesOf(kScene + "module:\n  parts:\n    px4flow: {power_w: -1}\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].rfind("s.yaml:4: module.parts.px4flow.power_w", 0), 0u) << issues[0];
+}
+
 TEST(Config, FaultsAreReadWithTheirBounds) {
   const ScenarioConfig c = fromText(kScene + "faults:\n  lidar: {dropout_rate_hz: 0.5}\n  i2c: {read_jitter_s: 0.01}\n");
   EXPECT_EQ(c.faults.lidar.dropout_rate_hz, 0.5);
