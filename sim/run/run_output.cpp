@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -13,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "sim/module/lens.hpp"
 
 namespace tunnelsim::sim {
 
@@ -36,6 +39,15 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
                 {"no_return_fraction", result.lidar.no_return_fraction},
                 {"mean_excess_m", result.lidar.mean_excess_m}};
   j["view"] = {{"mean_speed_mps", result.mean_speed_mps}, {"surface_speed_mps", result.surface_speed_mps}};
+  const CameraOptions& camera = config.module.camera;
+  const ThinLens lens = ThinLens::of(camera);
+  const double binned_pixel_m = camera.pixel_pitch_um * 1e-6 * camera.binning;
+  j["camera"] = {{"field_of_view_deg", fieldOfView_deg(camera.window_px * camera.pixel_pitch_um * 1e-6, lens.focal_length_m)},
+                 {"focus_m", camera.focus_m}};
+  if (camera.focus_m > 0) {  // where the blur circle stays under a binned pixel (none: all in focus)
+    const double far = lens.farLimit_m(binned_pixel_m);
+    j["camera"]["depth_of_field_m"] = {lens.nearLimit_m(binned_pixel_m), std::isinf(far) ? nlohmann::json() : nlohmann::json(far)};
+  }
   const ModuleCost cost = moduleCost(config.module);
   j["module"] = {{"power_w", cost.power_w}, {"mass_g", cost.mass_g}, {"parts", nlohmann::json::array()}};
   for (const PartLine& part : cost.parts) {

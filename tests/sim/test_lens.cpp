@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sim/module/lens.hpp"
+#include "sim/run/run_output.hpp"
 #include "sim/run/scenario.hpp"
 #include "support.hpp"
 
@@ -194,6 +195,20 @@ TEST(Lens, ATexturedFloorLosesQualityAsItLeavesTheDepthOfField) {
   EXPECT_GT(quality[0], 250);
   for (size_t i = 1; i < quality.size(); ++i) EXPECT_LT(quality[i], quality[i - 1]) << "step " << i;
   EXPECT_LT(quality.back(), 50);
+}
+
+TEST(Lens, ARunsResultSaysWhatItSees) {
+  ScenarioConfig c;  // 16 mm behind the 256-pixel window of 6 µm pixels
+  nlohmann::json j = resultJson(c, RunResult{});
+  EXPECT_NEAR(j["camera"]["field_of_view_deg"].get<double>(), 5.50, 0.01);
+  EXPECT_FALSE(j["camera"].contains("depth_of_field_m"));  // a pinhole: every depth in focus
+  c.module.camera.focus_m = 1.35;
+  j = resultJson(c, RunResult{});
+  EXPECT_NEAR(j["camera"]["depth_of_field_m"][0].get<double>(), 1.15, 0.005);  // one binned pixel of blur
+  EXPECT_NEAR(j["camera"]["depth_of_field_m"][1].get<double>(), 1.64, 0.005);
+  c.module.camera.focal_length_mm = 6;
+  j = resultJson(c, RunResult{});
+  EXPECT_TRUE(j["camera"]["depth_of_field_m"][1].is_null());  // beyond the hyperfocal distance: to infinity
 }
 
 }  // namespace
