@@ -46,7 +46,8 @@ TEST(Parts, AnLedsPowerFollowsItsFluxAndACustomModuleItsOwnLights) {
   m.leds.flux_lm = 500;
   m.leds.offsets_m.push_back({0.04, 0, 0});  // a third LED
   m.parts.led_lm_per_electrical_w = 100;
-  const PartLine* leds = line(moduleCost(m), "led");
+  const ModuleCost cost = moduleCost(m);
+  const PartLine* leds = line(cost, "led");
   ASSERT_NE(leds, nullptr);
   EXPECT_EQ(leds->count, 3);
   EXPECT_NEAR(leds->power_w, 15.0, 1e-12);
