@@ -114,16 +114,10 @@ void LensOptics::apply(cv::Mat& radiance, const cv::Mat& depth_m) {
 
 void LensOptics::defocus(cv::Mat& radiance, const cv::Mat& depth_m) {
   diameter_px_.create(depth_m.size(), CV_32F);
-  // blurDiameter_m / pitch = k·|d − s| / d, its constants folded once.
-  const float k = float(lens_.apertureDiameter_m() * lens_.focal_length_m /
-                        ((lens_.focus_m - lens_.focal_length_m) * sample_pitch_m_));
-  const float s_m = float(lens_.focus_m);
   float lo = std::numeric_limits<float>::max(), hi = 0;
-  const float* depth = depth_m.ptr<float>();
-  float* diameter = diameter_px_.ptr<float>();
   for (int i = 0; i < depth_m.rows * depth_m.cols; ++i) {
-    const float d = k * std::fabs(depth[i] - s_m) / depth[i];
-    diameter[i] = d;
+    const float d = float(lens_.blurDiameter_m(depth_m.ptr<float>()[i]) / sample_pitch_m_);
+    diameter_px_.ptr<float>()[i] = d;
     lo = std::min(lo, d), hi = std::max(hi, d);
   }
   if (hi == 0) return;
