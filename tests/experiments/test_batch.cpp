@@ -375,6 +375,26 @@ TEST_F(Batch, ScansOfParametersSeenByDifferentRunsKeepEachRunsOverrides) {
   EXPECT_EQ(records, 6u);  // three no_leds runs, three leds runs (the start point holds one of each)
 }
 
+TEST(ShippedConfigs, EveryScenarioAndBatchLoadsWithEveryRunsConfig) {
+  // A key renamed or a bound tightened must not leave a shipped file behind: every scenario
+  // loads, and every run of every batch resolves to a valid scenario.
+  int scenarios = 0, batches = 0;
+  for (const auto& entry : fs::directory_iterator(test::sourcePath("configs"))) {
+    const std::string path = entry.path().string();
+    const YAML::Node root = YAML::LoadFile(path);
+    if (root["matrix"]) {
+      const BatchSpec spec = loadBatch(path);
+      for (const BatchRun& run : expandBatch(spec)) EXPECT_NO_THROW(loadRunConfig(spec, run)) << path << ": " << run.id;
+      ++batches;
+    } else if (root["scene"]) {
+      EXPECT_NO_THROW(loadScenario(path)) << path;
+      ++scenarios;
+    }  // fits, checks, tunes and references are read by their own tests
+  }
+  EXPECT_GE(scenarios, 4);
+  EXPECT_GE(batches, 6);
+}
+
 TEST(Fit, TheShippedFitStartsAtTheCalibratedVenue) {
   // A fit's starts are overrides: a start left behind by a re-calibration silently runs every
   // point of a scan or fit from the old value (the concrete's contrast once started at 0.39
