@@ -79,6 +79,9 @@ cv::Mat discKernel(double diameter_px) {
   // disc's, r²/4 along each axis.
   const double target = discSecondMoment_px2(diameter_px);
   const int half = static_cast<int>(std::ceil(0.5 * diameter_px + 0.5));
+  // Wide, the rasterised disc's spread is the disc's plus a tap's own 1/12: take that out of the
+  // radius and be done (within 0.2 % from 16 samples on).
+  if (diameter_px >= 16) return coverage(std::sqrt(0.25 * diameter_px * diameter_px - 1.0 / 3.0), half);
   double lo = 0, hi = 0.5 * diameter_px + 1;
   for (int i = 0; i < 30; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -114,9 +117,11 @@ void LensOptics::apply(cv::Mat& radiance, const cv::Mat& depth_m) {
 
 void LensOptics::defocus(cv::Mat& radiance, const cv::Mat& depth_m) {
   diameter_px_.create(depth_m.size(), CV_32F);
+  const double max_diameter_px = 2.0 * std::max(depth_m.rows, depth_m.cols);
   float lo = std::numeric_limits<float>::max(), hi = 0;
   for (int i = 0; i < depth_m.rows * depth_m.cols; ++i) {
-    const float d = float(lens_.blurDiameter_m(depth_m.ptr<float>()[i]) / sample_pitch_m_);
+    // A circle wider than twice the view spreads it into little more than its mean.
+    const float d = float(std::min(lens_.blurDiameter_m(depth_m.ptr<float>()[i]) / sample_pitch_m_, max_diameter_px));
     diameter_px_.ptr<float>()[i] = d;
     lo = std::min(lo, d), hi = std::max(hi, d);
   }

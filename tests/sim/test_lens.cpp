@@ -55,7 +55,7 @@ TEST(Lens, FieldOfViewFollowsFromTheWindowAndTheFocalLength) {
 
 TEST(Lens, DiscKernelsAreNormalisedDiscsWithTheDiscsSpread) {
   EXPECT_EQ(discKernel(0).total(), 1u);
-  for (int k = 1; k < 10; ++k) {
+  for (int k = 1; k < 14; ++k) {  // up to 45 samples: the wide discs too
     const double d = discDiameter_px(k);
     const cv::Mat disc = discKernel(d);
     EXPECT_NEAR(cv::sum(disc)[0], 1.0, 1e-6);
@@ -114,6 +114,23 @@ TEST(Lens, APointsBlurHasItsDiscsSpreadAtEveryDiameter) {
     EXPECT_NEAR(cv::sum(point)[0], 1.0, 1e-5) << d;
     EXPECT_NEAR(m2, d * d / 16, 0.01 * d * d / 16) << d;
   }
+}
+
+TEST(Lens, ACircleWiderThanTheViewSpreadsItToNearlyItsMean) {
+  // Focused just beyond the focal length, a floor 1 m away draws a circle thousands of samples
+  // across; it is drawn as one twice the view's width.
+  CameraOptions c;
+  c.focus_m = 0.0161;
+  LensOptics lens(c, window64(), 1);
+  const cv::Mat texture = test::randomTexture(64, 64, 8);
+  cv::Mat radiance;
+  texture.convertTo(radiance, CV_32F);
+  cv::Scalar mean, sharp_sd, blur_sd;
+  cv::meanStdDev(radiance, mean, sharp_sd);
+  lens.apply(radiance, cv::Mat(64, 64, CV_32F, cv::Scalar(1.0)));
+  cv::meanStdDev(radiance, mean, blur_sd);
+  EXPECT_GT(ThinLens::of(c).blurDiameter_m(1.0) / 24e-6, 1000);
+  EXPECT_LT(blur_sd[0], 0.05 * sharp_sd[0]);
 }
 
 TEST(Lens, TheTexturesContrastFallsSteadilyAsTheDepthLeavesFocus) {
