@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -62,5 +64,8 @@ inline double rmsInReferenceStds(const cv::Mat& image, const cv::Mat& reference)
   cv::meanStdDev(reference, mean, stddev);
   return cv::norm(image, reference, cv::NORM_L2) / std::sqrt(double(image.total())) / stddev[0];
 }
+
+/// A float from its IEEE-754 bits: how the firmware's pinned values are written down.
+inline float floatFromBits(uint32_t bits) { return std::bit_cast<float>(bits); }
 
 }  // namespace tunnelsim::test

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
 
 #include "sim/module/px4flow_i2c.hpp"
+#include "support.hpp"
 
 namespace tunnelsim::sim {
 namespace {
@@ -45,8 +45,6 @@ TEST(IntegralFrame, AccumulatesMilliradiansAndScalesByTenAsTheFirmwareDoes) {
 // The cases below are the Cortex-M4F build of the firmware's i2c.c (its own flags), run under
 // QEMU: see docs/px4flow_emulation.md. Each separates the board's arithmetic from the source's.
 
-float fromBits(uint32_t bits) { return std::bit_cast<float>(bits); }
-
 TEST(IntegralFrame, GyroIntegralIsOneFusedMultiplyAddOfRateAndTheIntervalInMilliseconds) {
   // The build computes `acc += rate * dt * 0.001f` as fma(float(dt), rate · 0.001f, acc): one
   // quality-255 frame after a fresh accumulator, then a read. Rounding rate · dt first (the
@@ -58,7 +56,7 @@ TEST(IntegralFrame, GyroIntegralIsOneFusedMultiplyAddOfRateAndTheIntervalInMilli
   };
   for (const Case c : {Case{0x400f5c28, 2500, 55}, Case{0xbfea2576, 3444, -63}, Case{0x4014186c, 5618, 129}}) {
     IntegralAccumulator acc;
-    acc.onFrame(c.dt_us, {0.0f, 0.0f, 255}, {0.0f, fromBits(c.rate_bits), 0.0f});
+    acc.onFrame(c.dt_us, {0.0f, 0.0f, 255}, {0.0f, test::floatFromBits(c.rate_bits), 0.0f});
     EXPECT_EQ(acc.read().gyro_y_rate_integral, c.integral) << std::hex << c.rate_bits << std::dec << ", " << c.dt_us;
   }
 }
@@ -70,7 +68,7 @@ TEST(IntegralFrame, FlowIntegralUsesTheFocalLengthInPixelsAsTheBuildRoundsIt) {
   long_lens.onFrame(2500, {0.0f, 0.3125f, 255}, {});
   EXPECT_EQ(long_lens.read().pixel_flow_x_integral, 2);
   IntegralAccumulator wide_lens(2.8f);
-  wide_lens.onFrame(2500, {0.0f, fromBits(0x3d8f5c29), 255}, {});  // 0.07 px
+  wide_lens.onFrame(2500, {0.0f, test::floatFromBits(0x3d8f5c29), 255}, {});  // 0.07 px
   EXPECT_EQ(wide_lens.read().pixel_flow_x_integral, 5);
 }
 

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <vector>
@@ -224,18 +223,16 @@ TEST(Px4Flow, GyroCompensationAddsRotationAboveThresholdAndClamps) {
   EXPECT_EQ(out.flow_x_px, 2.0f);
 }
 
-float fromBits(uint32_t bits) { return std::bit_cast<float>(bits); }
-
 // The pinned values below are the Cortex-M4F build of the firmware's flow.c (its own flags),
 // run under QEMU: see docs/px4flow_emulation.md.
 
 TEST(Px4Flow, FocalLengthInPixelsIsTheBuildsFloat) {
   // `focal_length_mm / (4 · 6 µm) · 1000` folded to mm · (1000/24): 1 ulp off the value rounded
   // once at 2.8, 3.6 and 25 mm (116.666664, 149.999985, 1041.66663 the other way).
-  EXPECT_EQ(px4flowFocalLengthPx(2.8f), fromBits(0x42e95556));  // 116.666672
+  EXPECT_EQ(px4flowFocalLengthPx(2.8f), test::floatFromBits(0x42e95556));  // 116.666672
   EXPECT_EQ(px4flowFocalLengthPx(3.6f), 150.0f);
-  EXPECT_EQ(px4flowFocalLengthPx(16.0f), fromBits(0x4426aaab));  // 666.666687
-  EXPECT_EQ(px4flowFocalLengthPx(25.0f), fromBits(0x44823556));  // 1041.66675
+  EXPECT_EQ(px4flowFocalLengthPx(16.0f), test::floatFromBits(0x4426aaab));  // 666.666687
+  EXPECT_EQ(px4flowFocalLengthPx(25.0f), test::floatFromBits(0x44823556));  // 1041.66675
 }
 
 TEST(Px4Flow, GyroCompensationIsTheBoardsArithmeticAtSeveralLenses) {
@@ -258,11 +255,11 @@ TEST(Px4Flow, GyroCompensationIsTheBoardsArithmeticAtSeveralLenses) {
     Px4FlowOptions o;
     o.gyro_compensation = true;
     o.focal_length_mm = c.lens_mm;
-    const FlowOutput out = px4flowComputeFlow(a.data(), b.data(), {fromBits(c.rate_x), fromBits(c.rate_y), 0.0f},
+    const FlowOutput out = px4flowComputeFlow(a.data(), b.data(), {test::floatFromBits(c.rate_x), test::floatFromBits(c.rate_y), 0.0f},
                                               c.dt_us, o);
     EXPECT_EQ(out.quality, 255);
-    EXPECT_EQ(out.flow_x_px, fromBits(c.flow_x)) << c.lens_mm << " mm, " << c.dt_us << " us";
-    EXPECT_EQ(out.flow_y_px, fromBits(c.flow_y)) << c.lens_mm << " mm, " << c.dt_us << " us";
+    EXPECT_EQ(out.flow_x_px, test::floatFromBits(c.flow_x)) << c.lens_mm << " mm, " << c.dt_us << " us";
+    EXPECT_EQ(out.flow_y_px, test::floatFromBits(c.flow_y)) << c.lens_mm << " mm, " << c.dt_us << " us";
   }
 }
 

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
 
 #include "sim/module/gyro.hpp"
@@ -10,8 +9,6 @@
 
 namespace tunnelsim::sim {
 namespace {
-
-float fromBits(uint32_t bits) { return std::bit_cast<float>(bits); }
 
 /// The firmware's x_rate_sensor, y_rate_sensor and z_rate_sensor (chip axes) behind a read in
 /// the flow's axes: flow x is chip y, flow y is −chip x.
@@ -24,9 +21,9 @@ ChipRates chipRates(const GyroRates& flow) { return {-flow.y, flow.x, flow.z}; }
 // see docs/px4flow_emulation.md.
 
 TEST(Px4FlowGyro, ScaleIsTheBuildsFloatAtEachRange) {
-  EXPECT_EQ(px4flowGyroScale(250), fromBits(0x3920227a));  // 8.75 mdps in rad/s
-  EXPECT_EQ(px4flowGyroScale(500), fromBits(0x39a0227a));
-  EXPECT_EQ(px4flowGyroScale(2000), fromBits(0x3aa0227a));
+  EXPECT_EQ(px4flowGyroScale(250), test::floatFromBits(0x3920227a));  // 8.75 mdps in rad/s
+  EXPECT_EQ(px4flowGyroScale(500), test::floatFromBits(0x39a0227a));
+  EXPECT_EQ(px4flowGyroScale(2000), test::floatFromBits(0x3aa0227a));
 }
 
 TEST(Px4FlowGyro, ReadsAreTheBoardsArithmeticFromPowerUp) {
@@ -46,9 +43,9 @@ TEST(Px4FlowGyro, ReadsAreTheBoardsArithmeticFromPowerUp) {
   };
   for (const Step& s : steps) {
     const ChipRates r = chipRates(gyro.read(s.chip));
-    EXPECT_EQ(r.x, fromBits(s.x)) << s.chip.x;
-    EXPECT_EQ(r.y, fromBits(s.y)) << s.chip.y;
-    EXPECT_EQ(r.z, fromBits(s.z)) << s.chip.z;
+    EXPECT_EQ(r.x, test::floatFromBits(s.x)) << s.chip.x;
+    EXPECT_EQ(r.y, test::floatFromBits(s.y)) << s.chip.y;
+    EXPECT_EQ(r.z, test::floatFromBits(s.z)) << s.chip.z;
   }
 }
 
