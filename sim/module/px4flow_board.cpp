@@ -15,7 +15,6 @@ std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& o) {
 
 Px4FlowBoard::Px4FlowBoard(FlowOptions flow, const GyroOptions& gyro, Px4FlowFaults faults)
     : flow_options_(flow),
-      gyro_range_dps_(gyro.range_dps),
       faults_(faults),
       flow_(makeFlowMethod(flow)),
       gyro_read_(gyro.range_dps),
@@ -46,7 +45,7 @@ bool Px4FlowBoard::rebootedBy(int64_t t_us) {
   power_up_us_ = std::llround(faults_.reboot_at_s * 1e6);
   integral_.reboot();
   flow_ = makeFlowMethod(flow_options_);
-  gyro_read_ = Px4FlowGyroRead(gyro_range_dps_);
+  gyro_read_.reboot();
   last_frame_us_ = t_us;  // nothing to compare the first frame with
   return true;
 }

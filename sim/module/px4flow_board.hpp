@@ -51,7 +51,6 @@ class Px4FlowBoard {
 
  private:
   FlowOptions flow_options_;
-  double gyro_range_dps_;
   Px4FlowFaults faults_;
   std::unique_ptr<FlowMethod> flow_;
   Px4FlowGyroRead gyro_read_;

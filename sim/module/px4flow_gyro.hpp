@@ -30,6 +30,8 @@ class Px4FlowGyroRead {
   GyroRates read(const GyroRegisters& chip);
   /// The offsets after `reads` reads of the same registers (a board at rest before the run).
   void settle(const GyroRegisters& at_rest, int64_t reads);
+  /// A reset: the offsets start again from 0, as at power-up.
+  void reboot() { offset_x_ = offset_y_ = offset_z_ = 0; }
 
  private:
   float scale_;

@@ -66,6 +66,16 @@ TEST(Px4FlowGyro, TheOffsetFollowsTheRawRateWithATimeConstantOf10000Reads) {
   for (float rate : {rest.x, rest.y, rest.z}) EXPECT_LT(std::fabs(rate), px4flowGyroScale(250));
 }
 
+TEST(Px4FlowGyro, ARebootForgetsTheLearntOffsets) {
+  Px4FlowGyroRead learnt(250), fresh(250);
+  learnt.settle({-300, 1000, 77}, 20000);
+  learnt.reboot();
+  const GyroRates a = learnt.read({-300, 1000, 77}), b = fresh.read({-300, 1000, 77});
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.z, b.z);
+}
+
 TEST(Px4FlowGyro, FlowAxesAreChipYAndMinusChipX) {
   // The firmware's main loop: x_rate = y_rate_sensor, y_rate = −x_rate_sensor, z_rate = z_rate_sensor.
   const float scale = px4flowGyroScale(250) * (1 - Px4FlowGyroRead::kOffsetGain);
