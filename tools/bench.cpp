@@ -118,8 +118,7 @@ void BM_Lens(benchmark::State& state, int samples) {
   cv::Mat radiance, depth, work;
   cv::resize(view.radiance, radiance, cv::Size(side, side), 0, 0, cv::INTER_AREA);
   cv::resize(view.depth_m, depth, cv::Size(side, side), 0, 0, cv::INTER_AREA);
-  const double binned_f = camera.focal_length_mm * 1e3 / (camera.binning * camera.pixel_pitch_um);
-  sim::LensOptics lens(camera, render::Intrinsics::centred(side, binned_f * samples), samples);
+  sim::LensOptics lens(camera, render::Intrinsics::centred(side, s.camera().binnedFocalPx() * samples), samples);
   for (auto _ : state) {
     radiance.copyTo(work);
     lens.apply(work, depth);
