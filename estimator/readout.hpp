@@ -15,7 +15,26 @@ using Real = float;
 using Real = double;
 #endif
 
-/// One readout of `i2c_integral_frame`, converted from its integer fields to SI units.
+/// Which flow sensor wrote a readout's flow fields.
+enum class FlowSensorKind : uint8_t { Px4Flow, Pmw3901 };
+
+/// A PMW3901's motion burst (register 0x16) as the logger reads it: the motion counts summed
+/// since the previous burst (the read clears them), surface quality, the frame's raw pixel
+/// statistics and the shutter.
+struct MotionBurst {
+  uint8_t motion = 0;          ///< bit 7: motion since the previous read
+  int16_t delta_x = 0;         ///< counts
+  int16_t delta_y = 0;
+  uint8_t squal = 0;           ///< surface quality: features in the last frame / 4
+  uint8_t raw_data_sum = 0;    ///< Σ pixels / 1024
+  uint8_t max_raw_data = 0;
+  uint8_t min_raw_data = 0;
+  uint16_t shutter = 0;        ///< exposure in chip clocks
+};
+
+/// One readout of the flow sensor, converted from its integer fields to SI units: the
+/// PX4Flow's `i2c_integral_frame`, or what a PMW3901's motion burst gives the same fields
+/// (estimator::fromMotionBurst).
 struct Readout {
   int64_t t_us = 0;                         ///< logger time of the read
   uint16_t frame_count_since_last_readout = 0;
@@ -35,6 +54,8 @@ struct Readout {
   /// increment Σ f·Δt of the specific force f in the camera frame (m/s; gravity included).
   int imu_samples = 0;
   Real imu_dv_x_mps = 0, imu_dv_y_mps = 0, imu_dv_z_mps = 0;
+  FlowSensorKind sensor = FlowSensorKind::Px4Flow;
+  MotionBurst burst;  ///< the registers the flow fields came from (sensor == Pmw3901)
 };
 
 }  // namespace tunnelsim::estimator

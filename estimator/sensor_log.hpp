@@ -21,8 +21,19 @@ class LogError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The CSV header, in column order.
+/// The CSV header of a PX4Flow module's log, in column order.
 const std::vector<std::string>& logColumns();
+/// The header of a log whose flow sensor is a PMW3901: its motion burst's registers in place
+/// of the integral frame, then the same range and accelerometer columns.
+const std::vector<std::string>& pmw3901LogColumns();
+/// Counts per radian the logger divides a PMW3901's motion counts by: PX4's driver's 500.
+constexpr double kPmw3901CountsPerRad = 500.0;
+/// The readout a PMW3901's burst read at `t_us` gives, `previous_t_us` the read before (-1: none).
+/// The burst's counts are the image's motion along the chip's axes, which sit as the PX4Flow's
+/// camera does, so its flow fields mean what a PX4Flow's do: x = Δy / 500, y = −Δx / 500 (rad).
+/// Quality is SQUAL when the motion bit is set, else 0; the integration timespan is the time
+/// since the previous read (the counts ran over all of it); the chip has no gyro (0).
+Readout fromMotionBurst(const MotionBurst& burst, int64_t t_us, int64_t previous_t_us, int range_raw_cm);
 /// The accelerometer's columns: a log has all of them or none (a module without one).
 const std::vector<std::string>& imuColumns();
 /// A velocity increment as the logger writes it, with 7 decimals (m/s): k / 10⁷ is the double

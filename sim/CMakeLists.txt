@@ -19,6 +19,7 @@ add_library(tunnelsim_sim
   module/gyro.cpp
   module/imu.cpp
   module/faults.cpp
+  module/pmw3901.cpp
   module/px4flow_board.cpp
   module/read_schedule.cpp
   module/lights.cpp

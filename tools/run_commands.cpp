@@ -73,12 +73,12 @@ int renderFrame(const RenderOptions& o) {
   }
   if (!o.out.empty()) {
     writePng(o.out, view.frame);
-    fmt::print("wrote {} ({}x{} 8-bit, what the PX4Flow sees at t = {} s)\n", o.out, view.frame.cols,
+    fmt::print("wrote {} ({}x{} 8-bit, what the flow sensor sees at t = {} s)\n", o.out, view.frame.cols,
                view.frame.rows, o.time_s);
   }
   if (!o.raw.empty()) {
     // Full scale = the radiance that fills a native pixel's well in one exposure.
-    const double full_scale = config.module.camera.full_well_e / scenario.camera().electronsPerRadiance();
+    const double full_scale = scenario.camera().options().full_well_e / scenario.camera().electronsPerRadiance();
     cv::Mat raw16;
     view.native.radiance.convertTo(raw16, CV_16U, 65535.0 / full_scale);
     writePng(o.raw, raw16);

@@ -80,10 +80,28 @@ void bind(Binder& b, KltOptions& k) {
   b.doc("keep displacements within this many σ of the mean").field("inlier_sigma", k.inlier_sigma, Bounds::positive());
 }
 
+void bind(Binder& b, Pmw3901Options& p) {
+  b.doc("Its pixel (assumed: the array's size is not public). The lens follows: 35 pixels across 42° (datasheet), a focal length of 45.6 pixels.").field("pixel_pitch_um", p.pixel_pitch_um, Bounds::positive());
+  b.doc("its lens's aperture (assumed)").field("f_number", p.f_number, Bounds::positive());
+  b.doc("frames per second in good light (assumed: its successor PAA3905's 126)").field("frame_rate_hz", p.frame_rate_hz, Bounds::between(1, 10000));
+  b.doc("Longest shutter: in the dark the frames stretch to it (assumed: 20 ms, the PAA3905's 50 frames per second in super low light).").field("max_shutter_s", p.max_shutter_s, Bounds::between(1e-4, 1));
+  b.doc("electrons per photon (assumed)").field("quantum_efficiency", p.quantum_efficiency, Bounds::between(0, 1));
+  b.doc("saturation capacity per pixel (assumed); it fills the ADC").field("full_well_e", p.full_well_e, Bounds::positive());
+  b.doc("temporal dark noise σ per pixel (assumed)").field("read_noise_e", p.read_noise_e, Bounds::atLeast(0));
+  b.doc("The chip's motion counts per radian of image motion: PX4's driver divides the counts by 500 to get radians, and so does the log reader (a different value here is a scale error between the chip and that rule).").field("counts_per_rad", p.counts_per_rad, Bounds::positive());
+  b.doc("largest image motion it tracks (datasheet: 7.4 rad/s): a frame that moved farther is lost").field("max_rate_rad_s", p.max_rate_rad_s, Bounds::positive());
+  b.doc("nearest surface it measures (datasheet's working range: 80 mm to infinity); nearer, no motion").field("min_range_m", p.min_range_m, Bounds::atLeast(0));
+  b.doc("image shifts it searches, ± pixels per frame (assumed; 7.4 rad/s at 126 frames per second is 2.7 pixels)").field("search_px", p.search_px, Bounds::between(1, 8));
+  b.doc("a pixel is a feature when its steps to the right and down neighbours sum to this many 8-bit DN (assumed); SQUAL is the features / 4").field("feature_threshold_dn", p.feature_threshold_dn, Bounds::between(1, 510));
+  b.doc("below this SQUAL a frame's motion is not counted (assumed, after the rule its successors' datasheets give)").field("squal_min", p.squal_min, Bounds::between(0, 255));
+  b.doc("the clock the shutter register counts (assumed: its unit is not public)").field("shutter_clock_hz", p.shutter_clock_hz, Bounds::positive());
+}
+
 void bind(Binder& b, FlowOptions& f) {
-  b.doc("px4flow (firmware) or klt (PX4 Gazebo)").choice("method", f.method, {{"px4flow", FlowMethodKind::Px4Flow}, {"klt", FlowMethodKind::Klt}});
+  b.doc("px4flow (the PX4Flow's firmware), klt (PX4 Gazebo's tracker on the PX4Flow's camera) or pmw3901 (PixArt's chip with its own camera and lens in the PX4Flow's place: module.camera then only says how it is drawn)").choice("method", f.method, {{"px4flow", FlowMethodKind::Px4Flow}, {"klt", FlowMethodKind::Klt}, {"pmw3901", FlowMethodKind::Pmw3901}});
   b.doc("firmware parameters").section("px4flow", f.px4flow);
   b.doc("OpenCV tracker parameters").section("klt", f.klt);
+  b.doc("PixArt PMW3901: a behaviour model (its algorithm is not public; docs/module_design.md says what is measured and what assumed)").section("pmw3901", f.pmw3901);
 }
 
 void bind(Binder& b, LedOptions& l) {
@@ -173,6 +191,7 @@ void bind(Binder& b, PartCost& p) {
 void bind(Binder& b, PartsOptions& p) {
   b.doc("The PX4Flow board without its lens. Power: 115 mA at 5 V (PX4 user guide, PX4FLOW). Mass: an estimate (a 45.5 × 35 mm board with its parts and image sensor).").section("px4flow", p.px4flow);
   b.doc("An M12 lens with its share of the holder. An estimate: M12 lenses from 2.8 to 16 mm weigh a few grams; one mass for all.").section("lens", p.lens);
+  b.doc("A PMW3901 breakout board in the PX4Flow's place (module.flow.method: pmw3901). Power: the chip draws under 9 mA in run mode (datasheet), here 9 mA at 3.3 V through the board's regulator. Mass: an estimate (a board of a few square centimetres; the lens is in the chip's package).").section("pmw3901", p.pmw3901);
   b.doc("Garmin Lidar Lite v3. Power: 135 mA at 5 V ranging continuously; mass 22 g (its operation manual's specifications).").section("lidar_lite_v3", p.lidar_lite_v3);
   b.doc("The Teensy logger with its accelerometer. An estimate (a 3.2 at 72 MHz draws a few tens of mA at 5 V; the board is a few grams).").section("logger", p.logger);
   b.doc("An LED's luminous flux per electrical watt at its drive: 118 for the XHP-50 (about 2250 lm at 19 W, its datasheet); a lower drive is more efficient, so this errs high on power.").field("led_lm_per_electrical_w", p.led_lm_per_electrical_w, Bounds::positive());

@@ -38,6 +38,11 @@ struct ModuleOptions {
   PartsOptions parts;              ///< what each part costs in power and mass
 };
 
+/// The camera the flow sensor looks through: the PX4Flow's MT9V034 and lens, or the PMW3901's own.
+inline CameraOptions flowCamera(const ModuleOptions& m) {
+  return m.flow.method == FlowMethodKind::Pmw3901 ? pmw3901Camera(m.flow.pmw3901, m.camera) : m.camera;
+}
+
 /// Which of the module's lights are on, after the lighting preset.
 inline ModuleLights lightsOn(const ModuleOptions& m) { return lightsOn(m.lighting, m.leds, m.structured_light); }
 

@@ -12,8 +12,12 @@ ModuleCost moduleCost(const ModuleOptions& m) {
     cost.power_w += power_w;
     cost.mass_g += mass_g;
   };
-  add("px4flow", 1, p.px4flow.power_w, p.px4flow.mass_g);
-  add("lens", 1, p.lens.power_w, p.lens.mass_g);
+  if (m.flow.method == FlowMethodKind::Pmw3901) {
+    add("pmw3901", 1, p.pmw3901.power_w, p.pmw3901.mass_g);
+  } else {
+    add("px4flow", 1, p.px4flow.power_w, p.px4flow.mass_g);
+    add("lens", 1, p.lens.power_w, p.lens.mass_g);
+  }
   add("lidar_lite_v3", 1, p.lidar_lite_v3.power_w, p.lidar_lite_v3.mass_g);
   add("logger", 1, p.logger.power_w, p.logger.mass_g);
   const ModuleLights on = lightsOn(m);

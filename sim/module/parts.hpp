@@ -20,6 +20,7 @@ struct PartCost {
 struct PartsOptions {
   PartCost px4flow{0.575, 17.0};        ///< the PX4Flow board (camera, STM32F4, gyro), lens apart
   PartCost lens{0.0, 4.0};              ///< an M12 lens with its holder's share
+  PartCost pmw3901{0.03, 2.0};          ///< a PMW3901 breakout board, its lens in the chip's package
   PartCost lidar_lite_v3{0.675, 22.0};  ///< Garmin Lidar Lite v3, ranging continuously
   PartCost logger{0.25, 5.0};           ///< the Teensy that reads the sensors, with its accelerometer
   double led_lm_per_electrical_w = 118.0;  ///< an LED's luminous flux per electrical watt at its drive

@@ -8,9 +8,19 @@ namespace tunnelsim::sim {
 std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& o) {
   switch (o.method) {
     case FlowMethodKind::Klt: return std::make_unique<KltFlow>(o.klt);
-    case FlowMethodKind::Px4Flow: break;
+    case FlowMethodKind::Px4Flow:
+    case FlowMethodKind::Pmw3901: break;  // a chip of its own (sim::Pmw3901), not a board's flow
   }
   return std::make_unique<Px4Flow>(o.px4flow);
+}
+
+const char* flowMethodName(FlowMethodKind method) {
+  switch (method) {
+    case FlowMethodKind::Klt: return "klt";
+    case FlowMethodKind::Pmw3901: return "pmw3901";
+    case FlowMethodKind::Px4Flow: break;
+  }
+  return "px4flow";
 }
 
 Px4FlowBoard::Px4FlowBoard(FlowOptions flow, const GyroOptions& gyro, Px4FlowFaults faults)

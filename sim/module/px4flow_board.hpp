@@ -8,21 +8,26 @@
 
 #include "sim/module/faults.hpp"
 #include "sim/module/klt_flow.hpp"
+#include "sim/module/pmw3901.hpp"
 #include "sim/module/px4flow.hpp"
 #include "sim/module/px4flow_gyro.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 
 namespace tunnelsim::sim {
 
-enum class FlowMethodKind { Px4Flow, Klt };
+/// The PX4Flow board running its firmware's flow or PX4 Gazebo's, or a PMW3901 chip in its place.
+enum class FlowMethodKind { Px4Flow, Klt, Pmw3901 };
 
 struct FlowOptions {
-  FlowMethodKind method = FlowMethodKind::Px4Flow;  ///< px4flow (firmware) or klt (PX4 Gazebo)
+  FlowMethodKind method = FlowMethodKind::Px4Flow;  ///< px4flow (firmware), klt (PX4 Gazebo) or pmw3901
   Px4FlowOptions px4flow;                           ///< firmware parameters
   KltOptions klt;                                   ///< OpenCV tracker parameters
+  Pmw3901Options pmw3901;                           ///< the PMW3901 chip and its camera
 };
 
 std::unique_ptr<FlowMethod> makeFlowMethod(const FlowOptions& options);
+/// The method's name in a config: px4flow, klt or pmw3901.
+const char* flowMethodName(FlowMethodKind method);
 
 class Px4FlowBoard {
  public:

@@ -39,9 +39,9 @@ std::string humanDuration(double s) {
 RunCost estimateRun(const ScenarioConfig& c) {
   RunCost cost;
   cost.frames = Scenario::nominalFrames(c);
-  const double duration_s = cost.frames / c.module.camera.frame_rate_hz;
+  const CameraOptions cam = flowCamera(c.module);
+  const double duration_s = cost.frames / cam.frame_rate_hz;
   cost.readouts = static_cast<int64_t>(duration_s * c.module.readout_rate_hz);
-  const CameraOptions& cam = c.module.camera;
   const double side = double(cam.window_px) / cam.binning * cam.render_samples_per_binned_px;
   const double samples = side * side;
   // Four float RGBA targets and their read-backs, the blur's buffers.

@@ -30,7 +30,7 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
                              {"error_pct", s.error_pct},
                              {"rmse_m", s.rmse_m}};
   }
-  j["flow"] = {{"method", config.module.flow.method == FlowMethodKind::Klt ? "klt" : "px4flow"},
+  j["flow"] = {{"method", flowMethodName(config.module.flow.method)},
                {"mean_quality", result.flow.mean_quality},
                {"valid_readout_fraction", result.flow.valid_readout_fraction},
                {"valid_frame_fraction", result.flow.valid_frame_fraction},
@@ -39,7 +39,7 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
                 {"no_return_fraction", result.lidar.no_return_fraction},
                 {"mean_excess_m", result.lidar.mean_excess_m}};
   j["view"] = {{"mean_speed_mps", result.mean_speed_mps}, {"surface_speed_mps", result.surface_speed_mps}};
-  const CameraOptions& camera = config.module.camera;
+  const CameraOptions camera = flowCamera(config.module);
   const ThinLens lens = ThinLens::of(camera);
   const double binned_pixel_m = camera.pixel_pitch_um * 1e-6 * camera.binning;
   j["camera"] = {{"field_of_view_deg", fieldOfView_deg(camera.window_px * camera.pixel_pitch_um * 1e-6, lens.focal_length_m)},

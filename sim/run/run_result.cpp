@@ -22,7 +22,7 @@ FlowStats summariseFlow(const estimator::SensorLog& log, int64_t valid_frames, i
   int valid_readouts = 0;
   for (const estimator::Readout& r : log) {
     quality_sum += r.quality;
-    valid_readouts += r.frame_count_since_last_readout > 0;
+    valid_readouts += r.quality > 0;  // a PX4Flow's mean quality is 0 only when no frame was valid
     rotation += std::hypot(r.gyro_x_rate_integral_rad, r.gyro_y_rate_integral_rad);
     flow += std::hypot(r.pixel_flow_x_integral_rad, r.pixel_flow_y_integral_rad);
   }

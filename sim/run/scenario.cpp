@@ -7,6 +7,8 @@
 #include <random>
 
 #include "render/water.hpp"
+#include "estimator/sensor_log.hpp"
+#include "sim/module/module_options.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 #include "sim/module/read_schedule.hpp"
 #include "sim/random.hpp"
@@ -80,7 +82,7 @@ double runDuration_s(double trajectory_s, double readout_rate_hz) {
 Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
     : config_(std::move(config)),
       scene_(render::buildScene(config_.scene)),
-      camera_(config_.module.camera),
+      camera_(flowCamera(config_.module)),
       lidar_targets_(scene_) {
   const TrajectoryOptions& t = config_.trajectory;
   const render::RayHit faced = facedSurface(scene_, t);
@@ -94,12 +96,13 @@ Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
                                     t.start_x_m, end_x, scene_.length()));
   }
   renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics(), 0.02, 500.0, render::GlBackend::Auto,
-                                                 config_.module.camera.surface_cache,
+                                                 flowCamera(config_.module).surface_cache,
                                                  render::Renderer::kLampFieldTolerance, workspace);
   const ModuleOptions& m = config_.module;
-  lights_ = std::make_unique<ModuleLighting>(m.lighting, m.leds, m.structured_light, m.camera, t.standoff(),
+  lights_ = std::make_unique<ModuleLighting>(m.lighting, m.leds, m.structured_light, flowCamera(m), t.standoff(),
                                              config_.scene.ambient_irradiance_w_m2);
-  exposure_ = std::make_unique<Exposure>(*renderer_, scene_, *trajectory_, *lights_, camera_, m.camera, faced_flow_mps_);
+  exposure_ = std::make_unique<Exposure>(*renderer_, scene_, *trajectory_, *lights_, camera_, flowCamera(m),
+                                         faced_flow_mps_);
 }
 
 Scenario::~Scenario() = default;
@@ -112,7 +115,7 @@ int64_t Scenario::nominalFrames(const ScenarioConfig& c) {
   // Its timing needs no scene.
   const std::unique_ptr<Trajectory> trajectory = makeTrajectory(c.trajectory, Eigen::Vector3d::Zero(), c.seed);
   return static_cast<int64_t>(runDuration_s(trajectory->duration_s(), c.module.readout_rate_hz) *
-                              c.module.camera.frame_rate_hz);
+                              flowCamera(c.module).frame_rate_hz);
 }
 
 Scenario::SensorView Scenario::view(double t_s, int settle_frames) {
@@ -159,7 +162,10 @@ struct Scenario::ModuleRun {
         gyro_output(c.module.gyro),
         lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar"),
               streamSeed(c.seed, "lidar/glints")),
-        board(c.module.flow, c.module.gyro, c.faults.px4flow),
+        // A PMW3901 in the PX4Flow's place: the board's faults are not its own.
+        board(c.module.flow, c.module.gyro, c.module.flow.method == FlowMethodKind::Pmw3901 ? Px4FlowFaults{} : c.faults.px4flow),
+        pmw3901(c.module.flow.method == FlowMethodKind::Pmw3901 ? std::make_unique<Pmw3901>(c.module.flow.pmw3901)
+                                                                 : nullptr),
         reads(c.module.readout_rate_hz, c.module.logger_clock_ppm, c.faults.i2c, streamSeed(c.seed, "faults/i2c")),
         flashes(c.faults.camera.flash_rate_hz, c.faults.camera.flash_s, streamSeed(c.seed, "faults/flash")),
         drop_rng(streamSeed(c.seed, "faults/frame_drop")),
@@ -176,6 +182,8 @@ struct Scenario::ModuleRun {
   GyroOutputFilter gyro_output;
   LidarLite lidar;
   Px4FlowBoard board;
+  std::unique_ptr<Pmw3901> pmw3901;  ///< the flow sensor, when it is a PMW3901 (the board is then idle)
+  int64_t last_frame_us = 0, last_read_us = -1;  ///< the PMW3901's last frame and burst read
   ReadSchedule reads;
   BurstProcess flashes;
   std::mt19937_64 drop_rng;
@@ -235,7 +243,14 @@ void Scenario::captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times) 
   camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), module.camera_rng,
                   module.frame);
   const auto t2 = Clock::now();
-  if (!module.dropped(module.drop_rng)) {
+  if (module.pmw3901) {
+    const double range_m = view.depth_m.at<float>(view.depth_m.rows / 2, view.depth_m.cols / 2);
+    const double dt_s = (t_us - module.last_frame_us) * 1e-6;
+    module.last_frame_us = t_us;
+    if (!module.dropped(module.drop_rng)) {
+      module.valid_frames += module.pmw3901->onFrame(module.frame, camera_.exposure_s(), dt_s, range_m).tracked;
+    }
+  } else if (!module.dropped(module.drop_rng)) {
     const double t_read = module.board.gyroReadTime_us(t_us) * 1e-6;
     const Eigen::Vector3d omega =
         module.gyro_output.at(t_read, [this](double s) { return trajectory_->omega_camera(s); });
@@ -271,11 +286,17 @@ void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result)
     fireLidar(read.t_us, module);
     sumAccelerometer(read.t_us, module);
     if (read.missed || !module.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
-    if (module.read_ends_us >= 0) module.board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
-    result.log.push_back(toReadout(module.board.beginRead(), read.t_us, module.range_raw_cm));
+    if (module.pmw3901) {
+      result.log.push_back(estimator::fromMotionBurst(module.pmw3901->readBurst(), read.t_us, module.last_read_us,
+                                                      module.range_raw_cm));
+      module.last_read_us = read.t_us;
+    } else {
+      if (module.read_ends_us >= 0) module.board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
+      result.log.push_back(toReadout(module.board.beginRead(), read.t_us, module.range_raw_cm));
+      module.read_ends_us = read.t_us + module.transfer_us;
+    }
     writeImuColumns(module.imu_sum, result.log.back());
     module.imu_sum = {};
-    module.read_ends_us = read.t_us + module.transfer_us;
     const double tr = read.t_us * 1e-6;
     const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
     result.truth.push_back({read.t_us, Tr.translation(), trajectory_->alongTrack(tr), trajectory_->speed(tr),
