@@ -27,6 +27,7 @@ tunnelsim_test(sim_tests
   sim/test_px4flow_gyro.cpp
   sim/test_lens.cpp
   sim/test_parts.cpp
+  sim/test_pmw3901.cpp
   sim/test_config.cpp
   sim/test_trajectory.cpp
   sim/test_quadrotor.cpp

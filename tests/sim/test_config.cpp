@@ -5,6 +5,7 @@
 
 #include "sim/config/scenario_yaml.hpp"
 #include "sim/run/scenario.hpp"
+#include "sim/module/module_options.hpp"
 #include "support.hpp"
 
 namespace tunnelsim::sim {
@@ -51,6 +52,17 @@ TEST(Config, APx4FlowWindowMustBinTo64Pixels) {
   EXPECT_EQ(issues[0].rfind("s.yaml:3: module.camera.window_px: the PX4Flow firmware computes flow on a 64x64", 0), 0u)
       << issues[0];
   EXPECT_TRUE(issuesOf(kScene + "module:\n  camera: {window_px: 752}\n  flow: {method: klt}\n").empty());
+}
+
+TEST(Config, APmw3901IsAFlowMethodWithItsOwnBoundedKeys) {
+  const ScenarioConfig c =
+      fromText(kScene + "module:\n  flow:\n    method: pmw3901\n    pmw3901: {frame_rate_hz: 100, squal_min: 30}\n");
+  EXPECT_EQ(c.module.flow.method, FlowMethodKind::Pmw3901);
+  EXPECT_EQ(c.module.flow.pmw3901.squal_min, 30);
+  EXPECT_EQ(flowCamera(c.module).frame_rate_hz, 100);
+  const auto issues = issuesOf(kScene + "module:\n  flow:\n    pmw3901:\n      search_px: 0\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].rfind("s.yaml:5: module.flow.pmw3901.search_px: ", 0), 0u) << issues[0];
 }
 
 TEST(Config, CompandingIsTwelveBitsIntoTheTenBitOutput) {

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "estimator/sensor_log.hpp"
 #include "sim/run/scenario.hpp"
 #include "support.hpp"
 
@@ -108,6 +109,32 @@ TEST(EndToEnd, KltMethodRunsBehindTheSameInterface) {
   EXPECT_GT(r.flow.mean_quality, 100);
   // LK is sub-pixel by construction: no half-pixel snapping, so it lands close to the truth.
   EXPECT_LT(std::abs(r.scores.at("standard").error_pct), 5.0) << r.scores.at("standard").distance_m;
+}
+
+TEST(EndToEnd, APmw3901InThePx4FlowsPlaceMeasuresTheSameWalk) {
+  ScenarioConfig px4flow = test::floorLeds(3.0), pmw3901 = px4flow;
+  pmw3901.module.flow.method = FlowMethodKind::Pmw3901;
+  const RunResult a = Scenario(px4flow).run(), b = Scenario(pmw3901).run();
+  // Its own camera: 126 frames a second, and its own log.
+  EXPECT_LT(b.times.frames, a.times.frames / 3 + 10);
+  EXPECT_EQ(b.log.front().sensor, estimator::FlowSensorKind::Pmw3901);
+  EXPECT_GT(b.flow.valid_readout_fraction, 0.95);
+  EXPECT_LT(std::abs(b.scores.at("standard").error_pct), 3.0) << b.scores.at("standard").distance_m;
+  // Its counts mean what the PX4Flow's integral does: the walk along x is flow about y, same sign.
+  double ax = 0, ay = 0, bx = 0, by = 0;
+  for (const estimator::Readout& r : a.log) ax += r.pixel_flow_x_integral_rad, ay += r.pixel_flow_y_integral_rad;
+  for (const estimator::Readout& r : b.log) bx += r.pixel_flow_x_integral_rad, by += r.pixel_flow_y_integral_rad;
+  EXPECT_GT(std::abs(ay), 10 * std::abs(ax));
+  EXPECT_GT(ay * by, 0);
+  EXPECT_NEAR(by, ay, 0.05 * std::abs(ay));
+  // What the log says is all the estimators had: read back, it scores the same.
+  std::stringstream csv;
+  estimator::writeLog(csv, b.log);
+  const estimator::SensorLog back = estimator::readLog(csv, "log.csv");
+  RunResult replayed = b;
+  replayed.log = back;
+  scoreRun(pmw3901.estimators, replayed);
+  for (const auto& [name, score] : b.scores) EXPECT_EQ(replayed.scores.at(name).distance_m, score.distance_m) << name;
 }
 
 TEST(EndToEnd, ModulePlacedAtItsStandoffFromTheFacedSurface) {
