@@ -1,5 +1,7 @@
 #include "estimator/estimators.hpp"
 
+#include <fmt/format.h>
+
 namespace tunnelsim::estimator {
 
 DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log) {
@@ -56,9 +58,69 @@ std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options) {
   return set;
 }
 
-std::map<std::string, DistanceTrack> runEstimators(const EstimatorsOptions& options, const SensorLog& log) {
+namespace {
+
+void requireSameReads(const SensorLog& own, const std::vector<SensorLog>& extra) {
+  if (extra.size() + 1 > size_t(kMaxFlowSensors)) {
+    throw LogError(fmt::format("{} flow sensors' logs: at most {}", extra.size() + 1, kMaxFlowSensors));
+  }
+  for (size_t s = 0; s < extra.size(); ++s) {
+    if (extra[s].size() != own.size()) {
+      throw LogError(fmt::format("sensor {}'s log has {} rows, the module's own {}: each read is a row in every log",
+                                 s + 1, extra[s].size(), own.size()));
+    }
+    for (size_t k = 0; k < own.size(); ++k) {
+      if (extra[s][k].t_us != own[k].t_us) {
+        throw LogError(fmt::format("sensor {}'s row {} is at t_us {}, the module's own at {}: each read is a row in "
+                                   "every log", s + 1, k + 1, extra[s][k].t_us, own[k].t_us));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+SensorLog mergeByQuality(const SensorLog& own, const std::vector<SensorLog>& extra) {
+  requireSameReads(own, extra);
+  std::vector<int> last_range(extra.size() + 1, 0);
+  SensorLog merged;
+  merged.reserve(own.size());
+  for (size_t k = 0; k < own.size(); ++k) {
+    size_t best = 0;
+    for (size_t s = 0; s <= extra.size(); ++s) {
+      const Readout& r = s == 0 ? own[k] : extra[s - 1][k];
+      if (r.range_raw_cm > 0) last_range[s] = r.range_raw_cm;
+      const Readout& b = best == 0 ? own[k] : extra[best - 1][k];
+      if (r.quality > b.quality) best = s;
+    }
+    Readout row = best == 0 ? own[k] : extra[best - 1][k];
+    row.range_raw_cm = last_range[best];
+    row.imu_samples = own[k].imu_samples;
+    row.imu_dv_x_mps = own[k].imu_dv_x_mps, row.imu_dv_y_mps = own[k].imu_dv_y_mps, row.imu_dv_z_mps = own[k].imu_dv_z_mps;
+    merged.push_back(row);
+  }
+  return merged;
+}
+
+DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log, const std::vector<SensorLog>& extra) {
+  if (extra.empty()) return runEstimator(estimator, log);
+  if (!estimator.fusesSensors()) return runEstimator(estimator, mergeByQuality(log, extra));
+  requireSameReads(log, extra);
+  DistanceTrack track;
+  Readout rows[kMaxFlowSensors];
+  for (size_t k = 0; k < log.size(); ++k) {
+    rows[0] = log[k];
+    for (size_t s = 0; s < extra.size(); ++s) rows[s + 1] = extra[s][k];
+    track.t_us.push_back(log[k].t_us);
+    track.distance_m.push_back(estimator.updateSensors(rows, static_cast<int>(extra.size()) + 1));
+  }
+  return track;
+}
+
+std::map<std::string, DistanceTrack> runEstimators(const EstimatorsOptions& options, const SensorLog& log,
+                                                   const std::vector<SensorLog>& extra) {
   std::map<std::string, DistanceTrack> tracks;
-  for (NamedEstimator& e : makeEstimators(options)) tracks[e.name] = runEstimator(*e.estimator, log);
+  for (NamedEstimator& e : makeEstimators(options)) tracks[e.name] = runEstimator(*e.estimator, log, extra);
   return tracks;
 }
 

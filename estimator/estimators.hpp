@@ -56,8 +56,18 @@ struct DistanceTrack {
 };
 
 DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log);
+/// The same on a module of several sensors: `extra` their logs beside the module's own.
+DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log, const std::vector<SensorLog>& extra);
 
-/// Every estimator of `options` over the whole log.
-std::map<std::string, DistanceTrack> runEstimators(const EstimatorsOptions& options, const SensorLog& log);
+/// A module's several sensors as one log, for the estimators that read one flow: at each read
+/// the row of the sensor whose quality is highest (the earlier sensor on a tie, the module's own
+/// first), with the range its own rangefinder last returned (0: none yet) and the module's
+/// accelerometer columns. Throws LogError unless every log has a row at each of the own log's reads.
+SensorLog mergeByQuality(const SensorLog& own, const std::vector<SensorLog>& extra);
+
+/// Every estimator of `options` over the whole log, fused with `extra` sensors' logs (the
+/// Kalman filter measures each sensor; the others read mergeByQuality's log).
+std::map<std::string, DistanceTrack> runEstimators(const EstimatorsOptions& options, const SensorLog& log,
+                                                   const std::vector<SensorLog>& extra = {});
 
 }  // namespace tunnelsim::estimator

@@ -5,7 +5,8 @@
 
 namespace tunnelsim::estimator {
 
-KalmanEstimator::KalmanEstimator(KalmanOptions options) : options_(options), measure_(options.measurement) {
+KalmanEstimator::KalmanEstimator(KalmanOptions options) : options_(options) {
+  for (Measurement& m : measure_) m = Measurement(options.measurement);
   P_[1][1] = options.initial_speed_sigma_mps * options.initial_speed_sigma_mps;
   P_[2][2] = options.initial_bias_sigma_mps2 * options.initial_bias_sigma_mps2;
 }
@@ -57,35 +58,49 @@ void KalmanEstimator::anchor(Real z_m, Real share, Real r_m2, Real dt_s, Real en
   rejections_ = 0;
 }
 
-Real KalmanEstimator::update(const Readout& r) {
-  const Real range_m = measure_.updateRange(r);
-  const Real z_m = measure_.angleRad(r) * range_m;
+Real KalmanEstimator::updateSensors(const Readout* rows, int n) {
+  n = std::min(n, kMaxFlowSensors);
+  const Readout& r = rows[0];  // the module's own: its time and its accelerometer
   const Real dt_s = interval_.next_us(r) * Real(1e-6);
-  const bool measured = dt_s > 0 && range_m > 0 && goodFlow(r, options_.quality_threshold);
-  if (!anchored_ && !measured) {
-    distance_m_ += z_m;  // nothing to predict from yet: take what the sensor says
+  struct Reading {
+    Real z_m = 0, share = 0, R = 0;
+    bool measured = false;
+  } reading[kMaxFlowSensors];
+  int best = -1;  // the measured reading of the highest quality
+  for (int i = 0; i < n; ++i) {
+    Reading& m = reading[i];
+    const Real range_m = measure_[i].updateRange(rows[i]);
+    m.z_m = measure_[i].angleRad(rows[i]) * range_m;
+    m.measured = dt_s > 0 && range_m > 0 && goodFlow(rows[i], options_.quality_threshold);
+    if (!m.measured) continue;
+    m.share = std::min(Real(1), rows[i].integration_timespan_us * Real(1e-6) / dt_s);
+    const Real flow_sigma = dt_s * options_.flow_noise_mps * Real(255) / rows[i].quality;
+    const Real range_sigma = m.z_m * options_.range_noise_m / range_m;
+    m.R = flow_sigma * flow_sigma * m.share + range_sigma * range_sigma;
+    if (best < 0 || rows[i].quality > rows[best].quality) best = i;
+  }
+  if (!anchored_ && best < 0) {
+    distance_m_ += reading[0].z_m;  // nothing to predict from yet: take what the sensor says
     return distance_m_;
   }
   const bool has_accel = r.imu_samples > 0;
   const Real accel = meanForwardAccel_mps2(r, dt_s);
   // The interval's mean speed lags its end speed by half the interval's change of speed.
   const Real end_speed_offset = has_accel ? Real(0.5) * (accel - x_[2]) * dt_s : Real(0);
-  Real R = 0, share = 0;
-  if (measured) {
-    share = std::min(Real(1), r.integration_timespan_us * Real(1e-6) / dt_s);
-    const Real flow_sigma = dt_s * options_.flow_noise_mps * Real(255) / r.quality;
-    const Real range_sigma = z_m * options_.range_noise_m / range_m;
-    R = flow_sigma * flow_sigma * share + range_sigma * range_sigma;
-  }
   if (!anchored_) {
-    anchor(z_m, share, R, dt_s, end_speed_offset);
+    anchor(reading[best].z_m, reading[best].share, reading[best].R, dt_s, end_speed_offset);
   } else {
     predict(dt_s, accel, has_accel);
-    if (measured) {
-      if (correct(z_m, share, R)) {
+    if (best >= 0) {
+      bool accepted = false;
+      for (int i = 0; i < n; ++i) {
+        if (reading[i].measured && correct(reading[i].z_m, reading[i].share, reading[i].R)) accepted = true;
+      }
+      if (accepted) {
         rejections_ = 0;
       } else if (++rejections_ >= options_.max_rejections) {
-        anchor(z_m, share, R, dt_s, end_speed_offset);  // disagreed too long to all be spikes
+        // disagreed too long to all be spikes
+        anchor(reading[best].z_m, reading[best].share, reading[best].R, dt_s, end_speed_offset);
       }
     }
   }

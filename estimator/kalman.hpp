@@ -58,7 +58,11 @@ struct KalmanOptions {
 class KalmanEstimator final : public Estimator {
  public:
   explicit KalmanEstimator(KalmanOptions options = {});
-  Real update(const Readout& r) override;
+  Real update(const Readout& r) override { return updateSensors(&r, 1); }
+  /// One measurement per sensor of the read, each gated on its own, in turn on the same
+  /// interval's displacement.
+  bool fusesSensors() const override { return true; }
+  Real updateSensors(const Readout* rows, int n) override;
   Real speed_mps() const { return x_[1]; }
   Real bias_mps2() const { return x_[2]; }
 
@@ -70,7 +74,7 @@ class KalmanEstimator final : public Estimator {
   void anchor(Real z_m, Real share, Real r_m2, Real dt_s, Real end_speed_offset);
 
   KalmanOptions options_;
-  Measurement measure_;
+  Measurement measure_[kMaxFlowSensors];  ///< each sensor's θ and its own rangefinder's range
   ReadInterval interval_;
   Real x_[3] = {0, 0, 0};
   Real P_[3][3] = {};

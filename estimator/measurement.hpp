@@ -63,11 +63,19 @@ inline Real meanForwardAccel_mps2(const Readout& r, Real dt_s) {
   return r.imu_samples > 0 && dt_s > 0 ? r.imu_dv_x_mps / dt_s : Real(0);
 }
 
+/// Flow sensors a module may carry, its own first (fixed, for the flight build's arrays).
+constexpr int kMaxFlowSensors = 4;
+
 class Estimator {
  public:
   virtual ~Estimator() = default;
   /// Consumes the next readout and returns the distance travelled so far (m).
   virtual Real update(const Readout& r) = 0;
+  /// Whether it reads every sensor's row of a read itself (updateSensors); else it reads the
+  /// row estimator::mergeByQuality picks.
+  virtual bool fusesSensors() const { return false; }
+  /// Consumes one read's rows, the module's own sensor first (n ≤ kMaxFlowSensors).
+  virtual Real updateSensors(const Readout* rows, int n) { return n > 0 ? update(rows[0]) : 0; }
 };
 
 }  // namespace tunnelsim::estimator

@@ -9,6 +9,7 @@ add_library(tunnelsim_sim
   # what the module carries
   module/camera_sensor.cpp
   module/lens.cpp
+  module/module_options.cpp
   module/parts.cpp
   module/px4flow.cpp
   module/px4flow_avx2.cpp

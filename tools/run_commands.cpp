@@ -179,25 +179,31 @@ Subcommand addConfig(CLI::App& app) {
 Subcommand addReplay(CLI::App& app) {
   struct Options {
     std::string log, truth, config;
+    std::vector<std::string> sensors;
     bool skip_bad_rows = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* replay = app.add_subcommand("replay", "Run the estimators on a log.csv (simulated or recorded)");
   replay->add_option("log", o->log, "log.csv")->required();
   replay->add_option("--truth", o->truth, "truth.csv to score against");
+  replay->add_option("--sensor", o->sensors,
+                     "an extra sensor's log (a run's log_<name>.csv), fused with the module's own; repeat for each, "
+                     "in name order");
   replay->add_option("--config", o->config, "scenario YAML, or a best.yaml, whose estimator options to use");
   replay->add_flag("--skip-bad-rows", o->skip_bad_rows,
                    "drop rows with values the module cannot write (counted on stderr) instead of failing");
   return {replay, [o] {
             estimator::LogReadReport read;
             const estimator::SensorLog log = estimator::readLogFile(o->log, {o->skip_bad_rows}, &read);
+            std::vector<estimator::SensorLog> extra;
+            for (const std::string& path : o->sensors) extra.push_back(estimator::readLogFile(path, {o->skip_bad_rows}, &read));
             if (read.skipped_rows > 0) {
               std::cerr << fmt::format("skipped {} row(s) the module could not have written; the first: {}\n",
                                        read.skipped_rows, read.first_skipped);
             }
             sim::EstimatorsOptions options;
             if (!o->config.empty()) options = sim::loadEstimators(o->config);
-            const auto tracks = estimator::runEstimators(options, log);
+            const auto tracks = estimator::runEstimators(options, log, extra);
             std::optional<estimator::ReferenceTrack> reference;
             if (!o->truth.empty()) reference = estimator::readReferenceFile(o->truth);
             fmt::print("{} readouts from {}\n", log.size(), o->log);

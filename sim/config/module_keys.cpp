@@ -3,6 +3,8 @@
 
 #include "sim/config/keys.hpp"
 
+#include "estimator/measurement.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -200,6 +202,37 @@ void bind(Binder& b, PartsOptions& p) {
   b.doc("The laser module with its diffractive element. An estimate.").field("laser_mass_g", p.laser_mass_g, Bounds::atLeast(0));
 }
 
+namespace {
+
+/// The PX4Flow's firmware computes flow on a 64×64 frame.
+void requirePx4FlowWindow(Binder& b, const FlowOptions& flow, const CameraOptions& c) {
+  if (b.reading() && flow.method == FlowMethodKind::Px4Flow && c.window_px != 64 * c.binning) {
+    b.issue(b.raw("camera"), "camera.window_px",
+            fmt::format("the PX4Flow firmware computes flow on a 64x64 frame: window_px / binning must be 64, got "
+                        "{} / {} (flow.method: klt takes other sizes)", c.window_px, c.binning));
+  }
+}
+
+}  // namespace
+
+void bind(Binder& b, ExtraSensorOptions& s) {
+  b.doc("the surface it looks at when the module is at rest (its camera turned from the module's to face it)").choice("facing", s.facing,
+           {{"floor", Facing::Floor}, {"left_wall", Facing::LeftWall},
+            {"right_wall", Facing::RightWall}, {"ceiling", Facing::Ceiling}});
+  b.doc("its lens from the module's lens, in the module camera's frame").field("offset_m", s.offset_m);
+  b.doc("its MT9V034 and lens (a PMW3901 brings its own; this then only says how it is drawn)").section("camera", s.camera);
+  b.doc("its flow computation").section("flow", s.flow);
+  b.doc("its PX4Flow's L3GD20").section("gyro", s.gyro);
+  b.doc("its own Lidar Lite v3, beside its lens as module.lidar_offset_m puts the module's").section("lidar", s.lidar);
+  b.doc("which of the lights it carries are on").choice("lighting", s.lighting,
+           {{"custom", LightingPreset::Custom}, {"no_leds", LightingPreset::NoLeds},
+            {"leds", LightingPreset::Leds}, {"structured_light", LightingPreset::StructuredLight},
+            {"leds_and_structured_light", LightingPreset::LedsAndStructuredLight}});
+  b.doc("LEDs it carries: they light its view (and not the module's)").section("leds", s.leds);
+  b.doc("laser pattern projector it carries").section("structured_light", s.structured_light);
+  requirePx4FlowWindow(b, s.flow, s.camera);
+}
+
 void bind(Binder& b, ModuleOptions& m) {
   b.doc("MT9V034 and lens").section("camera", m.camera);
   b.doc("flow computation").section("flow", m.flow);
@@ -215,15 +248,16 @@ void bind(Binder& b, ModuleOptions& m) {
   b.doc("the Teensy's accelerometer").section("imu", m.imu);
   b.doc("Teensy reads the integral frame this often").field("readout_rate_hz", m.readout_rate_hz, Bounds::between(0.1, 1000));
   b.doc("Bytes the Teensy clocks out of register 0x16 per read: the whole padded frame (28) resets the sensor's accumulation, fewer leave it running (see IntegralAccumulator::read).").field("i2c_read_bytes", m.i2c_read_bytes, Bounds::between(1, 255));
-  const CameraOptions& c = m.camera;
-  if (b.reading() && m.flow.method == FlowMethodKind::Px4Flow && c.window_px != 64 * c.binning) {
-    b.issue(b.raw("camera"), "camera.window_px",
-            fmt::format("the PX4Flow firmware computes flow on a 64x64 frame: window_px / binning must be 64, got "
-                        "{} / {} (flow.method: klt takes other sizes)", c.window_px, c.binning));
-  }
+  requirePx4FlowWindow(b, m.flow, m.camera);
   b.doc("SCL of the Teensy's bus: a read of n bytes lasts (3 + n)·9 bits (address, register, address again, the data, each with its ACK). 400 kHz is the PX4Flow's own setting; the Teensy's Wire library starts at 100 kHz, where a 28-byte read outlasts a 2.5 ms frame.").field("i2c_clock_hz", m.i2c_clock_hz, Bounds::between(1000, 1e6));
   b.doc("How much faster the Teensy's crystal runs than the PX4Flow's (each within ±30 ppm): the reads slide through the frames' phase instead of meeting every frame at the same instant.").field("logger_clock_ppm", m.logger_clock_ppm, Bounds::between(-1000, 1000));
   b.doc("What each part costs in power and mass: the parts table (a run reports the module's total in result.json)").section("parts", m.parts);
+  b.doc("More flow sensors by name, each with its own mount, camera, flow, rangefinder and lights, each rendered and logged on its own (log_<name>.csv); the estimators fuse them with the module's own (docs/module_design.md). None: the module's one sensor.").map("extra_sensors", m.extra_sensors);
+  if (b.reading() && m.extra_sensors.size() + 1 > size_t(estimator::kMaxFlowSensors)) {
+    b.issue(b.raw("extra_sensors"), "extra_sensors",
+            fmt::format("at most {} extra sensors (the estimators fuse up to {} in all)", estimator::kMaxFlowSensors - 1,
+                        estimator::kMaxFlowSensors));
+  }
 }
 
 void bind(Binder& b, LidarFaults& f) {

@@ -32,7 +32,7 @@ estimator::EstimatorsOptions tunedOptions(const TuneSpec& spec, const std::vecto
 
 double runValue(const TuneSpec& spec, const estimator::EstimatorsOptions& options, const StoredRun& run) {
   const auto e = estimator::makeEstimator(spec.estimator, options);
-  const estimator::Score s = estimator::score(estimator::runEstimator(*e, run.log), run.truth);
+  const estimator::Score s = estimator::score(estimator::runEstimator(*e, run.log, run.extra_logs), run.truth);
   return spec.value == "error_m" ? s.error_m : spec.value == "rmse_m" ? s.rmse_m : s.error_pct;
 }
 

@@ -47,6 +47,7 @@ struct StoredRun {
   std::string id;
   std::map<std::string, std::string> labels;
   estimator::SensorLog log;
+  std::vector<estimator::SensorLog> extra_logs;  ///< its extra sensors' logs (log_<name>.csv), in name order
   estimator::ReferenceTrack truth;
 };
 

@@ -1,6 +1,7 @@
 // The tune file and the stored runs it tunes on.
 
 #include "sim/experiments/tune.hpp"
+#include "sim/run/run_output.hpp"
 
 #include <fmt/format.h>
 
@@ -176,6 +177,7 @@ std::vector<StoredRun> loadStoredRuns(const std::string& dir) {
     for (const auto& [axis, label] : record.at("labels").items()) run.labels[axis] = label.get<std::string>();
     const fs::path folder = fs::path(dir) / "runs" / id;
     run.log = estimator::readLogFile((folder / "log.csv").string());
+    for (const std::string& path : extraSensorLogs(folder.string())) run.extra_logs.push_back(estimator::readLogFile(path));
     run.truth = estimator::readReferenceFile((folder / "truth.csv").string());
     runs.push_back(std::move(run));
   }

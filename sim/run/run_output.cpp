@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -35,6 +37,14 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
                {"valid_readout_fraction", result.flow.valid_readout_fraction},
                {"valid_frame_fraction", result.flow.valid_frame_fraction},
                {"rotation_share", result.flow.rotation_share}};
+  for (const SensorResult& s : result.extra_sensors) {
+    const ExtraSensorOptions& o = config.module.extra_sensors.at(s.name);
+    j["extra_sensors"][s.name] = {{"method", flowMethodName(o.flow.method)},
+                                  {"mean_quality", s.flow.mean_quality},
+                                  {"valid_readout_fraction", s.flow.valid_readout_fraction},
+                                  {"valid_frame_fraction", s.flow.valid_frame_fraction},
+                                  {"rotation_share", s.flow.rotation_share}};
+  }
   j["lidar"] = {{"pulses", result.lidar.pulses},
                 {"no_return_fraction", result.lidar.no_return_fraction},
                 {"mean_excess_m", result.lidar.mean_excess_m}};
@@ -58,6 +68,21 @@ nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result)
   j["readouts"] = result.log.size();
   j["frames"] = result.times.frames;
   return j;
+}
+
+std::string extraSensorLogName(const std::string& sensor) { return "log_" + sensor + ".csv"; }
+
+std::vector<std::string> extraSensorLogs(const std::string& dir) {
+  std::vector<std::string> paths;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 8 && name.rfind("log_", 0) == 0 && name.substr(name.size() - 4) == ".csv") {
+      paths.push_back(e.path().string());
+    }
+  }
+  std::sort(paths.begin(), paths.end());
+  return paths;
 }
 
 void writeTruthCsv(std::ostream& out, const std::vector<TruthSample>& truth) {
@@ -124,6 +149,11 @@ void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const
   writeTruthCsv(truth, result.truth);
   writeEstimatesCsv(estimates, result);
   writeFileAtomic((base / "log.csv").string(), log.str());
+  for (const SensorResult& s : result.extra_sensors) {
+    std::ostringstream extra;
+    estimator::writeLog(extra, s.log);
+    writeFileAtomic((base / extraSensorLogName(s.name)).string(), extra.str());
+  }
   writeFileAtomic((base / "truth.csv").string(), truth.str());
   writeFileAtomic((base / "estimates.csv").string(), estimates.str());
   if (!frame.empty()) writeImageAtomic((base / "frame.png").string(), frame);

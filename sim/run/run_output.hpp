@@ -1,5 +1,6 @@
 #pragma once
-// A run's files: log.csv (what the module's logger writes), truth.csv, estimates.csv, result.json.
+// A run's files: log.csv (what the module's logger writes; log_<name>.csv for each extra
+// sensor), truth.csv, estimates.csv, result.json.
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -12,6 +13,11 @@ namespace tunnelsim::sim {
 
 /// The result.json document (deterministic: no wall times in it).
 nlohmann::json resultJson(const ScenarioConfig& config, const RunResult& result);
+
+/// An extra sensor's log file in a run folder: log_<name>.csv.
+std::string extraSensorLogName(const std::string& sensor);
+/// The extra sensors' logs a run folder holds, in name order (the order the run fused them in).
+std::vector<std::string> extraSensorLogs(const std::string& dir);
 
 void writeTruthCsv(std::ostream& out, const std::vector<TruthSample>& truth);
 /// Each estimator's distance at each readout, beside the truth (for plots).

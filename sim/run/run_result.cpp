@@ -10,7 +10,9 @@ void scoreRun(const estimator::EstimatorsOptions& estimators, RunResult& result)
     reference.t_us.push_back(s.t_us);
     reference.distance_m.push_back(s.distance_m);
   }
-  result.tracks = estimator::runEstimators(estimators, result.log);
+  std::vector<estimator::SensorLog> extra;
+  for (const SensorResult& s : result.extra_sensors) extra.push_back(s.log);
+  result.tracks = estimator::runEstimators(estimators, result.log, extra);
   for (const auto& [name, track] : result.tracks) {
     result.scores[name] = estimator::score(track, reference);
   }

@@ -46,8 +46,16 @@ struct StageTimes {
   int64_t frames = 0;
 };
 
+/// An extra flow sensor's log and its flow's diagnostics.
+struct SensorResult {
+  std::string name;
+  estimator::SensorLog log;
+  FlowStats flow;
+};
+
 struct RunResult {
   estimator::SensorLog log;
+  std::vector<SensorResult> extra_sensors;  ///< module.extra_sensors, by name: a row at each of the log's reads
   std::vector<TruthSample> truth;
   std::map<std::string, estimator::DistanceTrack> tracks;
   std::map<std::string, estimator::Score> scores;
@@ -59,7 +67,8 @@ struct RunResult {
   double surface_speed_mps = 0;    ///< the faced surface's own motion along the tunnel (water)
 };
 
-/// The estimators run on the result's log, each scored against its truth (tracks and scores).
+/// The estimators run on the result's log (fused with the extra sensors' logs), each scored
+/// against its truth (tracks and scores).
 void scoreRun(const estimator::EstimatorsOptions& estimators, RunResult& result);
 /// The flow's diagnostics from the log, and the camera frames' valid share.
 FlowStats summariseFlow(const estimator::SensorLog& log, int64_t valid_frames, int64_t frames);

@@ -9,6 +9,7 @@
 #include "render/water.hpp"
 #include "estimator/sensor_log.hpp"
 #include "sim/module/module_options.hpp"
+#include "sim/module/pmw3901.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 #include "sim/module/read_schedule.hpp"
 #include "sim/random.hpp"
@@ -79,6 +80,19 @@ double runDuration_s(double trajectory_s, double readout_rate_hz) {
 
 }  // namespace
 
+/// An extra flow sensor's view: where it sits, what it sees through, the lights it carries.
+struct Scenario::ExtraSensor {
+  ExtraSensor(const std::string& name, const ExtraSensorOptions& options, const Trajectory& carrier, Facing facing)
+      : name(name), options(options), trajectory(carrier, sensorMount(facing, options)), camera(flowCamera(options)) {}
+  std::string name;
+  ExtraSensorOptions options;
+  MountedTrajectory trajectory;
+  CameraSensor camera;
+  std::unique_ptr<render::Renderer> renderer;
+  std::unique_ptr<ModuleLighting> lights;
+  std::unique_ptr<Exposure> exposure;
+};
+
 Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
     : config_(std::move(config)),
       scene_(render::buildScene(config_.scene)),
@@ -103,6 +117,24 @@ Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
                                              config_.scene.ambient_irradiance_w_m2);
   exposure_ = std::make_unique<Exposure>(*renderer_, scene_, *trajectory_, *lights_, camera_, flowCamera(m),
                                          faced_flow_mps_);
+  for (const auto& [name, options] : m.extra_sensors) {
+    auto x = std::make_unique<ExtraSensor>(name, options, *trajectory_, t.facing);
+    const Eigen::Isometry3d T0 = x->trajectory.T_world_camera(0);
+    const auto faced_by_it = scene_.raycast(T0.translation(), T0.linear().col(2));
+    if (!faced_by_it) {
+      throw ScenarioError(fmt::format("scenario: module.extra_sensors.{}: it faces no surface from where the path starts",
+                                      name));
+    }
+    const CameraOptions camera = flowCamera(options);
+    x->renderer = std::make_unique<render::Renderer>(scene_, x->camera.renderIntrinsics(), 0.02, 500.0,
+                                                     render::GlBackend::Auto, camera.surface_cache,
+                                                     render::Renderer::kLampFieldTolerance, workspace);
+    x->lights = std::make_unique<ModuleLighting>(options.lighting, options.leds, options.structured_light, camera,
+                                                 faced_by_it->distance_m, config_.scene.ambient_irradiance_w_m2);
+    const double flow_mps = render::surfaceSpeed(scene_.materials()[faced_by_it->material], T0.translation().y());
+    x->exposure = std::make_unique<Exposure>(*x->renderer, scene_, x->trajectory, *x->lights, x->camera, camera, flow_mps);
+    extras_.push_back(std::move(x));
+  }
 }
 
 Scenario::~Scenario() = default;
@@ -200,11 +232,78 @@ struct Scenario::ModuleRun {
   int range_raw_cm = 0;
   int64_t valid_frames = 0;
   cv::Mat frame;
+  std::vector<ExtraRun> extras;  ///< one for each extra sensor
 };
+
+/// What an extra sensor carries through one run: its camera's noise, its gyro and board (or its
+/// PMW3901), its lidar, and its log. Faults are the module's own sensor's only.
+struct Scenario::ExtraRun {
+  ExtraRun(const ScenarioConfig& c, const ExtraSensor& x)
+      : camera_rng(streamSeed(c.seed, "sensors/" + x.name + "/camera_noise")),
+        gyro(x.options.gyro, GyroFaults{}, streamSeed(c.seed, "sensors/" + x.name + "/gyro")),
+        gyro_output(x.options.gyro),
+        lidar(x.options.lidar, streamSeed(c.seed, "sensors/" + x.name + "/lidar"), LidarFaults{},
+              streamSeed(c.seed, "sensors/" + x.name + "/faults/lidar"), streamSeed(c.seed, "sensors/" + x.name + "/lidar/glints")),
+        board(x.options.flow, x.options.gyro, Px4FlowFaults{}),
+        pmw3901(x.options.flow.method == FlowMethodKind::Pmw3901 ? std::make_unique<Pmw3901>(x.options.flow.pmw3901)
+                                                                  : nullptr),
+        lidar_us(periodUs(x.options.lidar.rate_hz)),
+        next_frame_us(x.camera.framePeriod_us()) {
+    board.settleGyro(gyro.steady(Eigen::Vector3d::Zero()), x.options.camera.frame_rate_hz);
+  }
+  cv::RNG camera_rng;
+  Gyro gyro;
+  GyroOutputFilter gyro_output;
+  LidarLite lidar;
+  Px4FlowBoard board;
+  std::unique_ptr<Pmw3901> pmw3901;
+  const int64_t lidar_us;
+  int64_t next_lidar_us = 0, next_frame_us, last_frame_us = 0, last_read_us = -1;
+  int range_raw_cm = 0;
+  int64_t frames = 0, valid_frames = 0;
+  cv::Mat frame;
+  estimator::SensorLog log;
+};
+
+void Scenario::captureExtraFrames(int64_t until_us, ExtraSensor& x, ExtraRun& run) {
+  for (; run.next_frame_us <= until_us; run.next_frame_us += x.camera.framePeriod_us()) {
+    const int64_t t_us = run.next_frame_us;
+    const render::RenderedView& view = x.exposure->at(t_us * 1e-6);
+    x.camera.capture(view.radiance, run.camera_rng, run.frame);
+    ++run.frames;
+    if (run.pmw3901) {
+      const double range_m = view.depth_m.at<float>(view.depth_m.rows / 2, view.depth_m.cols / 2);
+      run.valid_frames +=
+          run.pmw3901->onFrame(run.frame, x.camera.exposure_s(), (t_us - run.last_frame_us) * 1e-6, range_m).tracked;
+    } else {
+      const double t_read = run.board.gyroReadTime_us(t_us) * 1e-6;
+      const Eigen::Vector3d omega = run.gyro_output.at(t_read, [&x](double s) { return x.trajectory.omega_camera(s); });
+      run.valid_frames += run.board.onFrame(t_us, run.frame, run.gyro.read(t_read, omega)).quality > 0;
+    }
+    run.last_frame_us = t_us;
+  }
+}
+
+void Scenario::readExtra(int64_t t_us, ExtraSensor& x, ExtraRun& run) {
+  captureExtraFrames(t_us, x, run);
+  for (; run.next_lidar_us <= t_us; run.next_lidar_us += run.lidar_us) {
+    const double tl = run.next_lidar_us * 1e-6;
+    run.range_raw_cm = run.lidar.measure(tl, lidar_targets_.at(x.trajectory.T_world_camera(tl), config_.module.lidar_offset_m, tl));
+  }
+  if (run.pmw3901) {
+    run.log.push_back(estimator::fromMotionBurst(run.pmw3901->readBurst(), t_us, run.last_read_us, run.range_raw_cm));
+  } else {
+    // On a bus of its own, its read over before the next frame.
+    run.log.push_back(toReadout(run.board.beginRead(), t_us, run.range_raw_cm));
+    run.board.endRead(config_.module.i2c_read_bytes);
+  }
+  run.last_read_us = t_us;
+}
 
 RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {
   const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
   ModuleRun module(config_);
+  for (const auto& x : extras_) module.extras.emplace_back(config_, *x);
   RunResult result;
   int64_t frame_us = camera_.framePeriod_us();
   for (int64_t t_us = frame_us; t_us <= end_us; t_us += frame_us) {
@@ -223,6 +322,11 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
     ++result.times.frames;
   }
   result.flow = summariseFlow(result.log, module.valid_frames, result.times.frames);
+  for (size_t i = 0; i < extras_.size(); ++i) {
+    ExtraRun& x = module.extras[i];
+    const FlowStats flow = summariseFlow(x.log, x.valid_frames, x.frames);
+    result.extra_sensors.push_back({extras_[i]->name, std::move(x.log), flow});
+  }
   result.lidar.pulses = module.lidar_pulses;
   if (module.lidar_pulses > 0) result.lidar.no_return_fraction = double(module.lidar_zeros) / module.lidar_pulses;
   if (module.lidar_echoes > 0) result.lidar.mean_excess_m = module.lidar_excess_m / module.lidar_echoes;
@@ -277,7 +381,7 @@ void Scenario::fireLidar(int64_t t_us, ModuleRun& module) const {
   }
 }
 
-void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result) const {
+void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result) {
   const ModuleOptions& m = config_.module;
   // Every read before the next frame sees the state this frame left.
   while (module.reads.next().t_us < before_us) {
@@ -297,6 +401,8 @@ void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result)
     }
     writeImuColumns(module.imu_sum, result.log.back());
     module.imu_sum = {};
+    // The Teensy reads every sensor in the same pass: a row in each log at each read.
+    for (size_t i = 0; i < extras_.size(); ++i) readExtra(read.t_us, *extras_[i], module.extras[i]);
     const double tr = read.t_us * 1e-6;
     const Eigen::Isometry3d Tr = trajectory_->T_world_camera(tr);
     result.truth.push_back({read.t_us, Tr.translation(), trajectory_->alongTrack(tr), trajectory_->speed(tr),

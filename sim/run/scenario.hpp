@@ -62,10 +62,16 @@ class Scenario {
 
  private:
   struct ModuleRun;
+  struct ExtraSensor;
+  struct ExtraRun;
+  /// An extra sensor's frames up to `t_us`.
+  void captureExtraFrames(int64_t t_us, ExtraSensor& sensor, ExtraRun& run);
+  /// An extra sensor's read at `t_us`: its lidar's pulses up to then, and its row.
+  void readExtra(int64_t t_us, ExtraSensor& sensor, ExtraRun& run);
   /// One camera frame through the camera, its faults, the gyro and the board.
   void captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times);
   /// The Teensy's reads before `before_us`: the lidar readings, the I2C transfers, log and truth rows.
-  void logReads(int64_t before_us, ModuleRun& module, RunResult& result) const;
+  void logReads(int64_t before_us, ModuleRun& module, RunResult& result);
   /// The lidar's pulses up to a read at `t_us`.
   void fireLidar(int64_t t_us, ModuleRun& module) const;
   /// The Teensy's accelerometer samples up to `until_us`, summed.
@@ -81,6 +87,7 @@ class Scenario {
   std::unique_ptr<Exposure> exposure_;
   LidarTargeting lidar_targets_;
   cv::Mat faulted_;  ///< the view under a camera fault, kept between frames
+  std::vector<std::unique_ptr<ExtraSensor>> extras_;  ///< module.extra_sensors, in name order
 };
 
 }  // namespace tunnelsim::sim

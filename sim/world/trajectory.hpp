@@ -107,6 +107,25 @@ class Trajectory {
 std::unique_ptr<Trajectory> makeTrajectory(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world,
                                            uint64_t seed);
 
+/// What a sensor fixed to the carrier sees of its trajectory: its camera at `T_camera_sensor` in
+/// the carrier's camera frame (the carrier is rigid; the lever arm's own acceleration is kept).
+class MountedTrajectory final : public Trajectory {
+ public:
+  MountedTrajectory(const Trajectory& carrier, const Eigen::Isometry3d& T_camera_sensor)
+      : carrier_(carrier), T_camera_sensor_(T_camera_sensor) {}
+  double duration_s() const override { return carrier_.duration_s(); }
+  double alongTrack(double t) const override { return carrier_.alongTrack(t); }
+  double speed(double t) const override { return carrier_.speed(t); }
+  Eigen::Isometry3d T_world_camera(double t) const override { return carrier_.T_world_camera(t) * T_camera_sensor_; }
+  Eigen::Vector3d omega_camera(double t) const override {
+    return T_camera_sensor_.linear().transpose() * carrier_.omega_camera(t);
+  }
+
+ private:
+  const Trajectory& carrier_;
+  Eigen::Isometry3d T_camera_sensor_;
+};
+
 /// Carried by a walker: the speed profile, modulated by the gait's surge, plus sway, heave,
 /// roll and nod as sinusoids.
 class Walk final : public Trajectory {

@@ -167,5 +167,60 @@ TEST(Estimators, EveryEstimatorRunsByName) {
   }
 }
 
+
+/// Two sensors' logs of the same flight: the module's own goes dark over [gap_from, gap_to),
+/// the extra sensor sees all of it; the carrier doubles its speed inside the gap; no accelerometer.
+struct TwoSensors {
+  SensorLog own, extra;
+  double truth = 0;
+  TwoSensors(int gap_from = 20, int gap_to = 70) {
+    for (int k = 1; k <= 100; ++k) {
+      const double v = k <= 30 ? 0.5 : 1.0;
+      truth += v * kDt;
+      own.push_back(k >= gap_from && k < gap_to ? dark(k, 0.0) : readout(k, v, 0.0));
+      extra.push_back(readout(k, v, 0.0, 200));
+      own.back().imu_samples = extra.back().imu_samples = 0;
+    }
+  }
+};
+
+TEST(SeveralSensors, TheKalmanFilterMeasuresEachAndTheOtherCoversTheOwnsGap) {
+  const TwoSensors f;
+  KalmanEstimator alone, fused;
+  const double own_only = runEstimator(alone, f.own).distance_m.back();
+  const double both = runEstimator(fused, f.own, {f.extra}).distance_m.back();
+  EXPECT_LT(own_only, f.truth - 1.5);            // it held 0.5 m/s through the gap
+  EXPECT_NEAR(both, f.truth, 0.01 * f.truth);    // the extra sensor measured the change
+}
+
+TEST(SeveralSensors, TheOthersReadTheBestQualitysRowWithItsOwnRange) {
+  TwoSensors f;
+  f.extra[40].range_raw_cm = 0;  // the extra's lidar lost one echo: its own last range stands in
+  f.own[40].range_raw_cm = 900;  // the own lidar's is not the extra's
+  const SensorLog merged = mergeByQuality(f.own, {f.extra});
+  ASSERT_EQ(merged.size(), f.own.size());
+  EXPECT_EQ(merged[5].quality, 255);          // the module's own, better than the extra's 200
+  EXPECT_EQ(merged[40].quality, 200);         // in the own's gap: the extra's row
+  EXPECT_EQ(merged[40].range_raw_cm, kRaw);   // with the extra's own last range
+  StandardEstimator standard;
+  EXPECT_NEAR(runEstimator(standard, f.own, {f.extra}).distance_m.back(), f.truth, 0.01 * f.truth);
+}
+
+TEST(SeveralSensors, LogsThatDoNotShareTheirReadsAreAnError) {
+  TwoSensors f;
+  f.extra[10].t_us += 1;
+  StandardEstimator standard;
+  EXPECT_THROW(runEstimator(standard, f.own, {f.extra}), LogError);
+  f.extra.pop_back();
+  EXPECT_THROW(mergeByQuality(f.own, {f.extra}), LogError);
+}
+
+TEST(SeveralSensors, OneSensorsSpikeIsGatedWhileTheOtherIsMeasured) {
+  TwoSensors f(0, 0);  // the module's own sees the whole flight
+  for (int k : {50, 51, 52}) f.extra[k].pixel_flow_y_integral_rad *= 10;  // a multipath range, say
+  KalmanEstimator fused;
+  EXPECT_NEAR(runEstimator(fused, f.own, {f.extra}).distance_m.back(), f.truth, 0.01 * f.truth);
+}
+
 }  // namespace
 }  // namespace tunnelsim::estimator

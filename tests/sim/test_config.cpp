@@ -65,6 +65,23 @@ TEST(Config, APmw3901IsAFlowMethodWithItsOwnBoundedKeys) {
   EXPECT_EQ(issues[0].rfind("s.yaml:5: module.flow.pmw3901.search_px: ", 0), 0u) << issues[0];
 }
 
+TEST(Config, ExtraSensorsAreNamedEachWithItsMountAndParts) {
+  const ScenarioConfig c = fromText(kScene +
+      "module:\n  extra_sensors:\n    crown: {facing: ceiling, offset_m: [0, 0, -0.05], flow: {method: pmw3901}}\n");
+  ASSERT_EQ(c.module.extra_sensors.count("crown"), 1u);
+  const ExtraSensorOptions& crown = c.module.extra_sensors.at("crown");
+  EXPECT_EQ(crown.facing, Facing::Ceiling);
+  EXPECT_EQ(crown.flow.method, FlowMethodKind::Pmw3901);
+  // On a floor-facing module the crown's camera is turned half a turn about the tunnel's axis.
+  const Eigen::Isometry3d T = sensorMount(Facing::Floor, crown);
+  EXPECT_TRUE((Trajectory::restRotation(Facing::Floor) * T.linear()).isApprox(Trajectory::restRotation(Facing::Ceiling)));
+  EXPECT_TRUE((T.linear().col(2)).isApprox(Eigen::Vector3d(0, 0, -1)));  // the module's z is down, the crown's up
+  EXPECT_TRUE(T.translation().isApprox(crown.offset_m));
+  const auto issues = issuesOf(kScene + "module:\n  extra_sensors:\n    crown: {facing: roof}\n");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].rfind("s.yaml:4: module.extra_sensors.crown.facing: ", 0), 0u) << issues[0];
+}
+
 TEST(Config, CompandingIsTwelveBitsIntoTheTenBitOutput) {
   EXPECT_TRUE(fromText(kScene + "module:\n  camera: {adc_companding: true}\n").module.camera.adc_companding);
   const auto issues = issuesOf(kScene + "module:\n  camera: {adc_companding: true, adc_bits: 12}\n");

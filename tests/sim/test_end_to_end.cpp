@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "estimator/sensor_log.hpp"
+#include "sim/module/module_options.hpp"
+#include "sim/run/run_output.hpp"
 #include "sim/run/scenario.hpp"
 #include "support.hpp"
 
@@ -135,6 +137,42 @@ TEST(EndToEnd, APmw3901InThePx4FlowsPlaceMeasuresTheSameWalk) {
   replayed.log = back;
   scoreRun(pmw3901.estimators, replayed);
   for (const auto& [name, score] : b.scores) EXPECT_EQ(replayed.scores.at(name).distance_m, score.distance_m) << name;
+}
+
+TEST(EndToEnd, ACrownSensorBesideTheFloorsIsRenderedLoggedAndFused) {
+  ScenarioConfig c = test::floorLeds(2.0);
+  ExtraSensorOptions crown;
+  crown.facing = Facing::Ceiling;
+  crown.offset_m = {0.0, 0.0, -0.05};
+  c.module.extra_sensors["crown"] = crown;
+  Scenario scenario(c);
+  const RunResult r = scenario.run();
+  ASSERT_EQ(r.extra_sensors.size(), 1u);
+  const SensorResult& s = r.extra_sensors[0];
+  EXPECT_EQ(s.name, "crown");
+  ASSERT_EQ(s.log.size(), r.log.size());
+  for (size_t k = 0; k < r.log.size(); ++k) ASSERT_EQ(s.log[k].t_us, r.log[k].t_us);
+  // Its own lidar ranges the ceiling, not the floor.
+  auto calibrated_m = [](const estimator::Readout& row) { return (1.07 * row.range_raw_cm - 100) / 100; };
+  const double crown_range = calibrated_m(s.log.back()), floor_range = calibrated_m(r.log.back());
+  EXPECT_GT(std::abs(crown_range - floor_range), 0.3) << crown_range << " " << floor_range;
+  EXPECT_GT(s.flow.valid_readout_fraction, 0.9);
+  // Alone, the crown's log measures the walk too.
+  estimator::StandardEstimator standard;
+  const double crown_only = estimator::runEstimator(standard, s.log).distance_m.back();
+  EXPECT_NEAR(crown_only, r.truth_distance_m, 0.06 * r.truth_distance_m);
+  // A replay of the two logs the run writes scores what the run scored.
+  const auto dir = test::freshTestDir("crown");
+  writeRunOutputs(dir.string(), c, r, cv::Mat());
+  const std::vector<std::string> extra_paths = extraSensorLogs(dir.string());
+  ASSERT_EQ(extra_paths.size(), 1u);
+  EXPECT_EQ(std::filesystem::path(extra_paths[0]).filename(), "log_crown.csv");
+  const auto tracks = estimator::runEstimators(c.estimators, estimator::readLogFile((dir / "log.csv").string()),
+                                               {estimator::readLogFile(extra_paths[0])});
+  for (const auto& [name, track] : r.tracks) EXPECT_EQ(tracks.at(name).distance_m.back(), track.distance_m.back()) << name;
+  // The module carries a second PX4Flow, lens and lidar, and the crown's LEDs.
+  const ModuleCost cost = moduleCost(c.module), alone = moduleCost(test::floorLeds(2.0).module);
+  EXPECT_NEAR(cost.mass_g - alone.mass_g, 17 + 4 + 22 + 2 * 8, 1e-9);
 }
 
 TEST(EndToEnd, ModulePlacedAtItsStandoffFromTheFacedSurface) {
