@@ -112,6 +112,11 @@ Report makeReport(const BatchSpec& spec, const std::map<std::string, nlohmann::j
   if (!spec.report_algorithm_axes) return {};
   const std::vector<std::string>& algorithm_axes = *spec.report_algorithm_axes;
   std::vector<std::string> condition_axes;
+  // Named variants (different modules, say) are conditions too, unless named an algorithm axis.
+  const bool named_variants = spec.variants.size() > 1 || !spec.variants.front().name.empty();
+  if (named_variants && std::find(algorithm_axes.begin(), algorithm_axes.end(), "variant") == algorithm_axes.end()) {
+    condition_axes.push_back("variant");
+  }
   for (const BatchAxis& a : spec.axes) {
     if (a.name != "seed" && std::find(algorithm_axes.begin(), algorithm_axes.end(), a.name) == algorithm_axes.end()) {
       condition_axes.push_back(a.name);

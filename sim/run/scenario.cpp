@@ -126,9 +126,10 @@ Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
                                       name));
     }
     const CameraOptions camera = flowCamera(options);
+    // A workspace draws for one renderer at a time: the module's own has the caller's.
     x->renderer = std::make_unique<render::Renderer>(scene_, x->camera.renderIntrinsics(), 0.02, 500.0,
                                                      render::GlBackend::Auto, camera.surface_cache,
-                                                     render::Renderer::kLampFieldTolerance, workspace);
+                                                     render::Renderer::kLampFieldTolerance, nullptr);
     x->lights = std::make_unique<ModuleLighting>(options.lighting, options.leds, options.structured_light, camera,
                                                  faced_by_it->distance_m, config_.scene.ambient_irradiance_w_m2);
     const double flow_mps = render::surfaceSpeed(scene_.materials()[faced_by_it->material], T0.translation().y());

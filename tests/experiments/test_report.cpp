@@ -139,5 +139,26 @@ TEST(Report, EveryEstimatorAlsoRunsWithItsGyroCompensationTheOtherWay) {
   EXPECT_NE(tracks.at("standard_derotated").distance_m.back(), tracks.at("standard").distance_m.back());
 }
 
+
+TEST(Report, NamedVariantsAreConditionsNotSeeds) {
+  const fs::path dir = test::freshTestDir("tunnelsim_report_variants");
+  std::ofstream(dir / "base.yaml") << "scene: " << test::sourcePath("scenes/concrete_tunnel.yaml") << "\n";
+  std::ofstream(dir / "batch.yaml") << "base: base.yaml\n"
+                                    << "variants: {one: {}, pair: {module.lighting: no_leds}}\n"
+                                    << "matrix:\n  - {name: seed, key: seed, values: [1, 2]}\n"
+                                    << "report: {algorithm: []}\n";
+  const BatchSpec spec = loadBatch((dir / "batch.yaml").string());
+  std::map<std::string, nlohmann::json> runs;
+  for (int i = 0; i < 4; ++i) {
+    nlohmann::json r = run(i, "floor", "raw", 1 + i % 2, {{"standard", i < 2 ? 10.0 : 50.0}}, 1.0, 0.0);
+    r["labels"] = {{"variant", i < 2 ? "one" : "pair"}, {"seed", std::to_string(1 + i % 2)}};
+    runs[fmt::format("r{}", i)] = r;
+  }
+  const Report report = makeReport(spec, runs);
+  EXPECT_NE(report.markdown.find("2 conditions (variant)"), std::string::npos) << report.markdown;
+  EXPECT_NE(report.markdown.find("| one | standard | 10.0 %"), std::string::npos) << report.markdown;
+  EXPECT_NE(report.markdown.find("| pair | standard | 50.0 %"), std::string::npos) << report.markdown;
+}
+
 }  // namespace
 }  // namespace tunnelsim::sim

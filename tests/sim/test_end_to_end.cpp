@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "estimator/sensor_log.hpp"
+#include "render/gl_workspace.hpp"
 #include "sim/module/module_options.hpp"
 #include "sim/run/run_output.hpp"
 #include "sim/run/scenario.hpp"
@@ -145,7 +146,8 @@ TEST(EndToEnd, ACrownSensorBesideTheFloorsIsRenderedLoggedAndFused) {
   crown.facing = Facing::Ceiling;
   crown.offset_m = {0.0, 0.0, -0.05};
   c.module.extra_sensors["crown"] = crown;
-  Scenario scenario(c);
+  render::GlWorkspace workspace;  // as a batch's worker draws: the module's own renderer holds it
+  Scenario scenario(c, &workspace);
   const RunResult r = scenario.run();
   ASSERT_EQ(r.extra_sensors.size(), 1u);
   const SensorResult& s = r.extra_sensors[0];
