@@ -17,6 +17,8 @@
 #include "render/gl_workspace.hpp"
 #include "sim/run/scenario.hpp"
 #include "sim/module/lens.hpp"
+#include "sim/module/module_options.hpp"
+#include "sim/module/pmw3901.hpp"
 #include "sim/module/px4flow.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 #include "sim/random.hpp"
@@ -191,6 +193,38 @@ void BM_RunSetup(benchmark::State& state, bool kept) {
 void BM_RunSetupFresh(benchmark::State& state) { BM_RunSetup(state, false); }
 void BM_RunSetupInWorker(benchmark::State& state) { BM_RunSetup(state, true); }
 
+/// A whole short run (0.25 m of the benchmarked walk, in a worker's GL workspace): the module's
+/// own PX4Flow, a PMW3901 in its place, or the PX4Flow with a second one on the ceiling.
+void BM_ShortRun(benchmark::State& state, const std::string& module) {
+  sim::ScenarioConfig config = g->config;
+  config.trajectory.distance_m = 0.25;
+  if (module == "pmw3901") config.module.flow.method = sim::FlowMethodKind::Pmw3901;
+  if (module == "second_sensor") {
+    sim::ExtraSensorOptions crown;
+    crown.facing = sim::Facing::Ceiling;
+    crown.camera = config.module.camera;
+    config.module.extra_sensors["crown"] = crown;
+  }
+  render::GlWorkspace workspace;
+  for (auto _ : state) {
+    sim::Scenario s(config, &workspace);
+    benchmark::DoNotOptimize(s.run().log.size());
+  }
+}
+
+/// The PMW3901's chip on one frame: its features, the ±3 pixel search and the sub-pixel steps.
+void BM_Pmw3901Frame(benchmark::State& state) {
+  sim::Pmw3901 chip(sim::Pmw3901Options{});
+  cv::Mat a(35, 35, CV_8U), b;
+  cv::RNG rng(1);
+  rng.fill(a, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(a, a, cv::Size(0, 0), 1.2);
+  const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 0.4, 0, 1, 0.2);
+  cv::warpAffine(a, b, shift, a.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+  int i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(chip.onFrame(++i % 2 ? a : b, 1e-3, 1.0 / 126, 1.0).features);
+}
+
 /// The scene alone: geometry and its index built from the scene options.
 void BM_SceneBuild(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(render::buildScene(g->config.scene).vertices().data());
@@ -353,6 +387,10 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("run/setup_fresh", BM_RunSetupFresh)->Unit(benchmark::kMillisecond);
   RegisterBenchmark("run/setup_in_worker", BM_RunSetupInWorker)->Unit(benchmark::kMillisecond);
   RegisterBenchmark("run/scene_build", BM_SceneBuild)->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("run/quarter_metre", BM_ShortRun, std::string("px4flow"))->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("run/quarter_metre_pmw3901", BM_ShortRun, std::string("pmw3901"))->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("run/quarter_metre_second_sensor", BM_ShortRun, std::string("second_sensor"))
+      ->Unit(benchmark::kMillisecond);
   RegisterBenchmark("sim/camera_floor", BM_CameraFloor)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/camera_capture", BM_CameraCapture)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/lens_native", BM_LensNative)->Unit(benchmark::kMicrosecond);
@@ -360,6 +398,7 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("sim/px4flow_compute_flow_scalar", BM_Px4FlowScalar)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/px4flow_compute_flow", BM_Px4FlowBest)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/klt_flow_two_frames", BM_KltFlow)->Unit(benchmark::kMicrosecond);
+  RegisterBenchmark("sim/pmw3901_frame", BM_Pmw3901Frame)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/integral_accumulator", BM_IntegralAccumulator);
   RegisterBenchmark("estimator/prediction_update", BM_PredictionEstimator);
   for (const char* name : {"hold_last", "imu_prediction", "kalman"}) {

@@ -75,6 +75,30 @@ TEST_F(Cli, RunWritesLogTruthAndResult) {
   EXPECT_NE(replay.out.find(fmt::format("{:8.3f} m", standard)), std::string::npos) << replay.out;
 }
 
+TEST_F(Cli, AModuleOfTwoSensorsWritesALogEachAndReplaysFused) {
+  const fs::path scenario =
+      write("s.yaml", shortScenario() + "module:\n  extra_sensors:\n    crown: {facing: ceiling, flow: {method: pmw3901}}\n");
+  const Outcome o = run("run " + scenario.string() + " --out " + (dir_ / "out").string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string crown = slurp(dir_ / "out/log_crown.csv");
+  EXPECT_EQ(crown.rfind("t_us,pmw_motion,pmw_delta_x,", 0), 0u) << crown.substr(0, 80);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "out/result.json"));
+  EXPECT_EQ(j["extra_sensors"]["crown"]["method"], "pmw3901");
+  const std::string truth = " --truth " + (dir_ / "out/truth.csv").string();
+  const Outcome fused = run("replay " + (dir_ / "out/log.csv").string() + " --sensor " +
+                            (dir_ / "out/log_crown.csv").string() + truth);
+  ASSERT_EQ(fused.code, 0) << fused.err;
+  for (const char* e : {"standard", "kalman"}) {
+    const double d = j["estimators"][e]["distance_m"].get<double>();
+    EXPECT_NE(fused.out.find(fmt::format("{:8.3f} m", d)), std::string::npos) << e << "\n" << fused.out;
+  }
+  // Logs that do not share their reads: exit 2 naming the problem.
+  const fs::path shorter = write("short.csv", crown.substr(0, crown.rfind('\n', crown.size() - 2) + 1));
+  const Outcome bad = run("replay " + (dir_ / "out/log.csv").string() + " --sensor " + shorter.string() + truth);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("each read is a row in every log"), std::string::npos) << bad.err;
+}
+
 TEST_F(Cli, BadInputExitsTwoWithFileLineAndWritesNothing) {
   struct Case {
     std::string yaml, expected;
