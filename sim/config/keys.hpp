@@ -15,4 +15,8 @@ void bind(Binder& b, ModuleOptions& m);
 void bind(Binder& b, FaultOptions& f);
 void bind(Binder& b, EstimatorsOptions& e);
 
+/// The names of the surfaces a camera faces, and of the lighting presets, as keys spell them.
+const std::vector<std::pair<std::string, Facing>>& facingNames();
+const std::vector<std::pair<std::string, LightingPreset>>& lightingNames();
+
 }  // namespace tunnelsim::sim

@@ -11,6 +11,14 @@
 
 namespace tunnelsim::sim {
 
+const std::vector<std::pair<std::string, LightingPreset>>& lightingNames() {
+  static const std::vector<std::pair<std::string, LightingPreset>> names = {
+      {"custom", LightingPreset::Custom}, {"no_leds", LightingPreset::NoLeds}, {"leds", LightingPreset::Leds},
+      {"structured_light", LightingPreset::StructuredLight},
+      {"leds_and_structured_light", LightingPreset::LedsAndStructuredLight}};
+  return names;
+}
+
 void bind(Binder& b, AutoExposureOptions& a);
 
 void bind(Binder& b, CameraOptions& c) {
@@ -216,18 +224,14 @@ void requirePx4FlowWindow(Binder& b, const FlowOptions& flow, const CameraOption
 }  // namespace
 
 void bind(Binder& b, ExtraSensorOptions& s) {
-  b.doc("the surface it looks at when the module is at rest (its camera turned from the module's to face it)").choice("facing", s.facing,
-           {{"floor", Facing::Floor}, {"left_wall", Facing::LeftWall},
-            {"right_wall", Facing::RightWall}, {"ceiling", Facing::Ceiling}});
+  b.doc("the surface it looks at when the module is at rest (its camera turned from the module's to face it)").choice("facing", s.facing, facingNames());
   b.doc("its lens from the module's lens, in the module camera's frame").field("offset_m", s.offset_m);
   b.doc("its MT9V034 and lens (a PMW3901 brings its own; this then only says how it is drawn)").section("camera", s.camera);
   b.doc("its flow computation").section("flow", s.flow);
   b.doc("its PX4Flow's L3GD20").section("gyro", s.gyro);
   b.doc("its own Lidar Lite v3, beside its lens as module.lidar_offset_m puts the module's").section("lidar", s.lidar);
   b.doc("which of the lights it carries are on").choice("lighting", s.lighting,
-           {{"custom", LightingPreset::Custom}, {"no_leds", LightingPreset::NoLeds},
-            {"leds", LightingPreset::Leds}, {"structured_light", LightingPreset::StructuredLight},
-            {"leds_and_structured_light", LightingPreset::LedsAndStructuredLight}});
+           lightingNames());
   b.doc("LEDs it carries: they light its view (and not the module's)").section("leds", s.leds);
   b.doc("laser pattern projector it carries").section("structured_light", s.structured_light);
   requirePx4FlowWindow(b, s.flow, s.camera);
@@ -237,9 +241,7 @@ void bind(Binder& b, ModuleOptions& m) {
   b.doc("MT9V034 and lens").section("camera", m.camera);
   b.doc("flow computation").section("flow", m.flow);
   b.doc("which module lights are on").choice("lighting", m.lighting,
-           {{"custom", LightingPreset::Custom}, {"no_leds", LightingPreset::NoLeds},
-            {"leds", LightingPreset::Leds}, {"structured_light", LightingPreset::StructuredLight},
-            {"leds_and_structured_light", LightingPreset::LedsAndStructuredLight}});
+           lightingNames());
   b.doc("LEDs on the module").section("leds", m.leds);
   b.doc("laser pattern projector on the module").section("structured_light", m.structured_light);
   b.doc("rangefinder").section("lidar", m.lidar);

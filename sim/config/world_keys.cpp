@@ -8,6 +8,12 @@
 
 namespace tunnelsim::sim {
 
+const std::vector<std::pair<std::string, Facing>>& facingNames() {
+  static const std::vector<std::pair<std::string, Facing>> names = {
+      {"floor", Facing::Floor}, {"left_wall", Facing::LeftWall}, {"right_wall", Facing::RightWall}, {"ceiling", Facing::Ceiling}};
+  return names;
+}
+
 void bind(Binder& b, FacingStandoffs& f) {
   b.doc("camera to the floor when facing it (0: standoff_m)").field("floor", f.floor, Bounds::atLeast(0));
   b.doc("camera to the left wall when facing it (0: standoff_m)").field("left_wall", f.left_wall, Bounds::atLeast(0));
@@ -47,9 +53,7 @@ void requireNoGait(Binder& b, const TrajectoryOptions& t) {
 void bind(Binder& b, TrajectoryOptions& t) {
   b.doc("walked or flown").choice("carrier", t.carrier, {{"walker", Carrier::Walker}, {"quadrotor", Carrier::Quadrotor}});
   b.doc("the quadrotor's (carrier: quadrotor)").section("flight", t.flight);
-  b.doc("surface looked at").choice("facing", t.facing,
-           {{"floor", Facing::Floor}, {"left_wall", Facing::LeftWall},
-            {"right_wall", Facing::RightWall}, {"ceiling", Facing::Ceiling}});
+  b.doc("surface looked at").choice("facing", t.facing, facingNames());
   b.doc("camera to that surface, along the optical axis").field("standoff_m", t.standoff_m, Bounds::positive());
   b.doc("overrides standoff_m for the surfaces it names").section("standoff_by_facing_m", t.standoff_by_facing_m);
   b.doc("start position along the tunnel").field("start_x_m", t.start_x_m, Bounds::atLeast(0));
