@@ -5,6 +5,7 @@
 // allocation each time.
 
 #include <memory>
+#include <vector>
 
 #include "render/gl_backend.hpp"
 
@@ -27,6 +28,21 @@ class GlWorkspace {
 
  private:
   std::unique_ptr<Shared> shared_;
+};
+
+/// A worker's workspaces, one for each renderer a run draws with at once (a module of several
+/// sensors has one each), each made when first asked for and kept.
+class GlWorkspaces {
+ public:
+  explicit GlWorkspaces(GlBackend backend = GlBackend::Auto) : backend_(backend) {}
+  GlWorkspace& at(size_t i) {
+    while (workspaces_.size() <= i) workspaces_.push_back(std::make_unique<GlWorkspace>(backend_));
+    return *workspaces_[i];
+  }
+
+ private:
+  GlBackend backend_;
+  std::vector<std::unique_ptr<GlWorkspace>> workspaces_;
 };
 
 }  // namespace tunnelsim::render

@@ -193,7 +193,7 @@ void BM_RunSetup(benchmark::State& state, bool kept) {
 void BM_RunSetupFresh(benchmark::State& state) { BM_RunSetup(state, false); }
 void BM_RunSetupInWorker(benchmark::State& state) { BM_RunSetup(state, true); }
 
-/// A whole short run (0.25 m of the benchmarked walk, in a worker's GL workspace): the module's
+/// A whole short run (0.25 m of the benchmarked walk, in a worker's GL workspaces): the module's
 /// own PX4Flow, a PMW3901 in its place, or the PX4Flow with a second one on the ceiling.
 void BM_ShortRun(benchmark::State& state, const std::string& module) {
   sim::ScenarioConfig config = g->config;
@@ -205,9 +205,9 @@ void BM_ShortRun(benchmark::State& state, const std::string& module) {
     crown.camera = config.module.camera;
     config.module.extra_sensors["crown"] = crown;
   }
-  render::GlWorkspace workspace;
+  render::GlWorkspaces workspaces;
   for (auto _ : state) {
-    sim::Scenario s(config, &workspace);
+    sim::Scenario s(config, workspaces);
     benchmark::DoNotOptimize(s.run().log.size());
   }
 }

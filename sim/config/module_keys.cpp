@@ -230,8 +230,7 @@ void bind(Binder& b, ExtraSensorOptions& s) {
   b.doc("its flow computation").section("flow", s.flow);
   b.doc("its PX4Flow's L3GD20").section("gyro", s.gyro);
   b.doc("its own Lidar Lite v3, beside its lens as module.lidar_offset_m puts the module's").section("lidar", s.lidar);
-  b.doc("which of the lights it carries are on").choice("lighting", s.lighting,
-           lightingNames());
+  b.doc("which of the lights it carries are on").choice("lighting", s.lighting, lightingNames());
   b.doc("LEDs it carries: they light its view (and not the module's)").section("leds", s.leds);
   b.doc("laser pattern projector it carries").section("structured_light", s.structured_light);
   requirePx4FlowWindow(b, s.flow, s.camera);
@@ -240,8 +239,7 @@ void bind(Binder& b, ExtraSensorOptions& s) {
 void bind(Binder& b, ModuleOptions& m) {
   b.doc("MT9V034 and lens").section("camera", m.camera);
   b.doc("flow computation").section("flow", m.flow);
-  b.doc("which module lights are on").choice("lighting", m.lighting,
-           lightingNames());
+  b.doc("which module lights are on").choice("lighting", m.lighting, lightingNames());
   b.doc("LEDs on the module").section("leds", m.leds);
   b.doc("laser pattern projector on the module").section("structured_light", m.structured_light);
   b.doc("rangefinder").section("lidar", m.lidar);

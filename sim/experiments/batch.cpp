@@ -97,9 +97,9 @@ int64_t nominalFrames(const BatchSpec& spec, const BatchRun& run) {
 }
 
 /// Runs one scenario of the batch; returns its runs.jsonl record.
-/// Draws with the worker's `workspace`: its context and compiled shaders serve run after run.
+/// Draws with the worker's `workspaces`: their contexts and compiled shaders serve run after run.
 nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOptions& o, Tally& tally,
-                      render::GlWorkspace& workspace) {
+                      render::GlWorkspaces& workspaces) {
   nlohmann::json record;
   record["index"] = run.index;
   record["id"] = run.id;
@@ -108,7 +108,7 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
   try {
     const ScenarioConfig config = loadRunConfig(spec, run);
     record["seed"] = config.seed;
-    Scenario scenario(config, &workspace);
+    Scenario scenario(config, workspaces);
     const int64_t nominal = scenario.nominalFrames();
     const RunResult result = scenario.run(o.cancel, &tally.frames_done);
     tally.frames_total += result.times.frames - nominal;  // the real count, now that it is known
@@ -157,12 +157,12 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   for (const BatchRun* run : todo) tally.frames_total += nominalFrames(spec, *run);
   RunQueue queue = runQueue(all, todo, existing);  // the longest runs first, as far as known: run_queue.hpp
   auto worker = [&] {
-    std::optional<render::GlWorkspace> workspace;  // this worker's: made with its first run
+    std::optional<render::GlWorkspaces> workspaces;  // this worker's: made with its first run
     for (std::optional<size_t> i; !tally.stopped && (i = queue.next());) {
       if (o.cancel && o.cancel->load()) return;
       try {
-        if (!workspace) workspace.emplace();
-        const nlohmann::json record = runOne(spec, *todo[*i], o, tally, *workspace);
+        if (!workspaces) workspaces.emplace();
+        const nlohmann::json record = runOne(spec, *todo[*i], o, tally, *workspaces);
         log.append(record);
         const bool ok = record["status"] == "ok";
         queue.finished(*i, ok ? record["result"]["frames"].get<int64_t>() : 0);

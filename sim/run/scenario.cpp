@@ -94,6 +94,12 @@ struct Scenario::ExtraSensor {
 };
 
 Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
+    : Scenario(std::move(config), workspace, nullptr) {}
+
+Scenario::Scenario(ScenarioConfig config, render::GlWorkspaces& workspaces)
+    : Scenario(std::move(config), &workspaces.at(0), &workspaces) {}
+
+Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace, render::GlWorkspaces* workspaces)
     : config_(std::move(config)),
       scene_(render::buildScene(config_.scene)),
       camera_(flowCamera(config_.module)),
@@ -117,6 +123,12 @@ Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
                                              config_.scene.ambient_irradiance_w_m2);
   exposure_ = std::make_unique<Exposure>(*renderer_, scene_, *trajectory_, *lights_, camera_, flowCamera(m),
                                          faced_flow_mps_);
+  addExtraSensors(workspaces);
+}
+
+void Scenario::addExtraSensors(render::GlWorkspaces* workspaces) {
+  const ModuleOptions& m = config_.module;
+  const TrajectoryOptions& t = config_.trajectory;
   for (const auto& [name, options] : m.extra_sensors) {
     auto x = std::make_unique<ExtraSensor>(name, options, *trajectory_, t.facing);
     const Eigen::Isometry3d T0 = x->trajectory.T_world_camera(0);
@@ -126,10 +138,11 @@ Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace)
                                       name));
     }
     const CameraOptions camera = flowCamera(options);
-    // A workspace draws for one renderer at a time: the module's own has the caller's.
+    // A workspace draws for one renderer at a time: the module's own has the caller's first.
     x->renderer = std::make_unique<render::Renderer>(scene_, x->camera.renderIntrinsics(), 0.02, 500.0,
                                                      render::GlBackend::Auto, camera.surface_cache,
-                                                     render::Renderer::kLampFieldTolerance, nullptr);
+                                                     render::Renderer::kLampFieldTolerance,
+                                                     workspaces ? &workspaces->at(1 + extras_.size()) : nullptr);
     x->lights = std::make_unique<ModuleLighting>(options.lighting, options.leds, options.structured_light, camera,
                                                  faced_by_it->distance_m, config_.scene.ambient_irradiance_w_m2);
     const double flow_mps = render::surfaceSpeed(scene_.materials()[faced_by_it->material], T0.translation().y());

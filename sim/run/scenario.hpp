@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
+#include "render/gl_workspace.hpp"
 #include "render/renderer.hpp"
 #include "sim/config/scenario_config.hpp"
 #include "sim/module/exposure.hpp"
@@ -33,6 +34,9 @@ class Scenario {
   /// `workspace`: the GL context and compiled shaders to draw with, kept from run to run by
   /// whoever owns it (a batch worker); none: the scenario makes its own.
   explicit Scenario(ScenarioConfig config, render::GlWorkspace* workspace = nullptr);
+  /// The same drawing with a worker's workspaces: the module's own sensor with the first, each
+  /// extra sensor with one of its own after it.
+  Scenario(ScenarioConfig config, render::GlWorkspaces& workspaces);
   ~Scenario();
 
   const ScenarioConfig& config() const { return config_; }
@@ -88,6 +92,9 @@ class Scenario {
   LidarTargeting lidar_targets_;
   cv::Mat faulted_;  ///< the view under a camera fault, kept between frames
   std::vector<std::unique_ptr<ExtraSensor>> extras_;  ///< module.extra_sensors, in name order
+  Scenario(ScenarioConfig config, render::GlWorkspace* workspace, render::GlWorkspaces* workspaces);
+  /// Sets up the extra sensors, each drawing with `workspaces` (from its second) if given.
+  void addExtraSensors(render::GlWorkspaces* workspaces);
 };
 
 }  // namespace tunnelsim::sim

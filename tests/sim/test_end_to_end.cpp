@@ -146,8 +146,8 @@ TEST(EndToEnd, ACrownSensorBesideTheFloorsIsRenderedLoggedAndFused) {
   crown.facing = Facing::Ceiling;
   crown.offset_m = {0.0, 0.0, -0.05};
   c.module.extra_sensors["crown"] = crown;
-  render::GlWorkspace workspace;  // as a batch's worker draws: the module's own renderer holds it
-  Scenario scenario(c, &workspace);
+  render::GlWorkspaces workspaces;  // as a batch's worker draws: one workspace for each sensor
+  Scenario scenario(c, workspaces);
   const RunResult r = scenario.run();
   ASSERT_EQ(r.extra_sensors.size(), 1u);
   const SensorResult& s = r.extra_sensors[0];
