@@ -256,6 +256,7 @@ Subcommand addFit(CLI::App& app) {
   struct Options {
     std::string fit, out, scan_key;
     int jobs = 0, scan_steps = 3;
+    bool cross_validate = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* fit = app.add_subcommand("fit", "Fit a batch's parameters to its reference table; print residuals and sensitivities");
@@ -264,6 +265,9 @@ Subcommand addFit(CLI::App& app) {
   fit->add_option("--jobs", o->jobs, "worker processes (default: all cores)");
   fit->add_option("--scan", o->scan_key, "instead of fitting, sweep this parameter (others at their start)");
   fit->add_option("--scan-steps", o->scan_steps, "steps each side of the start (default 3)");
+  fit->add_flag("--cross-validate", o->cross_validate,
+                "after the fit, hold each reference cell out in turn, re-fit on the others and predict it: "
+                "cross_validation.md with the held-out residuals and their RMS");
   return {fit, [o] {
             const sim::FitSpec spec = sim::loadFit(o->fit);
             size_t scanned = spec.parameters.size();
@@ -299,6 +303,13 @@ Subcommand addFit(CLI::App& app) {
             sim::writeFileAtomic((fs::path(o->out) / "fit.md").string(), md);
             sim::writeFileAtomic((fs::path(o->out) / "best.yaml").string(), sim::fitOverridesYaml(spec, report));
             fmt::print("{}\nwrote {}/{{fit.md,best.yaml}}\n", md, o->out);
+            if (o->cross_validate) {
+              const sim::CrossValidation cv = sim::crossValidate(spec, f);
+              if (cv.cancelled) return stopped("the cross-validation is incomplete", again);
+              const std::string cv_md = sim::crossValidationMarkdown(spec, cv, report.best);
+              sim::writeFileAtomic((fs::path(o->out) / "cross_validation.md").string(), cv_md);
+              fmt::print("{}\nwrote {}/cross_validation.md\n", cv_md, o->out);
+            }
             return report.within_tolerance ? 0 : 1;
           }};
 }

@@ -160,6 +160,7 @@ class Evaluator {
           cell.runs = v.values_m.size();
           cell.failed = v.failed;
         }
+        cell.held_out = o_.held_out == row + " / " + col;
         point.cells.push_back(cell);
       }
     }
@@ -176,7 +177,7 @@ class Evaluator {
 
 Eigen::VectorXd residuals(const FitPoint& p) {
   Eigen::VectorXd r(p.cells.size());
-  for (size_t i = 0; i < p.cells.size(); ++i) r[i] = p.cells[i].residual();
+  for (size_t i = 0; i < p.cells.size(); ++i) r[i] = p.cells[i].held_out ? 0.0 : p.cells[i].residual();
   return r;
 }
 
@@ -234,13 +235,13 @@ static FitSpec loadFitUnchecked(const std::string& path) {
 
 double FitPoint::cost() const {
   double c = 0;
-  for (const FitCell& cell : cells) c += cell.residual() * cell.residual();
+  for (const FitCell& cell : cells) c += cell.held_out ? 0.0 : cell.residual() * cell.residual();
   return c;
 }
 
 double FitPoint::worst() const {
   double w = 0;
-  for (const FitCell& cell : cells) w = std::max(w, std::abs(cell.residual()));
+  for (const FitCell& cell : cells) w = std::max(w, cell.held_out ? 0.0 : std::abs(cell.residual()));
   return w;
 }
 
@@ -248,7 +249,7 @@ std::vector<std::string> orderingViolations(const std::vector<FitCell>& cells, d
   std::vector<std::string> out;
   for (const FitCell& a : cells) {
     for (const FitCell& b : cells) {
-      if (a.row != b.row || !(a.reference_m + margin_m < b.reference_m)) continue;
+      if (a.held_out || b.held_out || a.row != b.row || !(a.reference_m + margin_m < b.reference_m)) continue;
       if (!(a.simulated_m < b.simulated_m)) {
         out.push_back(fmt::format("{}: {} ({:.2f}) should be below {} ({:.2f})", a.row, a.column, a.simulated_m,
                                   b.column, b.simulated_m));
@@ -292,7 +293,10 @@ FitReport fit(const FitSpec& spec, const FitOptions& o) {
     report.start = report.best = current;
     say("start: " + describe(spec, current));
     double lambda = 0.1;
-    for (int it = 0; it < spec.iterations && !acceptable(spec, current); ++it) {
+    // Cross-validating, the search does not stop at the tolerance: the other cells set the
+    // parameters as far as the iterations take them.
+    const bool stop_when_acceptable = o.held_out.empty();
+    for (int it = 0; it < spec.iterations && !(stop_when_acceptable && acceptable(spec, current)); ++it) {
       // Forward differences of one step (backwards at the upper bound).
       Eigen::MatrixXd J(current.cells.size(), P);
       for (size_t k = 0; k < P; ++k) {
@@ -336,6 +340,69 @@ FitReport fit(const FitSpec& spec, const FitOptions& o) {
   report.runs = eval.runs();
   report.within_tolerance = acceptable(spec, report.best);
   return report;
+}
+
+double CrossValidation::rms_m() const {
+  double sum = 0;
+  for (const HeldOutCell& h : cells) sum += h.cell.residual() * h.cell.residual();
+  return cells.empty() ? 0.0 : std::sqrt(sum / cells.size());
+}
+
+CrossValidation crossValidate(const FitSpec& spec, const FitOptions& o) {
+  CrossValidation cv;
+  std::vector<std::string> names;
+  for (const auto& [row, columns] : spec.batch.reference->cells) {
+    for (const auto& [col, reference] : columns) names.push_back(row + " / " + col);
+  }
+  for (const std::string& name : names) {
+    FitOptions fold = o;  // the same points/ folder: the folds share every point they meet
+    fold.held_out = name;
+    const auto say = o.log;
+    fold.log = [&](const std::string& line) {
+      if (say) say(fmt::format("[{} held out] {}", name, line));
+    };
+    const FitReport r = fit(spec, fold);
+    cv.runs += r.runs;
+    if (r.cancelled) {
+      cv.cancelled = true;
+      break;
+    }
+    for (const FitCell& cell : r.best.cells) {
+      if (cell.held_out) cv.cells.push_back({cell, r.best});
+    }
+  }
+  return cv;
+}
+
+std::string crossValidationMarkdown(const FitSpec& spec, const CrossValidation& cv, const FitPoint& all) {
+  std::string md = fmt::format("# Leave-one-out cross-validation of {}\n\n", spec.file);
+  md += fmt::format(
+      "Each cell held out in turn: the fit on the other cells from the file's start ({} iterations, not stopping at "
+      "the tolerance), then the held-out cell as those parameters predict it. {} scenario runs.\n\n",
+      spec.iterations, cv.runs);
+  md += "| cell | reference (m) | fitted on all (m) | its residual (m) | held out (m) | held-out residual (m) | the others' cost (m²) |\n";
+  md += "|---|---|---|---|---|---|---|\n";
+  for (const HeldOutCell& h : cv.cells) {
+    double fitted = 0;
+    for (const FitCell& c : all.cells)
+      if (c.row == h.cell.row && c.column == h.cell.column) fitted = c.simulated_m;
+    md += fmt::format("| {} / {} | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:+.2f} | {:.2f} |\n", h.cell.row, h.cell.column,
+                      h.cell.reference_m, fitted, fitted - h.cell.reference_m, h.cell.simulated_m, h.cell.residual(),
+                      h.fold.cost());
+  }
+  md += fmt::format("\nRMS of the held-out residuals: {:.2f} m over {} cells{}.\n", cv.rms_m(), cv.cells.size(),
+                    cv.cancelled ? " (stopped early: not every cell was held out)" : "");
+  md += "\nParameters of each fold:\n\n| held out |";
+  for (const FitParameter& p : spec.parameters) md += fmt::format(" {} |", p.key);
+  md += "\n|---|";
+  for (size_t k = 0; k < spec.parameters.size(); ++k) md += "---|";
+  md += "\n";
+  for (const HeldOutCell& h : cv.cells) {
+    md += fmt::format("| {} / {} |", h.cell.row, h.cell.column);
+    for (double v : h.fold.values) md += fmt::format(" {} |", valueText(v));
+    md += "\n";
+  }
+  return md;
 }
 
 std::vector<FitPoint> scan(const FitSpec& spec, size_t parameter, int steps, const FitOptions& o) {

@@ -46,18 +46,19 @@ struct FitCell {
   double reference_m = 0, simulated_m = 0, spread_m = 0;
   size_t runs = 0;
   int failed = 0;
+  bool held_out = false;  ///< simulated, but left out of the fit's objective (cross-validation)
   double residual() const { return simulated_m - reference_m; }
 };
 
 struct FitPoint {
   std::vector<double> values;  ///< one per parameter, in the file's order
   std::vector<FitCell> cells;  ///< the reference's cells, in table order
-  double cost() const;         ///< sum of squared residuals (m²)
-  double worst() const;        ///< largest |residual| (m)
+  double cost() const;         ///< sum of squared residuals (m²), held-out cells left out
+  double worst() const;        ///< largest |residual| (m), held-out cells left out
 };
 
 /// Pairs of cells on one row whose references differ by more than the margin and whose
-/// simulated values are in the other order, as "row: a < b" texts.
+/// simulated values are in the other order, as "row: a < b" texts (held-out cells left out).
 std::vector<std::string> orderingViolations(const std::vector<FitCell>& cells, double margin_m);
 
 struct FitReport {
@@ -77,11 +78,31 @@ struct FitOptions {
   int jobs = 1;
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(const std::string&)> log;  ///< progress lines
+  /// A cell ("row / column") the objective leaves out. The search then runs all its iterations
+  /// on the other cells instead of stopping once they are within tolerance.
+  std::string held_out;
 };
 
 /// Searches the parameters from their start values; stops after `iterations` linearisations or
 /// once every cell is within tolerance and in order.
 FitReport fit(const FitSpec& spec, const FitOptions& options);
+
+/// Leave-one-out: for each reference cell, the fit on the others from the file's start, and
+/// that cell as the refitted parameters predict it.
+struct HeldOutCell {
+  FitCell cell;                 ///< at the fold's best point: its residual is the held-out error
+  FitPoint fold;                ///< the fold's best point (the other cells' fit)
+  bool cancelled = false;
+};
+struct CrossValidation {
+  std::vector<HeldOutCell> cells;
+  size_t runs = 0;
+  bool cancelled = false;
+  double rms_m() const;         ///< of the held-out residuals
+};
+CrossValidation crossValidate(const FitSpec& spec, const FitOptions& options);
+/// cross_validation.md: each cell's held-out residual beside its fitted one, and their RMS.
+std::string crossValidationMarkdown(const FitSpec& spec, const CrossValidation& cv, const FitPoint& all_cells);
 
 /// One parameter swept over start·step^k (log) or start + k·step, k = -steps..steps within its
 /// bounds, the others at their start: where a cell responds at all (thresholds make many

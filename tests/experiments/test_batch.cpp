@@ -461,6 +461,33 @@ TEST_F(Batch, FitMovesTowardsTheReferenceAndReportsSensitivities) {
   EXPECT_NE(fitOverridesYaml(spec, r).find("trajectory.standoff_m: "), std::string::npos);
 }
 
+TEST_F(Batch, CrossValidationHoldsEachCellOutAndPredictsItFromTheOthersFit) {
+  const FitSpec spec = loadFit(fitFile("  leds: {'1': 0.15}\n  no_leds: {'1': 0.0}\n",
+                                       "only: {seed: ['1']}\n"
+                                       "iterations: 1\n"
+                                       "parameters:\n"
+                                       "  - {key: trajectory.standoff_m, start: 1.0, min: 0.6, max: 1.4, step: 0.1}\n")
+                                   .string());
+  const CrossValidation cv = crossValidate(spec, fitOptions());
+  ASSERT_EQ(cv.cells.size(), 2u);
+  double squares = 0;
+  for (const HeldOutCell& h : cv.cells) {
+    EXPECT_TRUE(h.cell.held_out);
+    squares += h.cell.residual() * h.cell.residual();
+    // The fold's objective is the other cell alone; the held-out one is simulated at its point.
+    ASSERT_EQ(h.fold.cells.size(), 2u);
+    const FitCell& other = h.fold.cells[0].held_out ? h.fold.cells[1] : h.fold.cells[0];
+    EXPECT_FALSE(other.held_out);
+    EXPECT_DOUBLE_EQ(h.fold.cost(), other.residual() * other.residual());
+    EXPECT_DOUBLE_EQ(h.fold.worst(), std::abs(other.residual()));
+  }
+  EXPECT_NE(cv.cells[0].cell.row, cv.cells[1].cell.row);
+  EXPECT_DOUBLE_EQ(cv.rms_m(), std::sqrt(squares / 2));
+  const std::string md = crossValidationMarkdown(spec, cv, cv.cells[0].fold);
+  EXPECT_NE(md.find(fmt::format("RMS of the held-out residuals: {:.2f} m over 2 cells", cv.rms_m())), std::string::npos)
+      << md;
+}
+
 }  // namespace
 }  // namespace tunnelsim::sim
 
