@@ -257,6 +257,7 @@ Subcommand addFit(CLI::App& app) {
     std::string fit, out, scan_key;
     int jobs = 0, scan_steps = 3;
     bool cross_validate = false;
+    double start_offset = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* fit = app.add_subcommand("fit", "Fit a batch's parameters to its reference table; print residuals and sensitivities");
@@ -268,6 +269,9 @@ Subcommand addFit(CLI::App& app) {
   fit->add_flag("--cross-validate", o->cross_validate,
                 "after the fit, hold each reference cell out in turn, re-fit on the others and predict it: "
                 "cross_validation.md with the held-out residuals and their RMS");
+  fit->add_option("--start-offset", o->start_offset,
+                  "start the fit (and each fold) this many steps from the file's start: + for the first parameter, "
+                  "- for the second, ... (default 0)");
   return {fit, [o] {
             const sim::FitSpec spec = sim::loadFit(o->fit);
             size_t scanned = spec.parameters.size();
@@ -283,6 +287,7 @@ Subcommand addFit(CLI::App& app) {
             f.out_dir = o->out;
             f.jobs = workerCount(o->jobs);
             f.cancel = stopOnSignals();
+            f.start_offset_steps = o->start_offset;
             const auto start = std::chrono::steady_clock::now();
             f.log = [start](const std::string& line) {
               const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -306,7 +311,7 @@ Subcommand addFit(CLI::App& app) {
             if (o->cross_validate) {
               const sim::CrossValidation cv = sim::crossValidate(spec, f);
               if (cv.cancelled) return stopped("the cross-validation is incomplete", again);
-              const std::string cv_md = sim::crossValidationMarkdown(spec, cv, report.best);
+              const std::string cv_md = sim::crossValidationMarkdown(spec, cv, report.best, o->start_offset);
               sim::writeFileAtomic((fs::path(o->out) / "cross_validation.md").string(), cv_md);
               fmt::print("{}\nwrote {}/cross_validation.md\n", cv_md, o->out);
             }

@@ -282,6 +282,7 @@ FitReport fit(const FitSpec& spec, const FitOptions& o) {
   for (size_t k = 0; k < P; ++k) {
     lo[k] = toUnits(spec.parameters[k], spec.parameters[k].min);
     hi[k] = toUnits(spec.parameters[k], spec.parameters[k].max);
+    x[k] = std::clamp(k % 2 ? -o.start_offset_steps : o.start_offset_steps, lo[k], hi[k]);
   }
   auto values = [&](const std::vector<double>& xs) {
     std::vector<double> v(P);
@@ -374,12 +375,14 @@ CrossValidation crossValidate(const FitSpec& spec, const FitOptions& o) {
   return cv;
 }
 
-std::string crossValidationMarkdown(const FitSpec& spec, const CrossValidation& cv, const FitPoint& all) {
+std::string crossValidationMarkdown(const FitSpec& spec, const CrossValidation& cv, const FitPoint& all,
+                                    double offset_steps) {
   std::string md = fmt::format("# Leave-one-out cross-validation of {}\n\n", spec.file);
   md += fmt::format(
-      "Each cell held out in turn: the fit on the other cells from the file's start ({} iterations, not stopping at "
+      "Each cell held out in turn: the fit on the other cells from the file's start{} ({} iterations, not stopping at "
       "the tolerance), then the held-out cell as those parameters predict it. {} scenario runs.\n\n",
-      spec.iterations, cv.runs);
+      offset_steps != 0 ? fmt::format(" moved {} steps (+, −, + ... by parameter)", offset_steps) : "", spec.iterations,
+      cv.runs);
   md += "| cell | reference (m) | fitted on all (m) | its residual (m) | held out (m) | held-out residual (m) | the others' cost (m²) |\n";
   md += "|---|---|---|---|---|---|---|\n";
   for (const HeldOutCell& h : cv.cells) {

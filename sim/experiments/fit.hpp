@@ -81,6 +81,9 @@ struct FitOptions {
   /// A cell ("row / column") the objective leaves out. The search then runs all its iterations
   /// on the other cells instead of stopping once they are within tolerance.
   std::string held_out;
+  /// Start this many steps away from the file's start: + for the first parameter, − for the
+  /// second and so on (within the bounds), to see whether a fit comes back to where it was.
+  double start_offset_steps = 0;
 };
 
 /// Searches the parameters from their start values; stops after `iterations` linearisations or
@@ -102,7 +105,9 @@ struct CrossValidation {
 };
 CrossValidation crossValidate(const FitSpec& spec, const FitOptions& options);
 /// cross_validation.md: each cell's held-out residual beside its fitted one, and their RMS.
-std::string crossValidationMarkdown(const FitSpec& spec, const CrossValidation& cv, const FitPoint& all_cells);
+/// `all_cells`: the fit on every cell from the same start; `offset_steps` as FitOptions says.
+std::string crossValidationMarkdown(const FitSpec& spec, const CrossValidation& cv, const FitPoint& all_cells,
+                                    double offset_steps = 0);
 
 /// One parameter swept over start·step^k (log) or start + k·step, k = -steps..steps within its
 /// bounds, the others at their start: where a cell responds at all (thresholds make many

@@ -483,6 +483,11 @@ TEST_F(Batch, CrossValidationHoldsEachCellOutAndPredictsItFromTheOthersFit) {
   }
   EXPECT_NE(cv.cells[0].cell.row, cv.cells[1].cell.row);
   EXPECT_DOUBLE_EQ(cv.rms_m(), std::sqrt(squares / 2));
+  // Moved off the start: the first parameter a step up, and the search goes from there.
+  FitOptions offset = fitOptions();
+  offset.start_offset_steps = 1;
+  offset.held_out = "leds / 1";
+  EXPECT_DOUBLE_EQ(fit(spec, offset).start.values[0], 1.1);
   const std::string md = crossValidationMarkdown(spec, cv, cv.cells[0].fold);
   EXPECT_NE(md.find(fmt::format("RMS of the held-out residuals: {:.2f} m over 2 cells", cv.rms_m())), std::string::npos)
       << md;
