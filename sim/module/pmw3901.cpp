@@ -67,8 +67,10 @@ float shiftedAt(const cv::Mat& reference, int x, int y, double dx, double dy) {
   const double u = x - dx, v = y - dy;
   const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
   const float fx = float(u - x0), fy = float(v - y0);
+  // At the window's last pixel the far neighbour's weight is 0: read the pixel itself instead.
+  const int x1 = std::min(x0 + 1, reference.cols - 1), y1 = std::min(y0 + 1, reference.rows - 1);
   const auto p = [&](int yy, int xx) { return float(reference.at<uint8_t>(yy, xx)); };
-  return (1 - fy) * ((1 - fx) * p(y0, x0) + fx * p(y0, x0 + 1)) + fy * ((1 - fx) * p(y0 + 1, x0) + fx * p(y0 + 1, x0 + 1));
+  return (1 - fy) * ((1 - fx) * p(y0, x0) + fx * p(y0, x1)) + fy * ((1 - fx) * p(y1, x0) + fx * p(y1, x1));
 }
 
 /// One Gauss-Newton step of the shift (Lucas-Kanade on the whole window): the correction that
