@@ -64,6 +64,7 @@ add_library(tunnelsim_experiments
   experiments/fit.cpp
   experiments/tune_spec.cpp
   experiments/tune.cpp
+  experiments/design.cpp
   experiments/report.cpp
 )
 add_library(tunnelsim::experiments ALIAS tunnelsim_experiments)

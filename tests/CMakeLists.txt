@@ -42,7 +42,8 @@ tunnelsim_test(experiments_tests
   experiments/test_run_queue.cpp
   experiments/test_run_cost.cpp
   experiments/test_tune.cpp
-  experiments/test_report.cpp)
+  experiments/test_report.cpp
+  experiments/test_design.cpp)
 tunnelsim_test(cli_tests
   tools/test_cli.cpp
   tools/test_one_writer.cpp)

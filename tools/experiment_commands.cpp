@@ -15,6 +15,7 @@
 #include "sim/experiments/batch_cost.hpp"
 #include "sim/experiments/batch_tables.hpp"
 #include "sim/experiments/check.hpp"
+#include "sim/experiments/design.hpp"
 #include "sim/experiments/fit.hpp"
 #include "sim/experiments/folder_lock.hpp"
 #include "sim/experiments/report.hpp"
@@ -347,6 +348,42 @@ Subcommand addTune(CLI::App& app) {
 
 }  // namespace
 
-std::vector<Subcommand> addExperimentCommands(CLI::App& app) { return {addBatch(app), addMerge(app), addCheck(app), addFit(app), addTune(app)}; }
+Subcommand addDesign(CLI::App& app) {
+  struct Options {
+    std::string design, out;
+    int jobs = 0;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* design = app.add_subcommand("design", "Search the module designs and algorithms of a design file over its conditions and unknowns");
+  design->add_option("design", o->design, "design YAML (configs/design_dtss.yaml)")->required();
+  design->add_option("--out", o->out, "output folder: design.md, best.yaml, designs.csv, evaluations/ (resumable)")->required();
+  design->add_option("--jobs", o->jobs, "worker processes (default: all cores)");
+  return {design, [o] {
+            const sim::DesignSpec spec = sim::loadDesign(o->design);
+            const sim::FolderLock held(o->out);
+            sim::DesignOptions d;
+            d.out_dir = o->out;
+            d.jobs = workerCount(o->jobs);
+            d.cancel = stopOnSignals();
+            const auto start = std::chrono::steady_clock::now();
+            d.log = [start](const std::string& line) {
+              const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+              std::cerr << fmt::format("[{:6.0f} s] {}\n", elapsed, line);
+            };
+            const sim::DesignReport report = sim::searchDesigns(spec, d);
+            const std::string again = fmt::format("the same command: its evaluations stay in {}/evaluations", o->out);
+            if (report.cancelled) return stopped("the search is incomplete", again);
+            const std::string md = sim::designMarkdown(spec, report);
+            sim::writeFileAtomic((fs::path(o->out) / "design.md").string(), md);
+            sim::writeFileAtomic((fs::path(o->out) / "best.yaml").string(), sim::designBestYaml(spec, report));
+            sim::writeFileAtomic((fs::path(o->out) / "designs.csv").string(), sim::designCsv(spec, report));
+            fmt::print("{}\nwrote {}/{{design.md,best.yaml,designs.csv}}\n", md, o->out);
+            return 0;
+          }};
+}
+
+std::vector<Subcommand> addExperimentCommands(CLI::App& app) {
+  return {addBatch(app), addMerge(app), addCheck(app), addFit(app), addTune(app), addDesign(app)};
+}
 
 }  // namespace tunnelsim::cli

@@ -1,0 +1,491 @@
+#include "sim/experiments/design.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlopt.hpp>
+#include <numeric>
+#include <random>
+
+#include "sim/config/binder.hpp"
+#include "sim/experiments/batch.hpp"
+#include "sim/experiments/run_records.hpp"
+#include "sim/module/module_options.hpp"
+#include "sim/random.hpp"
+#include "sim/run/scenario.hpp"
+
+namespace tunnelsim::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Overrides = std::vector<std::pair<std::string, YAML::Node>>;
+
+std::string valueText(double v) { return fmt::format("{:.6g}", v); }
+
+Overrides overridesOf(const YAML::Node& n, const std::string& where, IssueList& p) {
+  Overrides out;
+  if (n.IsNull()) return out;
+  if (!n.IsMap()) {
+    p.add(n, where, "expected a map of scenario key paths to values");
+    return out;
+  }
+  for (const auto& kv : n) out.emplace_back(kv.first.as<std::string>(), kv.second);
+  return out;
+}
+
+double number(const YAML::Node& n, const std::string& where, IssueList& p, double fallback) {
+  if (!n) return fallback;
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    p.add(n, where, "expected a number");
+    return fallback;
+  }
+}
+
+void parseChoices(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
+  if (!n) return;
+  if (!n.IsMap()) return p.add(n, "choices", "expected {choice: {option: {key path: value}}}");
+  for (const auto& c : n) {
+    DesignChoice choice{c.first.as<std::string>(), {}, {}};
+    const std::string where = "choices." + choice.name;
+    if (!c.second.IsMap() || c.second.size() == 0) {
+      p.add(c.second, where, "expected a map of named options, each a map of overrides");
+      continue;
+    }
+    for (const auto& o : c.second) {
+      choice.options.push_back(o.first.as<std::string>());
+      choice.overrides.push_back(overridesOf(o.second, where + "." + choice.options.back(), p));
+    }
+    spec.choices.push_back(choice);
+  }
+}
+
+void parseRanges(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
+  if (!n) return;
+  if (!n.IsMap()) return p.add(n, "ranges", "expected {key path: {min, max}}");
+  for (const auto& r : n) {
+    DesignRange range{r.first.as<std::string>()};
+    const std::string where = "ranges." + range.key;
+    if (!r.second.IsMap() || !r.second["min"] || !r.second["max"]) {
+      p.add(r.second, where, "expected {min, max}");
+      continue;
+    }
+    p.unknownKeys(r.second, {"min", "max"}, where);
+    range.min = number(r.second["min"], where + ".min", p, 0);
+    range.max = number(r.second["max"], where + ".max", p, 0);
+    if (!(range.min < range.max)) p.add(r.second, where, "expected min < max");
+    spec.ranges.push_back(range);
+  }
+}
+
+void parseUnknowns(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
+  if (!n) return;
+  if (!n.IsMap()) return p.add(n, "unknowns", "expected {key path: {min, max} or [values]}");
+  for (const auto& u : n) {
+    DesignUnknown unknown{u.first.as<std::string>()};
+    const std::string where = "unknowns." + unknown.key;
+    if (u.second.IsSequence() && u.second.size() > 0) {
+      for (size_t i = 0; i < u.second.size(); ++i)
+        unknown.values.push_back(number(u.second[i], fmt::format("{}[{}]", where, i), p, 0));
+    } else if (u.second.IsMap() && u.second["min"] && u.second["max"]) {
+      p.unknownKeys(u.second, {"min", "max"}, where);
+      unknown.min = number(u.second["min"], where + ".min", p, 0);
+      unknown.max = number(u.second["max"], where + ".max", p, 0);
+      if (!(unknown.min <= unknown.max)) p.add(u.second, where, "expected min <= max");
+    } else {
+      p.add(u.second, where, "expected {min, max} or a non-empty list of values");
+      continue;
+    }
+    spec.unknowns.push_back(unknown);
+  }
+}
+
+DesignSpec loadDesignUnchecked(const std::string& path) {
+  IssueList p{path, {}};
+  const YAML::Node root = loadYamlFile(path, "design file");
+  if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of design keys"}});
+  p.unknownKeys(root, {"batch", "choices", "ranges", "unknowns", "unknown_samples", "unknown_seed", "constraints",
+                       "objective", "fidelity", "max_evaluations"}, "");
+  DesignSpec spec;
+  spec.file = path;
+  if (!root["batch"] || !root["batch"].IsScalar()) {
+    p.add(root, "batch", "missing: name the batch whose matrix gives the conditions and seeds");
+    throw ConfigError(p.issues);
+  }
+  spec.conditions = loadBatch((fs::path(path).parent_path() / root["batch"].as<std::string>()).lexically_normal().string());
+  parseChoices(root["choices"], spec, p);
+  parseRanges(root["ranges"], spec, p);
+  parseUnknowns(root["unknowns"], spec, p);
+  spec.unknown_samples = static_cast<int>(number(root["unknown_samples"], "unknown_samples", p, 1));
+  spec.unknown_seed = static_cast<uint64_t>(number(root["unknown_seed"], "unknown_seed", p, 1));
+  if (spec.unknown_samples < 1) p.add(root["unknown_samples"], "unknown_samples", "expected at least 1");
+  if (const YAML::Node c = root["constraints"]) {
+    p.unknownKeys(c, {"max_power_w", "max_mass_g"}, "constraints");
+    spec.max_power_w = number(c["max_power_w"], "constraints.max_power_w", p, 0);
+    spec.max_mass_g = number(c["max_mass_g"], "constraints.max_mass_g", p, 0);
+  }
+  if (const YAML::Node o = root["objective"]) {
+    p.unknownKeys(o, {"percentile", "estimators"}, "objective");
+    spec.percentile = number(o["percentile"], "objective.percentile", p, 90);
+    if (!(spec.percentile >= 0 && spec.percentile <= 100)) p.add(o["percentile"], "objective.percentile", "expected 0..100");
+    if (const YAML::Node e = o["estimators"]) {
+      if (!e.IsSequence()) p.add(e, "objective.estimators", "expected a list of estimator names");
+      else
+        for (const YAML::Node& name : e) spec.estimators.push_back(name.as<std::string>());
+    }
+  }
+  if (const YAML::Node f = root["fidelity"]) {
+    p.unknownKeys(f, {"screen_distance_m", "confirm_distance_m", "confirm_best"}, "fidelity");
+    spec.screen_distance_m = number(f["screen_distance_m"], "fidelity.screen_distance_m", p, 4);
+    spec.confirm_distance_m = number(f["confirm_distance_m"], "fidelity.confirm_distance_m", p, 12);
+    spec.confirm_best = static_cast<int>(number(f["confirm_best"], "fidelity.confirm_best", p, 3));
+    if (!(spec.screen_distance_m > 0 && spec.confirm_distance_m > 0))
+      p.add(f, "fidelity", "expected positive distances");
+  }
+  spec.max_evaluations = static_cast<int>(number(root["max_evaluations"], "max_evaluations", p, 8));
+  if (!p.issues.empty()) throw ConfigError(p.issues);
+  return spec;
+}
+
+/// Linear interpolation between closest ranks (numpy's default).
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q / 100 * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+/// The overrides one design at one length puts on every run.
+Overrides designOverrides(const DesignSpec& spec, const Design& d, double distance_m) {
+  Overrides o;
+  for (size_t c = 0; c < spec.choices.size(); ++c) {
+    for (const auto& kv : spec.choices[c].overrides[d.option[c]]) o.push_back(kv);
+  }
+  for (size_t r = 0; r < spec.ranges.size(); ++r) o.emplace_back(spec.ranges[r].key, YAML::Node(valueText(d.values[r])));
+  o.emplace_back("trajectory.distance_m", YAML::Node(valueText(distance_m)));
+  return o;
+}
+
+/// The conditions batch with the unknowns' samples as its variants and the design's overrides on all.
+BatchSpec designBatch(const DesignSpec& spec, const Design& d, double distance_m) {
+  BatchSpec b = spec.conditions;
+  b.report_algorithm_axes.reset();
+  b.variants.clear();
+  const std::vector<std::vector<double>> points =
+      haltonPoints(static_cast<size_t>(spec.unknown_samples), spec.unknowns.size(), spec.unknown_seed);
+  const Overrides common = designOverrides(spec, d, distance_m);
+  for (size_t s = 0; s < points.size(); ++s) {
+    BatchVariant v{spec.unknowns.empty() ? "" : fmt::format("u{}", s + 1), common};
+    for (size_t k = 0; k < spec.unknowns.size(); ++k) {
+      const DesignUnknown& u = spec.unknowns[k];
+      const double x = points[s][k];
+      const double value = u.values.empty()
+                               ? u.min + x * (u.max - u.min)
+                               : u.values[std::min(u.values.size() - 1, static_cast<size_t>(x * u.values.size()))];
+      v.overrides.emplace_back(u.key, YAML::Node(valueText(value)));
+    }
+    b.variants.push_back(v);
+  }
+  return b;
+}
+
+class Evaluator {
+ public:
+  Evaluator(const DesignSpec& spec, const DesignOptions& o) : spec_(spec), o_(o) {}
+
+  DesignScore at(const Design& d, double distance_m) {
+    const BatchSpec b = designBatch(spec_, d, distance_m);
+    DesignScore s;
+    const ScenarioConfig config = loadRunConfig(b, expandBatch(b).front());
+    const ModuleCost cost = moduleCost(config.module);
+    s.power_w = cost.power_w;
+    s.mass_g = cost.mass_g;
+    s.feasible = (spec_.max_power_w <= 0 || s.power_w <= spec_.max_power_w) &&
+                 (spec_.max_mass_g <= 0 || s.mass_g <= spec_.max_mass_g);
+    if (!s.feasible) return s;
+    std::string text;
+    for (const auto& [key, value] : designOverrides(spec_, d, distance_m)) text += key + "=" + yamlText(value) + ";";
+    BatchOptions bo;
+    bo.out_dir = (fs::path(o_.out_dir) / "evaluations" / fmt::format("{:016x}", streamSeed(spec_.unknown_seed, text))).string();
+    bo.jobs = o_.jobs;
+    bo.resume = true;
+    bo.write_runs = false;
+    bo.cancel = o_.cancel;
+    const BatchSummary summary = runBatch(b, bo);
+    runs_ += summary.done;
+    if (summary.cancelled) throw ScenarioCancelled();
+    std::map<std::string, std::vector<double>> errors;
+    for (const auto& [id, record] : readRuns(bo.out_dir)) {
+      ++s.runs;
+      if (!record.contains("result")) {
+        ++s.failed;
+        continue;
+      }
+      for (const auto& [name, e] : record["result"]["estimators"].items()) {
+        if (spec_.estimators.empty() || std::count(spec_.estimators.begin(), spec_.estimators.end(), name)) {
+          errors[name].push_back(std::abs(e["error_pct"].get<double>()));
+        }
+      }
+    }
+    s.objective_pct = INFINITY;
+    for (const auto& [name, v] : errors) {
+      const double objective = percentile(v, spec_.percentile);
+      if (objective < s.objective_pct) {
+        s.objective_pct = objective;
+        s.estimator = name;
+        s.worst_pct = *std::max_element(v.begin(), v.end());
+      }
+    }
+    return s;
+  }
+  size_t runs() const { return runs_; }
+
+ private:
+  const DesignSpec& spec_;
+  const DesignOptions& o_;
+  size_t runs_ = 0;
+};
+
+std::string labelOf(const DesignSpec& spec, const Design& d) {
+  std::vector<std::string> parts;
+  for (size_t c = 0; c < spec.choices.size(); ++c) parts.push_back(spec.choices[c].options[d.option[c]]);
+  for (size_t r = 0; r < spec.ranges.size(); ++r) parts.push_back(spec.ranges[r].key + "=" + valueText(d.values[r]));
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+/// Spearman's ρ: the Pearson correlation of the ranks (ties share their mean rank).
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<size_t> order(v.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return v[i] < v[j]; });
+    std::vector<double> r(v.size());
+    for (size_t i = 0; i < order.size();) {
+      size_t j = i;
+      while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+      for (size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * (i + j);
+      i = j + 1;
+    }
+    return r;
+  };
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double n = double(a.size());
+  if (n < 2) return 0;
+  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n, mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    sab += (ra[i] - ma) * (rb[i] - mb), saa += (ra[i] - ma) * (ra[i] - ma), sbb += (rb[i] - mb) * (rb[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0;
+}
+
+}  // namespace
+
+DesignSpec loadDesign(const std::string& path) {
+  return reportingYamlShape(path, [&] { return loadDesignUnchecked(path); });
+}
+
+std::vector<std::vector<double>> haltonPoints(size_t n, size_t d, uint64_t seed) {
+  static const int kPrimes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53};
+  std::mt19937_64 rng(streamSeed(seed, "design/unknowns"));
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double> shift(d);
+  for (double& s : shift) s = uniform(rng);
+  std::vector<std::vector<double>> points(n, std::vector<double>(d));
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t k = 0; k < d; ++k) {
+      const int base = kPrimes[k % 16];
+      double f = 1, r = 0;
+      for (size_t j = i; j > 0; j /= base) f /= base, r += f * double(j % base);  // radical inverse of i
+      points[i][k] = std::fmod(r + shift[k], 1.0);
+    }
+  }
+  return points;
+}
+
+std::string Design::name() const {
+  std::string s;
+  for (int o : option) s += fmt::format("{}.", o);
+  for (double v : values) s += valueText(v) + ".";
+  return s;
+}
+
+DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
+  auto say = [&](const std::string& line) {
+    if (o.log) o.log(line);
+  };
+  Evaluator eval(spec, o);
+  DesignReport report;
+  std::vector<int> option(spec.choices.size(), 0);
+  auto screen = [&](const Design& d) {
+    DesignResult r{d, labelOf(spec, d), eval.at(d, spec.screen_distance_m)};
+    say(fmt::format("screen {}: {}", r.label,
+                    r.screen.feasible ? fmt::format("{} p{:g} {:.1f} %, worst {:.1f} %, {:.1f} W, {:.0f} g", r.screen.estimator,
+                                                    spec.percentile, r.screen.objective_pct, r.screen.worst_pct,
+                                                    r.screen.power_w, r.screen.mass_g)
+                                      : fmt::format("over the budget ({:.1f} W, {:.0f} g)", r.screen.power_w, r.screen.mass_g)));
+    report.results.push_back(r);
+    return r.screen.feasible ? r.screen.objective_pct : 1e9;
+  };
+  try {
+    for (;;) {
+      Design d{option, {}};
+      for (const DesignRange& r : spec.ranges) d.values.push_back(0.5 * (r.min + r.max));
+      if (spec.ranges.empty()) {
+        screen(d);
+      } else {
+        // Derivative-free and bounded: each evaluation is a batch of short runs.
+        nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(spec.ranges.size()));
+        std::vector<double> lo, hi;
+        for (const DesignRange& r : spec.ranges) lo.push_back(r.min), hi.push_back(r.max);
+        opt.set_lower_bounds(lo);
+        opt.set_upper_bounds(hi);
+        opt.set_maxeval(spec.max_evaluations);
+        std::vector<double> step;
+        for (const DesignRange& r : spec.ranges) step.push_back(0.25 * (r.max - r.min));
+        opt.set_initial_step(step);
+        std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& x) {
+          Design at = d;
+          for (size_t k = 0; k < x.size(); ++k) at.values[k] = std::stod(valueText(x[k]));  // as the runs see it
+          return screen(at);
+        };
+        opt.set_min_objective(
+            [](const std::vector<double>& x, std::vector<double>&, void* f) {
+              return (*static_cast<std::function<double(const std::vector<double>&)>*>(f))(x);
+            },
+            &objective);
+        std::vector<double> x = d.values;
+        double best = 0;
+        try {
+          opt.optimize(x, best);
+        } catch (const nlopt::roundoff_limited&) {
+        }
+      }
+      size_t c = 0;
+      while (c < option.size() && ++option[c] == int(spec.choices[c].options.size())) option[c++] = 0;
+      if (c == option.size()) break;
+    }
+    // Confirm the best few screened designs at full length.
+    std::vector<int> order;
+    for (size_t i = 0; i < report.results.size(); ++i)
+      if (report.results[i].screen.feasible && report.results[i].screen.runs > report.results[i].screen.failed)
+        order.push_back(int(i));
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return report.results[a].screen.objective_pct < report.results[b].screen.objective_pct;
+    });
+    std::vector<double> screened, confirmed;
+    for (size_t k = 0; k < order.size() && int(k) < spec.confirm_best; ++k) {
+      DesignResult& r = report.results[order[k]];
+      r.confirm = eval.at(r.design, spec.confirm_distance_m);
+      r.confirmed = true;
+      say(fmt::format("confirm {}: {} p{:g} {:.1f} %, worst {:.1f} %", r.label, r.confirm.estimator, spec.percentile,
+                      r.confirm.objective_pct, r.confirm.worst_pct));
+      screened.push_back(r.screen.objective_pct);
+      confirmed.push_back(r.confirm.objective_pct);
+      if (report.best < 0 || r.confirm.objective_pct < report.results[report.best].confirm.objective_pct)
+        report.best = order[k];
+    }
+    report.rank_correlation = spearman(screened, confirmed);
+  } catch (const ScenarioCancelled&) {
+    report.cancelled = true;
+  }
+  report.runs = eval.runs();
+  return report;
+}
+
+std::vector<int> paretoFront(const DesignReport& report) {
+  std::vector<int> front;
+  const auto& r = report.results;
+  auto usable = [&](const DesignResult& x) { return x.screen.feasible && !x.screen.estimator.empty(); };
+  for (size_t i = 0; i < r.size(); ++i) {
+    if (!usable(r[i])) continue;
+    bool dominated = false;
+    for (size_t j = 0; j < r.size() && !dominated; ++j) {
+      if (j == i || !usable(r[j])) continue;
+      const DesignScore &a = r[i].screen, &b = r[j].screen;
+      const bool no_worse = b.objective_pct <= a.objective_pct && b.power_w <= a.power_w && b.mass_g <= a.mass_g;
+      const bool better = b.objective_pct < a.objective_pct || b.power_w < a.power_w || b.mass_g < a.mass_g;
+      dominated = no_worse && better;
+    }
+    if (!dominated) front.push_back(int(i));
+  }
+  return front;
+}
+
+std::string designMarkdown(const DesignSpec& spec, const DesignReport& report) {
+  std::string md = fmt::format("# Design search: {}\n\n", spec.file);
+  const size_t samples = static_cast<size_t>(spec.unknown_samples);
+  md += fmt::format(
+      "Each design flown over the conditions and seeds of {} × {} sample(s) of the unknowns; the objective is the "
+      "{:g}th percentile of |error| in % of the distance flown, of the design's best algorithm{}. Screened at {:g} m a "
+      "flight, the best {} confirmed at {:g} m. {} scenario runs.{}\n\n",
+      spec.conditions.file, samples, spec.percentile,
+      spec.estimators.empty() ? "" : fmt::format(" (of {})", fmt::join(spec.estimators, ", ")), spec.screen_distance_m,
+      spec.confirm_best, spec.confirm_distance_m, report.runs, report.cancelled ? " **Stopped early.**" : "");
+  if (spec.max_power_w > 0 || spec.max_mass_g > 0) {
+    md += fmt::format("Budget: {} W, {} g.\n\n", spec.max_power_w > 0 ? valueText(spec.max_power_w) : "any",
+                      spec.max_mass_g > 0 ? valueText(spec.max_mass_g) : "any");
+  }
+  if (report.best >= 0) {
+    const DesignResult& b = report.results[report.best];
+    md += fmt::format("**Recommended:** {} with {}: p{:g} {:.1f} % (worst {:.1f} %) at {:g} m, {:.1f} W, {:.0f} g.\n\n",
+                      b.label, b.confirm.estimator, spec.percentile, b.confirm.objective_pct, b.confirm.worst_pct,
+                      spec.confirm_distance_m, b.confirm.power_w, b.confirm.mass_g);
+  }
+  md += fmt::format("Rank correlation of the screen with the confirmation (Spearman, over the {} confirmed): {:.2f}\n\n",
+                    std::count_if(report.results.begin(), report.results.end(), [](const DesignResult& r) { return r.confirmed; }),
+                    report.rank_correlation);
+  const std::vector<int> front = paretoFront(report);
+  size_t failed = 0;
+  for (const DesignResult& r : report.results) failed += r.screen.failed + r.confirm.failed;
+  if (failed > 0) {
+    md += fmt::format("**{} run(s) failed** (their records in evaluations/ say why); each design is scored on the runs "
+                      "that finished, as its `failed` column counts.\n\n", failed);
+  }
+  md += "| design | power (W) | mass (g) | screen: algorithm | p | worst | confirm: algorithm | p | worst | failed | Pareto |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < report.results.size(); ++i) {
+    const DesignResult& r = report.results[i];
+    const bool on_front = std::count(front.begin(), front.end(), int(i)) > 0;
+    if (!r.screen.feasible) {
+      md += fmt::format("| {} | {:.1f} | {:.0f} | over the budget | | | | | | | |\n", r.label, r.screen.power_w, r.screen.mass_g);
+      continue;
+    }
+    md += fmt::format("| {} | {:.1f} | {:.0f} | {} | {:.1f} % | {:.1f} % | {} | {} | {} | {} | {} |\n", r.label,
+                      r.screen.power_w, r.screen.mass_g, r.screen.estimator, r.screen.objective_pct, r.screen.worst_pct,
+                      r.confirmed ? r.confirm.estimator : "", r.confirmed ? fmt::format("{:.1f} %", r.confirm.objective_pct) : "",
+                      r.confirmed ? fmt::format("{:.1f} %", r.confirm.worst_pct) : "", r.screen.failed + r.confirm.failed,
+                      on_front ? "yes" : "");
+  }
+  return md;
+}
+
+std::string designBestYaml(const DesignSpec& spec, const DesignReport& report) {
+  if (report.best < 0) return "# no design was confirmed\n";
+  const DesignResult& b = report.results[report.best];
+  std::string y = fmt::format("# The recommended design of {}: {} (p{:g} {:.1f} % with {})\n", spec.file, b.label,
+                              spec.percentile, b.confirm.objective_pct, b.confirm.estimator);
+  for (const auto& [key, value] : designOverrides(spec, b.design, spec.confirm_distance_m)) {
+    if (key != "trajectory.distance_m") y += fmt::format("{}: {}\n", key, yamlText(value));
+  }
+  return y;
+}
+
+std::string designCsv(const DesignSpec&, const DesignReport& report) {
+  std::string csv = "design,feasible,power_w,mass_g,screen_estimator,screen_objective_pct,screen_worst_pct,confirmed,"
+                    "confirm_estimator,confirm_objective_pct,confirm_worst_pct\n";
+  for (const DesignResult& r : report.results) {
+    csv += fmt::format("\"{}\",{},{:.3f},{:.1f},{},{:.3f},{:.3f},{},{},{:.3f},{:.3f}\n", r.label, r.screen.feasible ? 1 : 0,
+                       r.screen.power_w, r.screen.mass_g, r.screen.estimator, r.screen.objective_pct, r.screen.worst_pct,
+                       r.confirmed ? 1 : 0, r.confirm.estimator, r.confirm.objective_pct, r.confirm.worst_pct);
+  }
+  return csv;
+}
+
+}  // namespace tunnelsim::sim

@@ -1,0 +1,133 @@
+// The design search: its space-filling unknowns, its file's errors, the screen and the
+// confirmation on a tiny tunnel, the budget, and the Pareto front.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "sim/config/binder.hpp"
+#include "sim/experiments/design.hpp"
+#include "support.hpp"
+
+namespace tunnelsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Design, TheUnknownsAreSampledSpaceFillingAndTheSameForTheSameSeed) {
+  const auto a = haltonPoints(8, 3, 7), b = haltonPoints(8, 3, 7), c = haltonPoints(8, 3, 8);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  for (size_t k = 0; k < 3; ++k) {
+    // Along each axis, 8 points of a (shifted) van der Corput sequence in base 2, 3, 5 fall in
+    // 8 different eighths for base 2, and no two points share a value.
+    std::set<int> eighths;
+    std::set<double> values;
+    for (const auto& p : a) {
+      ASSERT_GE(p[k], 0.0);
+      ASSERT_LT(p[k], 1.0);
+      eighths.insert(int(p[k] * 8));
+      values.insert(p[k]);
+    }
+    if (k == 0) EXPECT_EQ(eighths.size(), 8u);
+    EXPECT_EQ(values.size(), 8u);
+  }
+}
+
+class DesignSearch : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = test::freshTestDir("tunnelsim_design"); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  /// One condition (the floor 1 m below, LEDs), one seed; the design file's body appended.
+  fs::path designFile(const std::string& body) {
+    write("base.yaml", "scene: " + test::sourcePath("scenes/concrete_tunnel.yaml") +
+                           "\ntrajectory: {facing: floor, standoff_m: 1.0, distance_m: 1.0}\n"
+                           "module: {lighting: leds, camera: {render_samples_per_binned_px: 1, surface_cache: true}}\n");
+    write("conditions.yaml", "base: base.yaml\nmatrix:\n  - {name: seed, key: seed, values: [1]}\n");
+    return write("design.yaml", "batch: conditions.yaml\n" + body);
+  }
+  fs::path dir_;
+};
+
+TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
+  const DesignSpec spec = loadDesign(designFile(
+      "choices:\n"
+      "  sensor: {px4flow: {}, pmw3901: {module.flow.method: pmw3901}}\n"
+      "  lights: {two_leds: {}, four_leds: {module.leds.offsets_m: [[0.05, 0, 0], [-0.05, 0, 0], [0, 0.05, 0], [0, -0.05, 0]]}}\n"
+      "unknowns:\n  scene.materials.textured_concrete.contrast: {min: 0.3, max: 0.5}\n"
+      "unknown_samples: 2\n"
+      "constraints: {max_power_w: 20}\n"
+      "objective: {percentile: 50, estimators: [standard]}\n"
+      "fidelity: {screen_distance_m: 0.3, confirm_distance_m: 0.6, confirm_best: 2}\n").string());
+  DesignOptions o;
+  o.out_dir = (dir_ / "out").string();
+  const DesignReport r = searchDesigns(spec, o);
+  ASSERT_EQ(r.results.size(), 4u);  // 2 sensors × 2 light sets
+  int feasible = 0, confirmed = 0;
+  for (const DesignResult& d : r.results) {
+    // Four LEDs of 1000 lm are 34 W: over the 20 W budget, so never flown.
+    const bool four = d.label.find("four_leds") != std::string::npos;
+    EXPECT_EQ(d.screen.feasible, !four) << d.label;
+    if (!d.screen.feasible) {
+      EXPECT_EQ(d.screen.runs, 0u);
+      continue;
+    }
+    ++feasible;
+    EXPECT_EQ(d.screen.runs, 2u);  // one condition × one seed × two samples of the unknowns
+    EXPECT_EQ(d.screen.estimator, "standard");
+    EXPECT_LT(d.screen.objective_pct, 20.0);
+    confirmed += d.confirmed;
+  }
+  EXPECT_EQ(feasible, 2);
+  EXPECT_EQ(confirmed, 2);
+  ASSERT_GE(r.best, 0);
+  EXPECT_TRUE(r.results[r.best].confirmed);
+  EXPECT_NEAR(r.rank_correlation, 1.0, 1.0);  // two designs: ±1
+  const std::string md = designMarkdown(spec, r);
+  EXPECT_NE(md.find("**Recommended:**"), std::string::npos) << md;
+  EXPECT_NE(md.find("over the budget"), std::string::npos) << md;
+  const std::string best = designBestYaml(spec, r);
+  EXPECT_EQ(best.find("trajectory.distance_m"), std::string::npos) << best;  // the design, not the search's length
+  // Run again: every evaluation is found done, nothing is flown twice.
+  const DesignReport again = searchDesigns(spec, o);
+  EXPECT_EQ(again.runs, 0u);
+  EXPECT_EQ(designCsv(spec, again), designCsv(spec, r));
+}
+
+TEST(Design, TheParetoFrontKeepsTheDesignsNothingBeatsOnEveryCount) {
+  DesignReport r;
+  auto add = [&](double objective, double power, double mass, bool feasible = true) {
+    DesignResult d;
+    d.screen.feasible = feasible;
+    d.screen.estimator = "standard";
+    d.screen.objective_pct = objective, d.screen.power_w = power, d.screen.mass_g = mass;
+    r.results.push_back(d);
+  };
+  add(5, 20, 60);   // the most accurate
+  add(10, 10, 60);  // the cheapest in power
+  add(10, 10, 60);  // its equal: neither beats the other
+  add(12, 20, 70);  // beaten by the first on every count
+  add(1, 1, 1, false);  // over the budget: not a candidate
+  EXPECT_EQ(paretoFront(r), (std::vector<int>{0, 1, 2}));
+}
+
+TEST_F(DesignSearch, ABadDesignFileNamesTheLineAndTheKey) {
+  const fs::path file = designFile("choices:\n  sensor: []\nranges:\n  module.leds.flux_lm: {min: 900, max: 100}\nobjectiv: {}\n");
+  try {
+    loadDesign(file.string());
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string text = e.what();
+    EXPECT_NE(text.find("design.yaml:6: objectiv: unknown key (did you mean 'objective'?)"), std::string::npos) << text;
+    EXPECT_NE(text.find("design.yaml:3: choices.sensor: expected a map of named options"), std::string::npos) << text;
+    EXPECT_NE(text.find("ranges.module.leds.flux_lm: expected min < max"), std::string::npos) << text;
+  }
+}
+
+}  // namespace
+}  // namespace tunnelsim::sim
