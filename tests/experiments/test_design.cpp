@@ -116,6 +116,13 @@ TEST(Design, TheParetoFrontKeepsTheDesignsNothingBeatsOnEveryCount) {
   EXPECT_EQ(paretoFront(r), (std::vector<int>{0, 1, 2}));
 }
 
+TEST(Design, TheShippedSewerSearchLoads) {
+  const DesignSpec spec = loadDesign(test::sourcePath("configs/design_dtss.yaml"));
+  EXPECT_EQ(spec.choices.size(), 2u);
+  EXPECT_EQ(spec.unknowns.size(), 2u);
+  EXPECT_GT(spec.max_power_w, 0);
+}
+
 TEST_F(DesignSearch, ABadDesignFileNamesTheLineAndTheKey) {
   const fs::path file = designFile("choices:\n  sensor: []\nranges:\n  module.leds.flux_lm: {min: 900, max: 100}\nobjectiv: {}\n");
   try {
