@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 #include <numeric>
 #include <random>
+#include <set>
 
 #include "sim/config/binder.hpp"
 #include "sim/experiments/batch.hpp"
@@ -221,7 +222,10 @@ class Evaluator {
     runs_ += summary.done;
     if (summary.cancelled) throw ScenarioCancelled();
     std::map<std::string, std::vector<double>> errors;
+    std::set<std::string> ids;  // this evaluation's runs: a folder may hold runs of an earlier file
+    for (const BatchRun& run : expandBatch(b)) ids.insert(run.id);
     for (const auto& [id, record] : readRuns(bo.out_dir)) {
+      if (!ids.count(id)) continue;
       ++s.runs;
       if (!record.contains("result")) {
         ++s.failed;
@@ -478,12 +482,14 @@ std::string designBestYaml(const DesignSpec& spec, const DesignReport& report) {
 }
 
 std::string designCsv(const DesignSpec&, const DesignReport& report) {
-  std::string csv = "design,feasible,power_w,mass_g,screen_estimator,screen_objective_pct,screen_worst_pct,confirmed,"
-                    "confirm_estimator,confirm_objective_pct,confirm_worst_pct\n";
+  std::string csv = "design,feasible,power_w,mass_g,screen_runs,screen_failed,screen_estimator,screen_objective_pct,"
+                    "screen_worst_pct,confirmed,confirm_runs,confirm_failed,confirm_estimator,confirm_objective_pct,"
+                    "confirm_worst_pct\n";
   for (const DesignResult& r : report.results) {
-    csv += fmt::format("\"{}\",{},{:.3f},{:.1f},{},{:.3f},{:.3f},{},{},{:.3f},{:.3f}\n", r.label, r.screen.feasible ? 1 : 0,
-                       r.screen.power_w, r.screen.mass_g, r.screen.estimator, r.screen.objective_pct, r.screen.worst_pct,
-                       r.confirmed ? 1 : 0, r.confirm.estimator, r.confirm.objective_pct, r.confirm.worst_pct);
+    csv += fmt::format("\"{}\",{},{:.3f},{:.1f},{},{},{},{:.3f},{:.3f},{},{},{},{},{:.3f},{:.3f}\n", r.label,
+                       r.screen.feasible ? 1 : 0, r.screen.power_w, r.screen.mass_g, r.screen.runs, r.screen.failed,
+                       r.screen.estimator, r.screen.objective_pct, r.screen.worst_pct, r.confirmed ? 1 : 0, r.confirm.runs,
+                       r.confirm.failed, r.confirm.estimator, r.confirm.objective_pct, r.confirm.worst_pct);
   }
   return csv;
 }

@@ -97,6 +97,13 @@ TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
   const DesignReport again = searchDesigns(spec, o);
   EXPECT_EQ(again.runs, 0u);
   EXPECT_EQ(designCsv(spec, again), designCsv(spec, r));
+  // The unknowns changed, into the same folder: scored on the new runs only, as in a fresh one.
+  DesignSpec changed = spec;
+  changed.unknowns[0].min = 0.6, changed.unknowns[0].max = 0.7;
+  const DesignReport reused = searchDesigns(changed, o);
+  DesignOptions fresh = o;
+  fresh.out_dir = (dir_ / "fresh").string();
+  EXPECT_EQ(designCsv(changed, reused), designCsv(changed, searchDesigns(changed, fresh)));
 }
 
 TEST(Design, TheParetoFrontKeepsTheDesignsNothingBeatsOnEveryCount) {
