@@ -222,4 +222,18 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   return summary;
 }
 
+std::map<std::string, nlohmann::json> runSearchPoint(const BatchSpec& spec, const std::string& dir, int jobs,
+                                                     const std::atomic<bool>* cancel, size_t& runs_made) {
+  BatchOptions o;
+  o.out_dir = dir;
+  o.jobs = jobs;
+  o.resume = true;
+  o.write_runs = false;
+  o.cancel = cancel;
+  const BatchSummary summary = runBatch(spec, o);
+  runs_made += summary.done;
+  if (summary.cancelled) throw ScenarioCancelled();
+  return readRuns(dir);
+}
+
 }  // namespace tunnelsim::sim

@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "sim/experiments/batch_spec.hpp"
@@ -44,5 +46,11 @@ struct BatchSummary {
 
 /// Runs the batch, appending to out_dir/runs.jsonl, then rewrites it in matrix order.
 BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& options);
+
+/// One point of a search (a fit's parameter values, a design): its batch run into `dir`,
+/// resumed, without per-run folders; its records read back. Adds the runs it made to
+/// `runs_made`; throws ScenarioCancelled when `cancel` stops it.
+std::map<std::string, nlohmann::json> runSearchPoint(const BatchSpec& spec, const std::string& dir, int jobs,
+                                                     const std::atomic<bool>* cancel, size_t& runs_made);
 
 }  // namespace tunnelsim::sim

@@ -212,19 +212,13 @@ class Evaluator {
     if (!s.feasible) return s;
     std::string text;
     for (const auto& [key, value] : designOverrides(spec_, d, distance_m)) text += key + "=" + yamlText(value) + ";";
-    BatchOptions bo;
-    bo.out_dir = (fs::path(o_.out_dir) / "evaluations" / fmt::format("{:016x}", streamSeed(spec_.unknown_seed, text))).string();
-    bo.jobs = o_.jobs;
-    bo.resume = true;
-    bo.write_runs = false;
-    bo.cancel = o_.cancel;
-    const BatchSummary summary = runBatch(b, bo);
-    runs_ += summary.done;
-    if (summary.cancelled) throw ScenarioCancelled();
+    const std::string dir =
+        (fs::path(o_.out_dir) / "evaluations" / fmt::format("{:016x}", streamSeed(spec_.unknown_seed, text))).string();
+    const std::map<std::string, nlohmann::json> records = runSearchPoint(b, dir, o_.jobs, o_.cancel, runs_);
     std::map<std::string, std::vector<double>> errors;
     std::set<std::string> ids;  // this evaluation's runs: a folder may hold runs of an earlier file
     for (const BatchRun& run : expandBatch(b)) ids.insert(run.id);
-    for (const auto& [id, record] : readRuns(bo.out_dir)) {
+    for (const auto& [id, record] : records) {
       if (!ids.count(id)) continue;
       ++s.runs;
       if (!record.contains("result")) {

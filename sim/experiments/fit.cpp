@@ -126,16 +126,8 @@ class Evaluator {
       text += spec_.parameters[k].key + "=" + valueText(values[k]) + ";";
     }
     if (affects) restrictAxes(b, *affects);
-    BatchOptions bo;
-    bo.out_dir = (fs::path(o_.out_dir) / "points" / fmt::format("{:016x}", streamSeed(0, text))).string();
-    bo.jobs = o_.jobs;
-    bo.resume = true;
-    bo.write_runs = false;
-    bo.cancel = o_.cancel;
-    const BatchSummary s = runBatch(b, bo);
-    runs_ += s.done;
-    if (s.cancelled) throw ScenarioCancelled();
-    const std::map<std::string, nlohmann::json> runs = readRuns(bo.out_dir);
+    const std::string dir = (fs::path(o_.out_dir) / "points" / fmt::format("{:016x}", streamSeed(0, text))).string();
+    const std::map<std::string, nlohmann::json> runs = runSearchPoint(b, dir, o_.jobs, o_.cancel, runs_);
 
     FitPoint point;
     point.values = values;
