@@ -24,3 +24,5 @@ unknown_seed: 1
 constraints: {max_power_w: 25, max_mass_g: 150}
 objective: {percentile: 90}
 fidelity: {screen_distance_m: 4.0, confirm_distance_m: 12.0, confirm_best: 3}
+# The venue calibration's held-out RMS, 2.56 m of the field's 50 m (docs/calibration.md).
+calibration_error_pct: 5.1

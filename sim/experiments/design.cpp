@@ -111,7 +111,7 @@ DesignSpec loadDesignUnchecked(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "design file");
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of design keys"}});
   p.unknownKeys(root, {"batch", "choices", "ranges", "unknowns", "unknown_samples", "unknown_seed", "constraints",
-                       "objective", "fidelity", "max_evaluations"}, "");
+                       "objective", "fidelity", "max_evaluations", "calibration_error_pct"}, "");
   DesignSpec spec;
   spec.file = path;
   if (!root["batch"] || !root["batch"].IsScalar()) {
@@ -149,6 +149,7 @@ DesignSpec loadDesignUnchecked(const std::string& path) {
       p.add(f, "fidelity", "expected positive distances");
   }
   spec.max_evaluations = static_cast<int>(number(root["max_evaluations"], "max_evaluations", p, 8));
+  spec.calibration_error_pct = number(root["calibration_error_pct"], "calibration_error_pct", p, 0);
   if (!p.issues.empty()) throw ConfigError(p.issues);
   return spec;
 }
@@ -216,6 +217,8 @@ class Evaluator {
         (fs::path(o_.out_dir) / "evaluations" / fmt::format("{:016x}", streamSeed(spec_.unknown_seed, text))).string();
     const std::map<std::string, nlohmann::json> records = runSearchPoint(b, dir, o_.jobs, o_.cancel, runs_);
     std::map<std::string, std::vector<double>> errors;
+    // estimator -> the unknowns' sample (or the seed) -> its errors
+    std::map<std::string, std::map<std::string, std::vector<double>>> by_sample, by_seed;
     std::set<std::string> ids;  // this evaluation's runs: a folder may hold runs of an earlier file
     for (const BatchRun& run : expandBatch(b)) ids.insert(run.id);
     for (const auto& [id, record] : records) {
@@ -227,7 +230,10 @@ class Evaluator {
       }
       for (const auto& [name, e] : record["result"]["estimators"].items()) {
         if (spec_.estimators.empty() || std::count(spec_.estimators.begin(), spec_.estimators.end(), name)) {
-          errors[name].push_back(std::abs(e["error_pct"].get<double>()));
+          const double error = std::abs(e["error_pct"].get<double>());
+          errors[name].push_back(error);
+          by_sample[name][record["labels"].value("variant", "")].push_back(error);
+          by_seed[name][record["labels"].value("seed", "")].push_back(error);
         }
       }
     }
@@ -239,6 +245,17 @@ class Evaluator {
         s.estimator = name;
         s.worst_pct = *std::max_element(v.begin(), v.end());
       }
+    }
+    if (!s.estimator.empty()) {
+      const auto band = [&](const std::map<std::string, std::vector<double>>& groups, double& low, double& high) {
+        low = INFINITY, high = -INFINITY;
+        for (const auto& [label, v] : groups) {
+          const double p = percentile(v, spec_.percentile);
+          low = std::min(low, p), high = std::max(high, p);
+        }
+      };
+      band(by_sample[s.estimator], s.unknowns_low_pct, s.unknowns_high_pct);
+      band(by_seed[s.estimator], s.seeds_low_pct, s.seeds_high_pct);
     }
     return s;
   }
@@ -432,9 +449,16 @@ std::string designMarkdown(const DesignSpec& spec, const DesignReport& report) {
   }
   if (report.best >= 0) {
     const DesignResult& b = report.results[report.best];
+    const DesignScore& c = b.confirm;
     md += fmt::format("**Recommended:** {} with {}: p{:g} {:.1f} % (worst {:.1f} %) at {:g} m, {:.1f} W, {:.0f} g.\n\n",
-                      b.label, b.confirm.estimator, spec.percentile, b.confirm.objective_pct, b.confirm.worst_pct,
-                      spec.confirm_distance_m, b.confirm.power_w, b.confirm.mass_g);
+                      b.label, c.estimator, spec.percentile, c.objective_pct, c.worst_pct, spec.confirm_distance_m,
+                      c.power_w, c.mass_g);
+    md += fmt::format(
+        "Its band: within each sample of the unknowns p{0:g} {1:.1f}–{2:.1f} %, within each seed {3:.1f}–{4:.1f} %; "
+        "the simulation's own error (the calibration's held-out RMS) {5}.\n\n",
+        spec.percentile, c.unknowns_low_pct, c.unknowns_high_pct, c.seeds_low_pct, c.seeds_high_pct,
+        spec.calibration_error_pct > 0 ? fmt::format("±{:.1f} % on top", spec.calibration_error_pct)
+                                       : "not given (calibration_error_pct)");
   }
   md += fmt::format("Rank correlation of the screen with the confirmation (Spearman, over the {} confirmed): {:.2f}\n\n",
                     std::count_if(report.results.begin(), report.results.end(), [](const DesignResult& r) { return r.confirmed; }),

@@ -50,6 +50,9 @@ struct DesignSpec {
   double screen_distance_m = 4, confirm_distance_m = 12;
   int confirm_best = 3;                   ///< designs confirmed at full length
   int max_evaluations = 8;                ///< NLopt's budget per combination of choices (with ranges)
+  /// How far off the simulation itself can be, in % of the distance: the calibration's held-out
+  /// RMS (docs/calibration.md), carried into the recommendation's band.
+  double calibration_error_pct = 0;
 };
 
 /// Reads a design file; throws ConfigError with every problem found.
@@ -73,6 +76,9 @@ struct DesignScore {
   std::string estimator;          ///< the design's algorithm: the best of those allowed
   double objective_pct = 0;       ///< its percentile of |error %|
   double worst_pct = 0;           ///< its largest |error %|
+  /// The same percentile within each sample of the unknowns, and within each seed: their
+  /// least and largest (how much of the answer the unknowns and the seeds move).
+  double unknowns_low_pct = 0, unknowns_high_pct = 0, seeds_low_pct = 0, seeds_high_pct = 0;
   size_t runs = 0, failed = 0;
 };
 

@@ -59,7 +59,7 @@ TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
       "choices:\n"
       "  sensor: {px4flow: {}, pmw3901: {module.flow.method: pmw3901}}\n"
       "  lights: {two_leds: {}, four_leds: {module.leds.offsets_m: [[0.05, 0, 0], [-0.05, 0, 0], [0, 0.05, 0], [0, -0.05, 0]]}}\n"
-      "unknowns:\n  scene.materials.textured_concrete.contrast: {min: 0.3, max: 0.5}\n"
+      "unknowns:\n  scene.materials.concrete_floor.contrast: {min: 0.1, max: 0.5}\n"
       "unknown_samples: 2\n"
       "constraints: {max_power_w: 20}\n"
       "objective: {percentile: 50, estimators: [standard]}\n"
@@ -81,6 +81,12 @@ TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
     EXPECT_EQ(d.screen.runs, 2u);  // one condition × one seed × two samples of the unknowns
     EXPECT_EQ(d.screen.estimator, "standard");
     EXPECT_LT(d.screen.objective_pct, 20.0);
+    // Two samples of the unknowns bracket the whole; one seed is the whole.
+    EXPECT_LE(d.screen.unknowns_low_pct, d.screen.objective_pct);
+    EXPECT_GE(d.screen.unknowns_high_pct, d.screen.objective_pct);
+    EXPECT_LT(d.screen.unknowns_low_pct, d.screen.unknowns_high_pct);
+    EXPECT_DOUBLE_EQ(d.screen.seeds_low_pct, d.screen.objective_pct);
+    EXPECT_DOUBLE_EQ(d.screen.seeds_high_pct, d.screen.objective_pct);
     confirmed += d.confirmed;
   }
   EXPECT_EQ(feasible, 2);
@@ -91,6 +97,7 @@ TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
   const std::string md = designMarkdown(spec, r);
   EXPECT_NE(md.find("**Recommended:**"), std::string::npos) << md;
   EXPECT_NE(md.find("over the budget"), std::string::npos) << md;
+  EXPECT_NE(md.find("Its band: within each sample of the unknowns"), std::string::npos) << md;
   const std::string best = designBestYaml(spec, r);
   EXPECT_EQ(best.find("trajectory.distance_m"), std::string::npos) << best;  // the design, not the search's length
   // Run again: every evaluation is found done, nothing is flown twice.
@@ -99,7 +106,7 @@ TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
   EXPECT_EQ(designCsv(spec, again), designCsv(spec, r));
   // The unknowns changed, into the same folder: scored on the new runs only, as in a fresh one.
   DesignSpec changed = spec;
-  changed.unknowns[0].min = 0.6, changed.unknowns[0].max = 0.7;
+  changed.unknowns[0].min = 0.6, changed.unknowns[0].max = 0.8;
   const DesignReport reused = searchDesigns(changed, o);
   DesignOptions fresh = o;
   fresh.out_dir = (dir_ / "fresh").string();
