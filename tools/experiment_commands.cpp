@@ -356,7 +356,7 @@ Subcommand addDesign(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* design = app.add_subcommand("design", "Search the module designs and algorithms of a design file over its conditions and unknowns");
   design->add_option("design", o->design, "design YAML (configs/design_dtss.yaml)")->required();
-  design->add_option("--out", o->out, "output folder: design.md, best.yaml, designs.csv, evaluations/ (resumable)")->required();
+  design->add_option("--out", o->out, "output folder: design.md, best.yaml, designs.csv, pareto.png, evaluations/ (resumable)")->required();
   design->add_option("--jobs", o->jobs, "worker processes (default: all cores)");
   return {design, [o] {
             const sim::DesignSpec spec = sim::loadDesign(o->design);
@@ -377,7 +377,8 @@ Subcommand addDesign(CLI::App& app) {
             sim::writeFileAtomic((fs::path(o->out) / "design.md").string(), md);
             sim::writeFileAtomic((fs::path(o->out) / "best.yaml").string(), sim::designBestYaml(spec, report));
             sim::writeFileAtomic((fs::path(o->out) / "designs.csv").string(), sim::designCsv(spec, report));
-            fmt::print("{}\nwrote {}/{{design.md,best.yaml,designs.csv}}\n", md, o->out);
+            plot("plot_design", {o->out}, stopOnSignals());
+            fmt::print("{}\nwrote {}/{{design.md,best.yaml,designs.csv,pareto.png}}\n", md, o->out);
             return 0;
           }};
 }

@@ -99,6 +99,24 @@ TEST_F(Cli, AModuleOfTwoSensorsWritesALogEachAndReplaysFused) {
   EXPECT_NE(bad.err.find("each read is a row in every log"), std::string::npos) << bad.err;
 }
 
+TEST_F(Cli, DesignWritesItsReportBestYamlAndParetoPlot) {
+  write("base.yaml", shortScenario() + "module: {lighting: leds}\n");
+  write("conditions.yaml", "base: base.yaml\nmatrix:\n  - {name: seed, key: seed, values: [1]}\n");
+  const fs::path design = write("design.yaml",
+                                "batch: conditions.yaml\n"
+                                "choices: {sensor: {px4flow: {}, pmw3901: {module.flow.method: pmw3901}}}\n"
+                                "fidelity: {screen_distance_m: 0.3, confirm_distance_m: 0.3, confirm_best: 1}\n");
+  const Outcome o = run("design " + design.string() + " --out " + (dir_ / "out").string() + " --jobs 1");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("**Recommended:**"), std::string::npos) << o.out;
+  for (const char* f : {"design.md", "best.yaml", "designs.csv", "pareto.png"}) EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+  const Outcome bad = run("design " + write("bad.yaml", "batch: conditions.yaml\nchoices: 3\n").string() + " --out " +
+                          (dir_ / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("bad.yaml:2: choices: expected"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));  // nothing written
+}
+
 TEST_F(Cli, BadInputExitsTwoWithFileLineAndWritesNothing) {
   struct Case {
     std::string yaml, expected;
