@@ -502,12 +502,15 @@ std::string designBestYaml(const DesignSpec& spec, const DesignReport& report) {
 std::string designCsv(const DesignSpec&, const DesignReport& report) {
   std::string csv = "design,feasible,power_w,mass_g,screen_runs,screen_failed,screen_estimator,screen_objective_pct,"
                     "screen_worst_pct,confirmed,confirm_runs,confirm_failed,confirm_estimator,confirm_objective_pct,"
-                    "confirm_worst_pct\n";
-  for (const DesignResult& r : report.results) {
-    csv += fmt::format("\"{}\",{},{:.3f},{:.1f},{},{},{},{:.3f},{:.3f},{},{},{},{},{:.3f},{:.3f}\n", r.label,
+                    "confirm_worst_pct,pareto,recommended\n";
+  const std::vector<int> front = paretoFront(report);
+  for (size_t i = 0; i < report.results.size(); ++i) {
+    const DesignResult& r = report.results[i];
+    csv += fmt::format("\"{}\",{},{:.3f},{:.1f},{},{},{},{:.3f},{:.3f},{},{},{},{},{:.3f},{:.3f},{},{}\n", r.label,
                        r.screen.feasible ? 1 : 0, r.screen.power_w, r.screen.mass_g, r.screen.runs, r.screen.failed,
                        r.screen.estimator, r.screen.objective_pct, r.screen.worst_pct, r.confirmed ? 1 : 0, r.confirm.runs,
-                       r.confirm.failed, r.confirm.estimator, r.confirm.objective_pct, r.confirm.worst_pct);
+                       r.confirm.failed, r.confirm.estimator, r.confirm.objective_pct, r.confirm.worst_pct,
+                       std::count(front.begin(), front.end(), int(i)) ? 1 : 0, report.best == int(i) ? 1 : 0);
   }
   return csv;
 }
