@@ -362,10 +362,11 @@ void Scenario::captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times) 
                   module.frame);
   const auto t2 = Clock::now();
   if (module.pmw3901) {
-    const double range_m = view.depth_m.at<float>(view.depth_m.rows / 2, view.depth_m.cols / 2);
-    const double dt_s = (t_us - module.last_frame_us) * 1e-6;
-    module.last_frame_us = t_us;
     if (!module.dropped(module.drop_rng)) {
+      // Across a lost frame the chip compares the frames either side of it: dt spans the gap.
+      const double range_m = view.depth_m.at<float>(view.depth_m.rows / 2, view.depth_m.cols / 2);
+      const double dt_s = (t_us - module.last_frame_us) * 1e-6;
+      module.last_frame_us = t_us;
       module.valid_frames += module.pmw3901->onFrame(module.frame, camera_.exposure_s(), dt_s, range_m).tracked;
     }
   } else if (!module.dropped(module.drop_rng)) {
