@@ -199,19 +199,55 @@ ImuOptions accelerometerOf(const ScenarioConfig& c) {
 
 }  // namespace
 
+/// A flow sensor through one run: the PX4Flow board with its gyro, or a PMW3901 in its place.
+struct FlowChip {
+  FlowChip(const FlowOptions& flow, const GyroOptions& gyro_options, const GyroFaults& gyro_faults, uint64_t gyro_seed,
+           const Px4FlowFaults& board_faults, double px4flow_frame_rate_hz)
+      : gyro(gyro_options, gyro_faults, gyro_seed),
+        gyro_output(gyro_options),
+        // A PMW3901 in the PX4Flow's place: the board's faults are not its own.
+        board(flow, gyro_options, flow.method == FlowMethodKind::Pmw3901 ? Px4FlowFaults{} : board_faults),
+        pmw3901(flow.method == FlowMethodKind::Pmw3901 ? std::make_unique<Pmw3901>(flow.pmw3901) : nullptr) {
+    board.settleGyro(gyro.steady(Eigen::Vector3d::Zero()), px4flow_frame_rate_hz);
+  }
+  /// A frame the sensor received at t, `depth_m` its view's depths, `trajectory` the path whose
+  /// rates its gyro reads: whether its flow was valid.
+  bool onFrame(int64_t t_us, const cv::Mat& frame, double exposure_s, const cv::Mat& depth_m, const Trajectory& trajectory) {
+    if (pmw3901) {
+      // Across a lost frame the chip compares the frames either side of it: dt spans the gap.
+      const double dt_s = (t_us - last_frame_us) * 1e-6;
+      last_frame_us = t_us;
+      return pmw3901->onFrame(frame, exposure_s, dt_s, depth_m.at<float>(depth_m.rows / 2, depth_m.cols / 2)).tracked;
+    }
+    const double t_read = board.gyroReadTime_us(t_us) * 1e-6;
+    const Eigen::Vector3d omega = gyro_output.at(t_read, [&](double s) { return trajectory.omega_camera(s); });
+    const GyroRegisters registers = gyro.read(t_read, omega);
+    return board.onFrame(t_us, frame, registers).quality > 0;
+  }
+  /// The logger's read at t: a PMW3901's burst, or the PX4Flow's integral frame (its read begun:
+  /// the caller ends it, `board.endRead`, which leaves a board idle under a PMW3901 as it was).
+  estimator::Readout read(int64_t t_us, int range_raw_cm) {
+    if (!pmw3901) return toReadout(board.beginRead(), t_us, range_raw_cm);
+    const estimator::Readout r = estimator::fromMotionBurst(pmw3901->readBurst(), t_us, last_read_us, range_raw_cm);
+    last_read_us = t_us;
+    return r;
+  }
+  Gyro gyro;
+  GyroOutputFilter gyro_output;
+  Px4FlowBoard board;
+  std::unique_ptr<Pmw3901> pmw3901;  ///< the flow sensor, when it is a PMW3901 (the board is then idle)
+  int64_t last_frame_us = 0, last_read_us = -1;  ///< the PMW3901's last frame and burst read
+};
+
 /// What the module carries through one run: its sensors, the board, the Teensy's reads, the
 /// faults' own streams, and the bus between them.
 struct Scenario::ModuleRun {
   ModuleRun(const ScenarioConfig& c)
       : camera_rng(streamSeed(c.seed, "camera_noise")),
-        gyro(c.module.gyro, c.faults.gyro, streamSeed(c.seed, "gyro")),
-        gyro_output(c.module.gyro),
+        chip(c.module.flow, c.module.gyro, c.faults.gyro, streamSeed(c.seed, "gyro"), c.faults.px4flow,
+             c.module.camera.frame_rate_hz),
         lidar(c.module.lidar, streamSeed(c.seed, "lidar"), c.faults.lidar, streamSeed(c.seed, "faults/lidar"),
               streamSeed(c.seed, "lidar/glints")),
-        // A PMW3901 in the PX4Flow's place: the board's faults are not its own.
-        board(c.module.flow, c.module.gyro, c.module.flow.method == FlowMethodKind::Pmw3901 ? Px4FlowFaults{} : c.faults.px4flow),
-        pmw3901(c.module.flow.method == FlowMethodKind::Pmw3901 ? std::make_unique<Pmw3901>(c.module.flow.pmw3901)
-                                                                 : nullptr),
         reads(c.module.readout_rate_hz, c.module.logger_clock_ppm, c.faults.i2c, streamSeed(c.seed, "faults/i2c")),
         flashes(c.faults.camera.flash_rate_hz, c.faults.camera.flash_s, streamSeed(c.seed, "faults/flash")),
         drop_rng(streamSeed(c.seed, "faults/frame_drop")),
@@ -220,16 +256,10 @@ struct Scenario::ModuleRun {
         lidar_us(periodUs(c.module.lidar.rate_hz)),
         accelerometer(accelerometerOf(c), streamSeed(c.seed, "imu")),
         imu_us(c.module.imu.enabled ? periodUs(c.module.imu.rate_hz) : 0),
-        next_imu_us(imu_us) {
-    board.settleGyro(gyro.steady(Eigen::Vector3d::Zero()), c.module.camera.frame_rate_hz);
-  }
+        next_imu_us(imu_us) {}
   cv::RNG camera_rng;
-  Gyro gyro;
-  GyroOutputFilter gyro_output;
+  FlowChip chip;
   LidarLite lidar;
-  Px4FlowBoard board;
-  std::unique_ptr<Pmw3901> pmw3901;  ///< the flow sensor, when it is a PMW3901 (the board is then idle)
-  int64_t last_frame_us = 0, last_read_us = -1;  ///< the PMW3901's last frame and burst read
   ReadSchedule reads;
   BurstProcess flashes;
   std::mt19937_64 drop_rng;
@@ -254,25 +284,17 @@ struct Scenario::ModuleRun {
 struct Scenario::ExtraRun {
   ExtraRun(const ScenarioConfig& c, const ExtraSensor& x)
       : camera_rng(streamSeed(c.seed, "sensors/" + x.name + "/camera_noise")),
-        gyro(x.options.gyro, GyroFaults{}, streamSeed(c.seed, "sensors/" + x.name + "/gyro")),
-        gyro_output(x.options.gyro),
+        chip(x.options.flow, x.options.gyro, GyroFaults{}, streamSeed(c.seed, "sensors/" + x.name + "/gyro"),
+             Px4FlowFaults{}, x.options.camera.frame_rate_hz),
         lidar(x.options.lidar, streamSeed(c.seed, "sensors/" + x.name + "/lidar"), LidarFaults{},
               streamSeed(c.seed, "sensors/" + x.name + "/faults/lidar"), streamSeed(c.seed, "sensors/" + x.name + "/lidar/glints")),
-        board(x.options.flow, x.options.gyro, Px4FlowFaults{}),
-        pmw3901(x.options.flow.method == FlowMethodKind::Pmw3901 ? std::make_unique<Pmw3901>(x.options.flow.pmw3901)
-                                                                  : nullptr),
         lidar_us(periodUs(x.options.lidar.rate_hz)),
-        next_frame_us(x.camera.framePeriod_us()) {
-    board.settleGyro(gyro.steady(Eigen::Vector3d::Zero()), x.options.camera.frame_rate_hz);
-  }
+        next_frame_us(x.camera.framePeriod_us()) {}
   cv::RNG camera_rng;
-  Gyro gyro;
-  GyroOutputFilter gyro_output;
+  FlowChip chip;
   LidarLite lidar;
-  Px4FlowBoard board;
-  std::unique_ptr<Pmw3901> pmw3901;
   const int64_t lidar_us;
-  int64_t next_lidar_us = 0, next_frame_us, last_frame_us = 0, last_read_us = -1;
+  int64_t next_lidar_us = 0, next_frame_us;
   int range_raw_cm = 0;
   int64_t frames = 0, valid_frames = 0;
   cv::Mat frame;
@@ -285,16 +307,7 @@ void Scenario::captureExtraFrames(int64_t until_us, ExtraSensor& x, ExtraRun& ru
     const render::RenderedView& view = x.exposure->at(t_us * 1e-6);
     x.camera.capture(view.radiance, run.camera_rng, run.frame);
     ++run.frames;
-    if (run.pmw3901) {
-      const double range_m = view.depth_m.at<float>(view.depth_m.rows / 2, view.depth_m.cols / 2);
-      run.valid_frames +=
-          run.pmw3901->onFrame(run.frame, x.camera.exposure_s(), (t_us - run.last_frame_us) * 1e-6, range_m).tracked;
-    } else {
-      const double t_read = run.board.gyroReadTime_us(t_us) * 1e-6;
-      const Eigen::Vector3d omega = run.gyro_output.at(t_read, [&x](double s) { return x.trajectory.omega_camera(s); });
-      run.valid_frames += run.board.onFrame(t_us, run.frame, run.gyro.read(t_read, omega)).quality > 0;
-    }
-    run.last_frame_us = t_us;
+    run.valid_frames += run.chip.onFrame(t_us, run.frame, x.camera.exposure_s(), view.depth_m, x.trajectory);
   }
 }
 
@@ -304,14 +317,8 @@ void Scenario::readExtra(int64_t t_us, ExtraSensor& x, ExtraRun& run) {
     const double tl = run.next_lidar_us * 1e-6;
     run.range_raw_cm = run.lidar.measure(tl, lidar_targets_.at(x.trajectory.T_world_camera(tl), config_.module.lidar_offset_m, tl));
   }
-  if (run.pmw3901) {
-    run.log.push_back(estimator::fromMotionBurst(run.pmw3901->readBurst(), t_us, run.last_read_us, run.range_raw_cm));
-  } else {
-    // On a bus of its own, its read over before the next frame.
-    run.log.push_back(toReadout(run.board.beginRead(), t_us, run.range_raw_cm));
-    run.board.endRead(config_.module.i2c_read_bytes);
-  }
-  run.last_read_us = t_us;
+  run.log.push_back(run.chip.read(t_us, run.range_raw_cm));
+  run.chip.board.endRead(config_.module.i2c_read_bytes);  // on a bus of its own: over before the next frame
 }
 
 RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* frames_done) {
@@ -324,11 +331,11 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
     if (cancel && cancel->load()) throw ScenarioCancelled();
     if (frames_done) frames_done->fetch_add(1, std::memory_order_relaxed);
     if (module.read_ends_us >= 0 && module.read_ends_us <= t_us) {
-      module.board.endRead(config_.module.i2c_read_bytes);
+      module.chip.board.endRead(config_.module.i2c_read_bytes);
       module.read_ends_us = -1;
     }
-    if (module.board.rebootedBy(t_us)) camera_ = CameraSensor(config_.module.camera);
-    if (module.board.up(t_us)) captureFrame(t_us, module, result.times);
+    if (module.chip.board.rebootedBy(t_us)) camera_ = CameraSensor(config_.module.camera);
+    if (module.chip.board.up(t_us)) captureFrame(t_us, module, result.times);
     frame_us = camera_.framePeriod_us();  // AEC has set the next exposure
     const auto t0 = Clock::now();
     logReads(std::min(t_us + frame_us, end_us + 1), module, result);
@@ -361,20 +368,8 @@ void Scenario::captureFrame(int64_t t_us, ModuleRun& module, StageTimes& times) 
   camera_.capture(faultedRadiance(view.radiance, flash, fogShare(faults.camera, t), faulted_), module.camera_rng,
                   module.frame);
   const auto t2 = Clock::now();
-  if (module.pmw3901) {
-    if (!module.dropped(module.drop_rng)) {
-      // Across a lost frame the chip compares the frames either side of it: dt spans the gap.
-      const double range_m = view.depth_m.at<float>(view.depth_m.rows / 2, view.depth_m.cols / 2);
-      const double dt_s = (t_us - module.last_frame_us) * 1e-6;
-      module.last_frame_us = t_us;
-      module.valid_frames += module.pmw3901->onFrame(module.frame, camera_.exposure_s(), dt_s, range_m).tracked;
-    }
-  } else if (!module.dropped(module.drop_rng)) {
-    const double t_read = module.board.gyroReadTime_us(t_us) * 1e-6;
-    const Eigen::Vector3d omega =
-        module.gyro_output.at(t_read, [this](double s) { return trajectory_->omega_camera(s); });
-    const GyroRegisters gyro = module.gyro.read(t_read, omega);
-    module.valid_frames += module.board.onFrame(t_us, module.frame, gyro).quality > 0;
+  if (!module.dropped(module.drop_rng)) {
+    module.valid_frames += module.chip.onFrame(t_us, module.frame, camera_.exposure_s(), view.depth_m, *trajectory_);
   }
   const auto t3 = Clock::now();
   times.render_s += seconds(t0, t1);
@@ -404,16 +399,10 @@ void Scenario::logReads(int64_t before_us, ModuleRun& module, RunResult& result)
     module.reads.advance();
     fireLidar(read.t_us, module);
     sumAccelerometer(read.t_us, module);
-    if (read.missed || !module.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
-    if (module.pmw3901) {
-      result.log.push_back(estimator::fromMotionBurst(module.pmw3901->readBurst(), read.t_us, module.last_read_us,
-                                                      module.range_raw_cm));
-      module.last_read_us = read.t_us;
-    } else {
-      if (module.read_ends_us >= 0) module.board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
-      result.log.push_back(toReadout(module.board.beginRead(), read.t_us, module.range_raw_cm));
-      module.read_ends_us = read.t_us + module.transfer_us;
-    }
+    if (read.missed || !module.chip.board.up(read.t_us)) continue;  // a NACK: the logger writes nothing
+    if (module.read_ends_us >= 0) module.chip.board.endRead(m.i2c_read_bytes);  // the Teensy's Wire waits for it
+    result.log.push_back(module.chip.read(read.t_us, module.range_raw_cm));
+    module.read_ends_us = read.t_us + module.transfer_us;
     writeImuColumns(module.imu_sum, result.log.back());
     module.imu_sum = {};
     // The Teensy reads every sensor in the same pass: a row in each log at each read.
