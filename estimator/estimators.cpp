@@ -102,10 +102,10 @@ SensorLog mergeByQuality(const SensorLog& own, const std::vector<SensorLog>& ext
   return merged;
 }
 
-DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log, const std::vector<SensorLog>& extra) {
-  if (extra.empty()) return runEstimator(estimator, log);
-  if (!estimator.fusesSensors()) return runEstimator(estimator, mergeByQuality(log, extra));
-  requireSameReads(log, extra);
+namespace {
+
+/// A fusing estimator over the sensors' rows, read by read (logs already checked to share their reads).
+DistanceTrack fusedTrack(Estimator& estimator, const SensorLog& log, const std::vector<SensorLog>& extra) {
   DistanceTrack track;
   Readout rows[kMaxFlowSensors];
   for (size_t k = 0; k < log.size(); ++k) {
@@ -117,10 +117,26 @@ DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log, const std
   return track;
 }
 
+}  // namespace
+
+DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log, const std::vector<SensorLog>& extra) {
+  if (extra.empty()) return runEstimator(estimator, log);
+  if (!estimator.fusesSensors()) return runEstimator(estimator, mergeByQuality(log, extra));
+  requireSameReads(log, extra);
+  return fusedTrack(estimator, log, extra);
+}
+
 std::map<std::string, DistanceTrack> runEstimators(const EstimatorsOptions& options, const SensorLog& log,
                                                    const std::vector<SensorLog>& extra) {
   std::map<std::string, DistanceTrack> tracks;
-  for (NamedEstimator& e : makeEstimators(options)) tracks[e.name] = runEstimator(*e.estimator, log, extra);
+  if (extra.empty()) {
+    for (NamedEstimator& e : makeEstimators(options)) tracks[e.name] = runEstimator(*e.estimator, log);
+    return tracks;
+  }
+  const SensorLog merged = mergeByQuality(log, extra);  // once for every estimator; it checks the reads too
+  for (NamedEstimator& e : makeEstimators(options)) {
+    tracks[e.name] = e.estimator->fusesSensors() ? fusedTrack(*e.estimator, log, extra) : runEstimator(*e.estimator, merged);
+  }
   return tracks;
 }
 

@@ -116,12 +116,12 @@ Scenario::Scenario(ScenarioConfig config, render::GlWorkspace* workspace, render
                                     t.start_x_m, end_x, scene_.length()));
   }
   renderer_ = std::make_unique<render::Renderer>(scene_, camera_.renderIntrinsics(), 0.02, 500.0, render::GlBackend::Auto,
-                                                 flowCamera(config_.module).surface_cache,
+                                                 camera_.options().surface_cache,
                                                  render::Renderer::kLampFieldTolerance, workspace);
   const ModuleOptions& m = config_.module;
-  lights_ = std::make_unique<ModuleLighting>(m.lighting, m.leds, m.structured_light, flowCamera(m), t.standoff(),
+  lights_ = std::make_unique<ModuleLighting>(m.lighting, m.leds, m.structured_light, camera_.options(), t.standoff(),
                                              config_.scene.ambient_irradiance_w_m2);
-  exposure_ = std::make_unique<Exposure>(*renderer_, scene_, *trajectory_, *lights_, camera_, flowCamera(m),
+  exposure_ = std::make_unique<Exposure>(*renderer_, scene_, *trajectory_, *lights_, camera_, camera_.options(),
                                          faced_flow_mps_);
   addExtraSensors(workspaces);
 }
@@ -137,7 +137,7 @@ void Scenario::addExtraSensors(render::GlWorkspaces* workspaces) {
       throw ScenarioError(fmt::format("scenario: module.extra_sensors.{}: it faces no surface from where the path starts",
                                       name));
     }
-    const CameraOptions camera = flowCamera(options);
+    const CameraOptions& camera = x->camera.options();
     // A workspace draws for one renderer at a time: the module's own has the caller's first.
     x->renderer = std::make_unique<render::Renderer>(scene_, x->camera.renderIntrinsics(), 0.02, 500.0,
                                                      render::GlBackend::Auto, camera.surface_cache,
