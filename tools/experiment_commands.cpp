@@ -42,6 +42,15 @@ std::string shellWord(const std::string& word) {
 }
 
 /// What a stopped command says before it exits 128 + the signal.
+/// A search's progress lines on stderr, each stamped with the seconds since it began.
+std::function<void(const std::string&)> progressLines() {
+  const auto start = std::chrono::steady_clock::now();
+  return [start](const std::string& line) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << fmt::format("[{:6.0f} s] {}\n", elapsed, line);
+  };
+}
+
 int stopped(const std::string& what, const std::string& again) {
   std::cerr << fmt::format("\nstopped by {}: {}; to go on: {}\n", signalName(stopSignal()), what, again);
   return stoppedExitCode();
@@ -289,11 +298,7 @@ Subcommand addFit(CLI::App& app) {
             f.jobs = workerCount(o->jobs);
             f.cancel = stopOnSignals();
             f.start_offset_steps = o->start_offset;
-            const auto start = std::chrono::steady_clock::now();
-            f.log = [start](const std::string& line) {
-              const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-              std::cerr << fmt::format("[{:6.0f} s] {}\n", elapsed, line);
-            };
+            f.log = progressLines();
             const std::string again = fmt::format("the same command: its evaluated points stay in {}/points", o->out);
             if (!o->scan_key.empty()) {
               const std::vector<sim::FitPoint> points = sim::scan(spec, scanned, o->scan_steps, f);
@@ -365,11 +370,7 @@ Subcommand addDesign(CLI::App& app) {
             d.out_dir = o->out;
             d.jobs = workerCount(o->jobs);
             d.cancel = stopOnSignals();
-            const auto start = std::chrono::steady_clock::now();
-            d.log = [start](const std::string& line) {
-              const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-              std::cerr << fmt::format("[{:6.0f} s] {}\n", elapsed, line);
-            };
+            d.log = progressLines();
             const sim::DesignReport report = sim::searchDesigns(spec, d);
             const std::string again = fmt::format("the same command: its evaluations stay in {}/evaluations", o->out);
             if (report.cancelled) return stopped("the search is incomplete", again);

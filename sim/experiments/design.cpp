@@ -66,19 +66,26 @@ void parseChoices(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
   }
 }
 
+bool isBounds(const YAML::Node& n) { return n.IsMap() && n["min"] && n["max"]; }
+
+/// {min, max} as two numbers, an unknown key or a non-number reported.
+void readBounds(const YAML::Node& n, const std::string& where, IssueList& p, double& min, double& max) {
+  p.unknownKeys(n, {"min", "max"}, where);
+  min = number(n["min"], where + ".min", p, 0);
+  max = number(n["max"], where + ".max", p, 0);
+}
+
 void parseRanges(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
   if (!n) return;
   if (!n.IsMap()) return p.add(n, "ranges", "expected {key path: {min, max}}");
   for (const auto& r : n) {
     DesignRange range{r.first.as<std::string>()};
     const std::string where = "ranges." + range.key;
-    if (!r.second.IsMap() || !r.second["min"] || !r.second["max"]) {
+    if (!isBounds(r.second)) {
       p.add(r.second, where, "expected {min, max}");
       continue;
     }
-    p.unknownKeys(r.second, {"min", "max"}, where);
-    range.min = number(r.second["min"], where + ".min", p, 0);
-    range.max = number(r.second["max"], where + ".max", p, 0);
+    readBounds(r.second, where, p, range.min, range.max);
     if (!(range.min < range.max)) p.add(r.second, where, "expected min < max");
     spec.ranges.push_back(range);
   }
@@ -93,10 +100,8 @@ void parseUnknowns(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
     if (u.second.IsSequence() && u.second.size() > 0) {
       for (size_t i = 0; i < u.second.size(); ++i)
         unknown.values.push_back(number(u.second[i], fmt::format("{}[{}]", where, i), p, 0));
-    } else if (u.second.IsMap() && u.second["min"] && u.second["max"]) {
-      p.unknownKeys(u.second, {"min", "max"}, where);
-      unknown.min = number(u.second["min"], where + ".min", p, 0);
-      unknown.max = number(u.second["max"], where + ".max", p, 0);
+    } else if (isBounds(u.second)) {
+      readBounds(u.second, where, p, unknown.min, unknown.max);
       if (!(unknown.min <= unknown.max)) p.add(u.second, where, "expected min <= max");
     } else {
       p.add(u.second, where, "expected {min, max} or a non-empty list of values");
@@ -203,8 +208,9 @@ class Evaluator {
 
   DesignScore at(const Design& d, double distance_m) {
     const BatchSpec b = designBatch(spec_, d, distance_m);
+    const std::vector<BatchRun> batch_runs = expandBatch(b);
     DesignScore s;
-    const ScenarioConfig config = loadRunConfig(b, expandBatch(b).front());
+    const ScenarioConfig config = loadRunConfig(b, batch_runs.front());
     const ModuleCost cost = moduleCost(config.module);
     s.power_w = cost.power_w;
     s.mass_g = cost.mass_g;
@@ -220,7 +226,7 @@ class Evaluator {
     // estimator -> the unknowns' sample (or the seed) -> its errors
     std::map<std::string, std::map<std::string, std::vector<double>>> by_sample, by_seed;
     std::set<std::string> ids;  // this evaluation's runs: a folder may hold runs of an earlier file
-    for (const BatchRun& run : expandBatch(b)) ids.insert(run.id);
+    for (const BatchRun& run : batch_runs) ids.insert(run.id);
     for (const auto& [id, record] : records) {
       if (!ids.count(id)) continue;
       ++s.runs;
@@ -322,13 +328,6 @@ std::vector<std::vector<double>> haltonPoints(size_t n, size_t d, uint64_t seed)
     }
   }
   return points;
-}
-
-std::string Design::name() const {
-  std::string s;
-  for (int o : option) s += fmt::format("{}.", o);
-  for (double v : values) s += valueText(v) + ".";
-  return s;
 }
 
 DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {

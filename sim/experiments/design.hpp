@@ -66,7 +66,6 @@ std::vector<std::vector<double>> haltonPoints(size_t n, size_t d, uint64_t seed)
 struct Design {
   std::vector<int> option;        ///< per choice
   std::vector<double> values;     ///< per range
-  std::string name() const;
 };
 
 /// A design flown over every condition × unknown sample × seed at one length.
