@@ -239,6 +239,28 @@ struct FlowChip {
   int64_t last_frame_us = 0, last_read_us = -1;  ///< the PMW3901's last frame and burst read
 };
 
+/// What an extra sensor carries through one run: its camera's noise, its gyro and board (or its
+/// PMW3901), its lidar, and its log. Faults are the module's own sensor's only.
+struct Scenario::ExtraRun {
+  ExtraRun(const ScenarioConfig& c, const ExtraSensor& x)
+      : camera_rng(streamSeed(c.seed, "sensors/" + x.name + "/camera_noise")),
+        chip(x.options.flow, x.options.gyro, GyroFaults{}, streamSeed(c.seed, "sensors/" + x.name + "/gyro"),
+             Px4FlowFaults{}, x.options.camera.frame_rate_hz),
+        lidar(x.options.lidar, streamSeed(c.seed, "sensors/" + x.name + "/lidar"), LidarFaults{},
+              streamSeed(c.seed, "sensors/" + x.name + "/faults/lidar"), streamSeed(c.seed, "sensors/" + x.name + "/lidar/glints")),
+        lidar_us(periodUs(x.options.lidar.rate_hz)),
+        next_frame_us(x.camera.framePeriod_us()) {}
+  cv::RNG camera_rng;
+  FlowChip chip;
+  LidarLite lidar;
+  const int64_t lidar_us;
+  int64_t next_lidar_us = 0, next_frame_us;
+  int range_raw_cm = 0;
+  int64_t frames = 0, valid_frames = 0;
+  cv::Mat frame;
+  estimator::SensorLog log;
+};
+
 /// What the module carries through one run: its sensors, the board, the Teensy's reads, the
 /// faults' own streams, and the bus between them.
 struct Scenario::ModuleRun {
@@ -277,28 +299,6 @@ struct Scenario::ModuleRun {
   int64_t valid_frames = 0;
   cv::Mat frame;
   std::vector<ExtraRun> extras;  ///< one for each extra sensor
-};
-
-/// What an extra sensor carries through one run: its camera's noise, its gyro and board (or its
-/// PMW3901), its lidar, and its log. Faults are the module's own sensor's only.
-struct Scenario::ExtraRun {
-  ExtraRun(const ScenarioConfig& c, const ExtraSensor& x)
-      : camera_rng(streamSeed(c.seed, "sensors/" + x.name + "/camera_noise")),
-        chip(x.options.flow, x.options.gyro, GyroFaults{}, streamSeed(c.seed, "sensors/" + x.name + "/gyro"),
-             Px4FlowFaults{}, x.options.camera.frame_rate_hz),
-        lidar(x.options.lidar, streamSeed(c.seed, "sensors/" + x.name + "/lidar"), LidarFaults{},
-              streamSeed(c.seed, "sensors/" + x.name + "/faults/lidar"), streamSeed(c.seed, "sensors/" + x.name + "/lidar/glints")),
-        lidar_us(periodUs(x.options.lidar.rate_hz)),
-        next_frame_us(x.camera.framePeriod_us()) {}
-  cv::RNG camera_rng;
-  FlowChip chip;
-  LidarLite lidar;
-  const int64_t lidar_us;
-  int64_t next_lidar_us = 0, next_frame_us;
-  int range_raw_cm = 0;
-  int64_t frames = 0, valid_frames = 0;
-  cv::Mat frame;
-  estimator::SensorLog log;
 };
 
 void Scenario::captureExtraFrames(int64_t until_us, ExtraSensor& x, ExtraRun& run) {
