@@ -33,6 +33,7 @@ struct Scenarios {
   std::unique_ptr<sim::Scenario> lit, dark, unlit;
   sim::ScenarioConfig config;  ///< the benchmarked scenario as loaded
   std::unique_ptr<sim::Scenario> water, wall, crown;
+  sim::ScenarioConfig sewer;  ///< configs/dtss_flight.yaml as loaded
 };
 Scenarios* g = nullptr;
 
@@ -212,6 +213,22 @@ void BM_ShortRun(benchmark::State& state, const std::string& module) {
   }
 }
 
+/// One flight of configs/design_dtss.yaml's recommendation (LEDs and the laser at 1200 lm, the
+/// wall from 1.5 m) at a design search's screening or confirming length: what one run of an
+/// evaluation costs at each fidelity.
+void BM_SewerFlight(benchmark::State& state, double distance_m) {
+  sim::ScenarioConfig config = g->sewer;
+  config.trajectory.facing = sim::Facing::LeftWall;
+  config.trajectory.distance_m = distance_m;
+  config.module.lighting = sim::LightingPreset::LedsAndStructuredLight;
+  config.module.leds.flux_lm = 1200;
+  render::GlWorkspaces workspaces;
+  for (auto _ : state) {
+    sim::Scenario s(config, workspaces);
+    benchmark::DoNotOptimize(s.run().log.size());
+  }
+}
+
 /// The PMW3901's chip on one frame: its features, the ±3 pixel search and the sub-pixel steps.
 void BM_Pmw3901Frame(benchmark::State& state) {
   sim::Pmw3901 chip(sim::Pmw3901Options{});
@@ -368,7 +385,8 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
                       lit,
                       facing(sim::Facing::Floor),
                       facing(sim::Facing::LeftWall),
-                      facing(sim::Facing::Ceiling)};
+                      facing(sim::Facing::Ceiling),
+                      sewer};
   g = &scenarios;
   using benchmark::RegisterBenchmark;
   RegisterBenchmark("render/floor_clear_readback", BM_RenderFloor)->Unit(benchmark::kMicrosecond);
@@ -391,6 +409,8 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("run/quarter_metre_pmw3901", BM_ShortRun, std::string("pmw3901"))->Unit(benchmark::kMillisecond);
   RegisterBenchmark("run/quarter_metre_second_sensor", BM_ShortRun, std::string("second_sensor"))
       ->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("design/sewer_flight_4m_screen", BM_SewerFlight, 4.0)->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("design/sewer_flight_12m_confirm", BM_SewerFlight, 12.0)->Unit(benchmark::kMillisecond);
   RegisterBenchmark("sim/camera_floor", BM_CameraFloor)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/camera_capture", BM_CameraCapture)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/lens_native", BM_LensNative)->Unit(benchmark::kMicrosecond);

@@ -355,14 +355,17 @@ Subcommand addTune(CLI::App& app) {
 
 Subcommand addDesign(CLI::App& app) {
   struct Options {
-    std::string design, out;
+    std::string design, out, shard;
+    std::vector<std::string> imports;
     int jobs = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* design = app.add_subcommand("design", "Search the module designs and algorithms of a design file over its conditions and unknowns");
   design->add_option("design", o->design, "design YAML (configs/design_dtss.yaml)")->required();
-  design->add_option("--out", o->out, "output folder: design.md, best.yaml, designs.csv, pareto.png, evaluations/ (resumable)")->required();
+  design->add_option("--out", o->out, "output folder: design.md, best.yaml, designs.csv, contact_sheet.png, pareto.png, evaluations/ (resumable)")->required();
   design->add_option("--jobs", o->jobs, "worker processes (default: all cores)");
+  design->add_option("--shard", o->shard, "screen only shard K of N (K/N) of the choices' combinations, confirm nothing (clusters)");
+  design->add_option("--import", o->imports, "shard folders whose evaluations are taken in first (the search then skips them)");
   return {design, [o] {
             const sim::DesignSpec spec = sim::loadDesign(o->design);
             const sim::FolderLock held(o->out);
@@ -371,15 +374,28 @@ Subcommand addDesign(CLI::App& app) {
             d.jobs = workerCount(o->jobs);
             d.cancel = stopOnSignals();
             d.log = progressLines();
+            if (!o->shard.empty()) std::tie(d.shard, d.shards) = parseShard(o->shard);
+            if (!o->imports.empty()) {
+              fmt::print("imported {} evaluations\n", sim::importEvaluations(o->imports, o->out));
+            }
             const sim::DesignReport report = sim::searchDesigns(spec, d);
             const std::string again = fmt::format("the same command: its evaluations stay in {}/evaluations", o->out);
             if (report.cancelled) return stopped("the search is incomplete", again);
+            if (report.sharded) {
+              fmt::print("screened {} designs of shard {} ({} runs); the whole search takes them in with --import {}\n",
+                         report.results.size(), o->shard, report.runs, o->out);
+              return 0;
+            }
             const std::string md = sim::designMarkdown(spec, report);
             sim::writeFileAtomic((fs::path(o->out) / "design.md").string(), md);
             sim::writeFileAtomic((fs::path(o->out) / "best.yaml").string(), sim::designBestYaml(spec, report));
             sim::writeFileAtomic((fs::path(o->out) / "designs.csv").string(), sim::designCsv(spec, report));
+            if (report.best >= 0) {  // what the recommendation sees, 1 s into its flight (as render --sheet)
+              const std::vector<sim::SheetCell> cells = sim::sheetCells(sim::recommendedConfig(spec, report), 1.0);
+              sim::writeImageAtomic((fs::path(o->out) / "contact_sheet.png").string(), sim::composeSheet(cells));
+            }
             plot("plot_design", {o->out}, stopOnSignals());
-            fmt::print("{}\nwrote {}/{{design.md,best.yaml,designs.csv,pareto.png}}\n", md, o->out);
+            fmt::print("{}\nwrote {}/{{design.md,best.yaml,designs.csv,contact_sheet.png,pareto.png}}\n", md, o->out);
             return 0;
           }};
 }

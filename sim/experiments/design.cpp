@@ -116,7 +116,7 @@ DesignSpec loadDesignUnchecked(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "design file");
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of design keys"}});
   p.unknownKeys(root, {"batch", "choices", "ranges", "unknowns", "unknown_samples", "unknown_seed", "constraints",
-                       "objective", "fidelity", "max_evaluations", "calibration_error_pct"}, "");
+                       "objective", "fidelity", "max_evaluations", "calibration_error_pct", "sensitivity", "band_check"}, "");
   DesignSpec spec;
   spec.file = path;
   if (!root["batch"] || !root["batch"].IsScalar()) {
@@ -155,6 +155,15 @@ DesignSpec loadDesignUnchecked(const std::string& path) {
   }
   spec.max_evaluations = static_cast<int>(number(root["max_evaluations"], "max_evaluations", p, 8));
   spec.calibration_error_pct = number(root["calibration_error_pct"], "calibration_error_pct", p, 0);
+  for (auto [key, flag] : {std::pair{"sensitivity", &spec.sensitivity}, std::pair{"band_check", &spec.band_check}}) {
+    if (const YAML::Node n = root[key]) {
+      try {
+        *flag = n.as<bool>();
+      } catch (const YAML::Exception&) {
+        p.add(n, key, "expected true or false");
+      }
+    }
+  }
   if (!p.issues.empty()) throw ConfigError(p.issues);
   return spec;
 }
@@ -179,35 +188,85 @@ Overrides designOverrides(const DesignSpec& spec, const Design& d, double distan
   return o;
 }
 
+/// An unknown's value at x in [0, 1]: a range's point, or a list's entry (x = 1 its last).
+double unknownValue(const DesignUnknown& u, double x) {
+  if (u.values.empty()) return u.min + x * (u.max - u.min);
+  return u.values[std::min(u.values.size() - 1, static_cast<size_t>(x * u.values.size()))];
+}
+
+/// Where in the unknowns' space a design is flown: a point of [0, 1]^d per sample.
+using UnknownPoints = std::vector<std::vector<double>>;
+
+UnknownPoints searchPoints(const DesignSpec& spec) {
+  return haltonPoints(static_cast<size_t>(spec.unknown_samples), spec.unknowns.size(), spec.unknown_seed);
+}
+
+/// The sequence's next unknown_samples points, which the search did not fly.
+UnknownPoints heldOutPoints(const DesignSpec& spec) {
+  const size_t n = static_cast<size_t>(spec.unknown_samples);
+  UnknownPoints points = haltonPoints(2 * n, spec.unknowns.size(), spec.unknown_seed);
+  points.erase(points.begin(), points.begin() + n);
+  return points;
+}
+
+/// Each unknown at its two ends, the others at the middle of theirs: 2 points per unknown.
+UnknownPoints endPoints(const DesignSpec& spec) {
+  UnknownPoints points;
+  for (size_t k = 0; k < spec.unknowns.size(); ++k) {
+    for (double end : {0.0, 1.0}) {
+      points.emplace_back(spec.unknowns.size(), 0.5);
+      points.back()[k] = end;
+    }
+  }
+  return points;
+}
+
 /// The conditions batch with the unknowns' samples as its variants and the design's overrides on all.
-BatchSpec designBatch(const DesignSpec& spec, const Design& d, double distance_m) {
+BatchSpec designBatch(const DesignSpec& spec, const Design& d, double distance_m, const UnknownPoints& points,
+                      uint64_t seed_shift = 0) {
   BatchSpec b = spec.conditions;
   b.report_algorithm_axes.reset();
   b.variants.clear();
-  const std::vector<std::vector<double>> points =
-      haltonPoints(static_cast<size_t>(spec.unknown_samples), spec.unknowns.size(), spec.unknown_seed);
+  for (BatchAxis& a : b.axes) {
+    if (seed_shift == 0 || a.keys != std::vector<std::string>{"seed"}) continue;
+    // New nodes, not assigned into these: a YAML::Node copy shares its node with the spec's.
+    std::vector<YAML::Node> shifted;
+    for (size_t i = 0; i < a.values.size(); ++i) {
+      const uint64_t seed = a.values[i].as<uint64_t>() + seed_shift;
+      shifted.emplace_back(seed);
+      a.labels[i] = std::to_string(seed);
+    }
+    a.values = std::move(shifted);
+  }
   const Overrides common = designOverrides(spec, d, distance_m);
   for (size_t s = 0; s < points.size(); ++s) {
     BatchVariant v{spec.unknowns.empty() ? "" : fmt::format("u{}", s + 1), common};
     for (size_t k = 0; k < spec.unknowns.size(); ++k) {
-      const DesignUnknown& u = spec.unknowns[k];
-      const double x = points[s][k];
-      const double value = u.values.empty()
-                               ? u.min + x * (u.max - u.min)
-                               : u.values[std::min(u.values.size() - 1, static_cast<size_t>(x * u.values.size()))];
-      v.overrides.emplace_back(u.key, YAML::Node(valueText(value)));
+      v.overrides.emplace_back(spec.unknowns[k].key, YAML::Node(valueText(unknownValue(spec.unknowns[k], points[s][k]))));
     }
     b.variants.push_back(v);
   }
   return b;
 }
 
+/// The batch's condition of a run: its labels on every axis but the seed.
+std::string conditionOf(const BatchSpec& b, const nlohmann::json& record) {
+  std::vector<std::string> labels;
+  for (const BatchAxis& a : b.axes) {
+    if (a.name != "seed" && record["labels"].contains(a.name)) labels.push_back(record["labels"][a.name].get<std::string>());
+  }
+  return fmt::format("{}", fmt::join(labels, ", "));
+}
+
 class Evaluator {
  public:
   Evaluator(const DesignSpec& spec, const DesignOptions& o) : spec_(spec), o_(o) {}
 
-  DesignScore at(const Design& d, double distance_m) {
-    const BatchSpec b = designBatch(spec_, d, distance_m);
+  /// The design flown at `points` of the unknowns; scored on `estimator` alone when one is named,
+  /// else on the best of those the spec allows.
+  DesignScore at(const Design& d, double distance_m, const UnknownPoints& points, const std::string& estimator = "",
+                 uint64_t seed_shift = 0) {
+    const BatchSpec b = designBatch(spec_, d, distance_m, points, seed_shift);
     const std::vector<BatchRun> batch_runs = expandBatch(b);
     DesignScore s;
     const ScenarioConfig config = loadRunConfig(b, batch_runs.front());
@@ -217,14 +276,19 @@ class Evaluator {
     s.feasible = (spec_.max_power_w <= 0 || s.power_w <= spec_.max_power_w) &&
                  (spec_.max_mass_g <= 0 || s.mass_g <= spec_.max_mass_g);
     if (!s.feasible) return s;
-    std::string text;
-    for (const auto& [key, value] : designOverrides(spec_, d, distance_m)) text += key + "=" + yamlText(value) + ";";
+    std::string text = seed_shift ? fmt::format("seeds+{};", seed_shift) : "";  // the evaluation's folder: its overrides and every sample's
+    for (const BatchVariant& v : b.variants) {
+      text += v.name + ":";
+      for (const auto& [key, value] : v.overrides) text += key + "=" + yamlText(value) + ";";
+    }
     const std::string dir =
         (fs::path(o_.out_dir) / "evaluations" / fmt::format("{:016x}", streamSeed(spec_.unknown_seed, text))).string();
     const std::map<std::string, nlohmann::json> records = runSearchPoint(b, dir, o_.jobs, o_.cancel, runs_);
     std::map<std::string, std::vector<double>> errors;
     // estimator -> the unknowns' sample (or the seed) -> its errors
-    std::map<std::string, std::map<std::string, std::vector<double>>> by_sample, by_seed;
+    std::map<std::string, std::map<std::string, std::vector<double>>> by_sample, by_seed, by_condition;
+    std::map<std::string, std::vector<RunDiagnostics>> diagnostics;  // per condition
+    std::vector<std::string> condition_order;
     std::set<std::string> ids;  // this evaluation's runs: a folder may hold runs of an earlier file
     for (const BatchRun& run : batch_runs) ids.insert(run.id);
     for (const auto& [id, record] : records) {
@@ -234,12 +298,19 @@ class Evaluator {
         ++s.failed;
         continue;
       }
+      const std::string condition = conditionOf(b, record);
+      if (!diagnostics.count(condition)) condition_order.push_back(condition);
+      diagnostics[condition].push_back(diagnosticsOf(record["result"]));
       for (const auto& [name, e] : record["result"]["estimators"].items()) {
-        if (spec_.estimators.empty() || std::count(spec_.estimators.begin(), spec_.estimators.end(), name)) {
+        const bool allowed = estimator.empty() ? spec_.estimators.empty() ||
+                                                     std::count(spec_.estimators.begin(), spec_.estimators.end(), name)
+                                               : name == estimator;
+        if (allowed) {
           const double error = std::abs(e["error_pct"].get<double>());
           errors[name].push_back(error);
           by_sample[name][record["labels"].value("variant", "")].push_back(error);
           by_seed[name][record["labels"].value("seed", "")].push_back(error);
+          by_condition[name][condition].push_back(error);
         }
       }
     }
@@ -262,16 +333,45 @@ class Evaluator {
       };
       band(by_sample[s.estimator], s.unknowns_low_pct, s.unknowns_high_pct);
       band(by_seed[s.estimator], s.seeds_low_pct, s.seeds_high_pct);
+      for (const BatchVariant& v : b.variants) {
+        const auto found = by_sample[s.estimator].find(v.name);
+        s.sample_pct.push_back(found == by_sample[s.estimator].end() ? NAN : percentile(found->second, spec_.percentile));
+      }
+      for (const std::string& name : condition_order) {
+        const std::vector<double>& v = by_condition[s.estimator][name];
+        if (v.empty()) continue;
+        s.conditions.push_back({name, percentile(v, spec_.percentile), *std::max_element(v.begin(), v.end()),
+                                meanDiagnostics(diagnostics[name]), v.size()});
+      }
     }
+    flights_ += s.runs;
     return s;
   }
   size_t runs() const { return runs_; }
+  size_t flights() const { return flights_; }
 
  private:
   const DesignSpec& spec_;
   const DesignOptions& o_;
-  size_t runs_ = 0;
+  size_t runs_ = 0, flights_ = 0;
 };
+
+/// The recommendation flown at full length at each unknown's two ends (the others at the middle),
+/// scored on its own algorithm; largest swing first.
+std::vector<UnknownSwing> sensitivityOf(const DesignSpec& spec, const DesignReport& report, Evaluator& eval,
+                                        const std::function<void(const std::string&)>& say) {
+  const DesignResult& best = report.results[report.best];
+  const DesignScore ends = eval.at(best.design, spec.confirm_distance_m, endPoints(spec), best.confirm.estimator);
+  std::vector<UnknownSwing> swings;
+  for (size_t k = 0; k < spec.unknowns.size() && 2 * k + 1 < ends.sample_pct.size(); ++k) {
+    const DesignUnknown& u = spec.unknowns[k];
+    swings.push_back({u.key, unknownValue(u, 0), unknownValue(u, 1), ends.sample_pct[2 * k], ends.sample_pct[2 * k + 1]});
+    say(fmt::format("sensitivity {}: p{:g} {:.1f} % at {}, {:.1f} % at {}", u.key, spec.percentile, swings.back().low_pct,
+                    valueText(swings.back().low), swings.back().high_pct, valueText(swings.back().high)));
+  }
+  std::stable_sort(swings.begin(), swings.end(), [](const UnknownSwing& a, const UnknownSwing& b) { return a.swing() > b.swing(); });
+  return swings;
+}
 
 std::string labelOf(const DesignSpec& spec, const Design& d) {
   std::vector<std::string> parts;
@@ -337,8 +437,10 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
   Evaluator eval(spec, o);
   DesignReport report;
   std::vector<int> option(spec.choices.size(), 0);
+  report.sharded = o.shards > 1;
+  int combination = 0;
   auto screen = [&](const Design& d) {
-    DesignResult r{d, labelOf(spec, d), eval.at(d, spec.screen_distance_m)};
+    DesignResult r{d, labelOf(spec, d), eval.at(d, spec.screen_distance_m, searchPoints(spec))};
     say(fmt::format("screen {}: {}", r.label,
                     r.screen.feasible ? fmt::format("{} p{:g} {:.1f} %, worst {:.1f} %, {:.1f} W, {:.0f} g", r.screen.estimator,
                                                     spec.percentile, r.screen.objective_pct, r.screen.worst_pct,
@@ -348,10 +450,12 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
     return r.screen.feasible ? r.screen.objective_pct : 1e9;
   };
   try {
-    for (;;) {
+    for (;; ++combination) {
       Design d{option, {}};
       for (const DesignRange& r : spec.ranges) d.values.push_back(0.5 * (r.min + r.max));
-      if (spec.ranges.empty()) {
+      if (combination % o.shards != o.shard) {
+        // another shard's combination
+      } else if (spec.ranges.empty()) {
         screen(d);
       } else {
         // Derivative-free and bounded: each evaluation is a batch of short runs.
@@ -385,6 +489,10 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
       while (c < option.size() && ++option[c] == int(spec.choices[c].options.size())) option[c++] = 0;
       if (c == option.size()) break;
     }
+    if (report.sharded) {
+      report.runs = eval.runs(), report.flights = eval.flights();
+      return report;
+    }
     // Confirm the best few screened designs at full length.
     std::vector<int> order;
     for (size_t i = 0; i < report.results.size(); ++i)
@@ -396,7 +504,7 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
     std::vector<double> screened, confirmed;
     for (size_t k = 0; k < order.size() && int(k) < spec.confirm_best; ++k) {
       DesignResult& r = report.results[order[k]];
-      r.confirm = eval.at(r.design, spec.confirm_distance_m);
+      r.confirm = eval.at(r.design, spec.confirm_distance_m, searchPoints(spec));
       r.confirmed = true;
       say(fmt::format("confirm {}: {} p{:g} {:.1f} %, worst {:.1f} %", r.label, r.confirm.estimator, spec.percentile,
                       r.confirm.objective_pct, r.confirm.worst_pct));
@@ -406,12 +514,101 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
         report.best = order[k];
     }
     report.rank_correlation = spearman(screened, confirmed);
+    if (spec.sensitivity && report.best >= 0 && !spec.unknowns.empty()) report.sensitivity = sensitivityOf(spec, report, eval, say);
+    if (spec.band_check && report.best >= 0) {
+      const DesignResult& best = report.results[report.best];
+      report.held_out = eval.at(best.design, spec.confirm_distance_m, heldOutPoints(spec), best.confirm.estimator,
+                                kHeldOutSeedShift);
+      report.band_checked = true;
+      say(fmt::format("band check {}: p{:g} {:.1f} % on samples and seeds the search did not use", best.label,
+                      spec.percentile, report.held_out.objective_pct));
+    }
   } catch (const ScenarioCancelled&) {
     report.cancelled = true;
   }
-  report.runs = eval.runs();
+  report.runs = eval.runs(), report.flights = eval.flights();
   return report;
 }
+
+size_t importEvaluations(const std::vector<std::string>& from, const std::string& out_dir) {
+  const fs::path into = fs::path(out_dir) / "evaluations";
+  fs::create_directories(into);
+  size_t copied = 0;
+  for (const std::string& dir : from) {
+    const fs::path evaluations = fs::path(dir) / "evaluations";
+    if (!fs::is_directory(evaluations)) throw std::runtime_error(dir + ": no evaluations/ folder (is it a design's --out?)");
+    for (const fs::directory_entry& e : fs::directory_iterator(evaluations)) {
+      const fs::path target = into / e.path().filename();
+      if (!e.is_directory() || fs::exists(target)) continue;
+      const fs::path aside = into / (e.path().filename().string() + ".importing");
+      fs::remove_all(aside);
+      fs::copy(e.path(), aside, fs::copy_options::recursive);
+      fs::rename(aside, target);
+      ++copied;
+    }
+  }
+  return copied;
+}
+
+ScenarioConfig recommendedConfig(const DesignSpec& spec, const DesignReport& report) {
+  const BatchSpec b = designBatch(spec, report.results.at(report.best).design, spec.confirm_distance_m,
+                                  {std::vector<double>(spec.unknowns.size(), 0.5)});
+  return loadRunConfig(b, expandBatch(b).front());
+}
+
+namespace {
+
+/// The recommendation's conditions, worst first, each with the mechanism its runs' diagnostics name.
+std::string boundsMarkdown(const DesignSpec& spec, const DesignScore& c) {
+  std::vector<DesignCondition> conditions = c.conditions;
+  std::stable_sort(conditions.begin(), conditions.end(),
+                   [](const DesignCondition& a, const DesignCondition& b) { return a.objective_pct > b.objective_pct; });
+  std::string md = fmt::format("Where it is bounded: each condition's p{:g} and worst over the unknowns and seeds, with "
+                               "{}, worst first, and the mechanism that dominates it:\n\n",
+                               spec.percentile, c.estimator);
+  md += "| condition | p | worst | runs | frames passed | mechanism |\n|---|---|---|---|---|---|\n";
+  for (const DesignCondition& x : conditions) {
+    md += fmt::format("| {} | {:.1f} % | {:.1f} % | {} | {:.0f} % | {} |\n", x.name, x.objective_pct, x.worst_pct, x.runs,
+                      100 * x.mean.valid_frame_fraction, dominantReason(x.mean));
+  }
+  return md + "\n";
+}
+
+/// The band held against samples of the unknowns and seeds the search did not fly.
+std::string bandCheckMarkdown(const DesignSpec& spec, const DesignReport& report) {
+  if (!report.band_checked) return "";
+  const DesignScore& c = report.results[report.best].confirm;
+  const DesignScore& h = report.held_out;
+  const double low = std::min(c.unknowns_low_pct, c.seeds_low_pct) - spec.calibration_error_pct;
+  const double high = std::max(c.unknowns_high_pct, c.seeds_high_pct) + spec.calibration_error_pct;
+  const bool inside = h.objective_pct >= low && h.objective_pct <= high;
+  return fmt::format(
+      "The band checked: on the next {} sample(s) of the unknowns' sequence and the seeds shifted by {}, none of "
+      "them flown by the search, it is p{:g} {:.1f} % (worst {:.1f} %, {} runs): **{}** the band's {:.1f}–{:.1f} %.\n\n",
+      spec.unknown_samples, kHeldOutSeedShift, spec.percentile, h.objective_pct, h.worst_pct, h.runs - h.failed,
+      inside ? "inside" : "outside", low, high);
+}
+
+/// Each unknown's swing of the recommendation, and the measurement worth taking first.
+std::string sensitivityMarkdown(const DesignSpec& spec, const DesignReport& report) {
+  if (report.sensitivity.empty()) return "";
+  std::string md = fmt::format("Sensitivity to each unknown: the recommendation flown at {:g} m with each unknown at "
+                               "its two ends, the others at the middle of theirs:\n\n",
+                               spec.confirm_distance_m);
+  md += fmt::format("| unknown | at its low end | p{0:g} | at its high end | p{0:g} | swing |\n|---|---|---|---|---|---|\n",
+                    spec.percentile);
+  for (const UnknownSwing& u : report.sensitivity) {
+    md += fmt::format("| {} | {} | {:.1f} % | {} | {:.1f} % | {:.1f} points |\n", u.key, valueText(u.low), u.low_pct,
+                      valueText(u.high), u.high_pct, u.swing());
+  }
+  const UnknownSwing& top = report.sensitivity.front();
+  md += fmt::format("\nMeasuring `{}` before the trip would narrow the answer most: across its range it moves the "
+                    "p{:g} by {:.1f} points.\n\n",
+                    top.key, spec.percentile, top.swing());
+  return md;
+}
+
+}  // namespace
 
 std::vector<int> paretoFront(const DesignReport& report) {
   std::vector<int> front;
@@ -441,7 +638,7 @@ std::string designMarkdown(const DesignSpec& spec, const DesignReport& report) {
       "flight, the best {} confirmed at {:g} m. {} scenario runs.{}\n\n",
       spec.conditions.file, samples, spec.percentile,
       spec.estimators.empty() ? "" : fmt::format(" (of {})", fmt::join(spec.estimators, ", ")), spec.screen_distance_m,
-      spec.confirm_best, spec.confirm_distance_m, report.runs, report.cancelled ? " **Stopped early.**" : "");
+      spec.confirm_best, spec.confirm_distance_m, report.flights, report.cancelled ? " **Stopped early.**" : "");
   if (spec.max_power_w > 0 || spec.max_mass_g > 0) {
     md += fmt::format("Budget: {} W, {} g.\n\n", spec.max_power_w > 0 ? valueText(spec.max_power_w) : "any",
                       spec.max_mass_g > 0 ? valueText(spec.max_mass_g) : "any");
@@ -458,6 +655,9 @@ std::string designMarkdown(const DesignSpec& spec, const DesignReport& report) {
         spec.percentile, c.unknowns_low_pct, c.unknowns_high_pct, c.seeds_low_pct, c.seeds_high_pct,
         spec.calibration_error_pct > 0 ? fmt::format("±{:.1f} % on top", spec.calibration_error_pct)
                                        : "not given (calibration_error_pct)");
+    md += bandCheckMarkdown(spec, report) + boundsMarkdown(spec, c) + sensitivityMarkdown(spec, report);
+    md += "What its sensor sees, each surface under each lighting preset (`contact_sheet.png`, in the batch's first "
+          "condition, the unknowns at their middle):\n\n![the recommended design's contact sheet](contact_sheet.png)\n\n";
   }
   md += fmt::format("Rank correlation of the screen with the confirmation (Spearman, over the {} confirmed): {:.2f}\n\n",
                     std::count_if(report.results.begin(), report.results.end(), [](const DesignResult& r) { return r.confirmed; }),

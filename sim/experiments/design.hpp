@@ -7,12 +7,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "sim/experiments/batch_spec.hpp"
+#include "sim/experiments/report.hpp"
 
 namespace tunnelsim::sim {
 
@@ -50,10 +52,15 @@ struct DesignSpec {
   double screen_distance_m = 4, confirm_distance_m = 12;
   int confirm_best = 3;                   ///< designs confirmed at full length
   int max_evaluations = 8;                ///< NLopt's budget per combination of choices (with ranges)
+  bool sensitivity = true;                ///< fly the recommendation at each unknown's ends
+  bool band_check = true;                 ///< and on samples and seeds the search did not use
   /// How far off the simulation itself can be, in % of the distance: the calibration's held-out
   /// RMS (docs/calibration.md), carried into the recommendation's band.
   double calibration_error_pct = 0;
 };
+
+/// What a seed axis's values are shifted by for the band's check on seeds the search did not use.
+constexpr uint64_t kHeldOutSeedShift = 1000;
 
 /// Reads a design file; throws ConfigError with every problem found.
 DesignSpec loadDesign(const std::string& path);
@@ -68,6 +75,15 @@ struct Design {
   std::vector<double> values;     ///< per range
 };
 
+/// One condition of the batch (its labels but the seed), over the unknowns' samples and seeds:
+/// the design's algorithm's percentile and worst, and the mechanism its runs' diagnostics name.
+struct DesignCondition {
+  std::string name;
+  double objective_pct = 0, worst_pct = 0;
+  RunDiagnostics mean;
+  size_t runs = 0;
+};
+
 /// A design flown over every condition × unknown sample × seed at one length.
 struct DesignScore {
   bool feasible = true;
@@ -78,7 +94,18 @@ struct DesignScore {
   /// The same percentile within each sample of the unknowns, and within each seed: their
   /// least and largest (how much of the answer the unknowns and the seeds move).
   double unknowns_low_pct = 0, unknowns_high_pct = 0, seeds_low_pct = 0, seeds_high_pct = 0;
+  std::vector<double> sample_pct;         ///< the percentile within each sample of the unknowns, in order
+  std::vector<DesignCondition> conditions;
   size_t runs = 0, failed = 0;
+};
+
+/// What one unknown does to the recommendation: its p at the unknown's two ends, the other
+/// unknowns at the middle of theirs. The largest swing is the measurement worth taking first.
+struct UnknownSwing {
+  std::string key;
+  double low = 0, high = 0;          ///< the unknown's values
+  double low_pct = 0, high_pct = 0;  ///< the recommendation's percentile at each
+  double swing() const { return std::abs(high_pct - low_pct); }
 };
 
 struct DesignResult {
@@ -92,9 +119,16 @@ struct DesignResult {
 struct DesignReport {
   std::vector<DesignResult> results;  ///< every design screened, in search order
   double rank_correlation = 0;       ///< Spearman's ρ of screen against confirm, over the confirmed
-  size_t runs = 0;
+  size_t runs = 0;                   ///< runs this search flew (not found done)
+  size_t flights = 0;                ///< runs its evaluations hold, flown now or before
   bool cancelled = false;
+  bool sharded = false;              ///< a shard's screening only: nothing confirmed
   int best = -1;                     ///< the recommended design: the confirmed feasible one of least objective
+  std::vector<UnknownSwing> sensitivity;  ///< per unknown, largest swing first (spec.sensitivity)
+  /// The recommendation at full length on the next samples of the unknowns' sequence and on
+  /// seeds shifted by kHeldOutSeedShift (spec.band_check): does its band hold?
+  bool band_checked = false;
+  DesignScore held_out;
 };
 
 struct DesignOptions {
@@ -102,9 +136,20 @@ struct DesignOptions {
   int jobs = 1;
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(const std::string&)> log;
+  /// Screen only the combinations of choices ≡ shard (mod shards), and confirm nothing: a
+  /// shard's evaluations, imported into one folder (importEvaluations), make the whole search's.
+  int shard = 0, shards = 1;
 };
 
 DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& options);
+
+/// Copies every evaluation of each `from` folder (a shard's --out) into `out_dir`'s evaluations/,
+/// skipping those it has; returns how many it copied. Each lands whole (copied aside, renamed).
+size_t importEvaluations(const std::vector<std::string>& from, const std::string& out_dir);
+
+/// The scenario the recommended design flies at full length, in the batch's first condition and
+/// the middle of the unknowns (for its contact sheet).
+ScenarioConfig recommendedConfig(const DesignSpec& spec, const DesignReport& report);
 
 /// The designs not dominated in (objective, power, mass) among the feasible screened ones.
 std::vector<int> paretoFront(const DesignReport& report);

@@ -90,6 +90,12 @@ RunDiagnostics diagnosticsOf(const nlohmann::json& r) {
           number(r, "module", "power_w"),            number(r, "module", "mass_g")};
 }
 
+RunDiagnostics meanDiagnostics(const std::vector<RunDiagnostics>& runs) {
+  RunDiagnostics mean;
+  for (const RunDiagnostics& d : runs) accumulate(mean, d, 1.0 / runs.size());
+  return mean;
+}
+
 std::string dominantReason(const RunDiagnostics& d) {
   // Each mechanism's share of the distance it can spoil: the view's own motion against the
   // flight's, the frames the firmware rejects, the rotation in the flow, the lidar pulses

@@ -7,6 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "sim/experiments/batch.hpp"
 #include "sim/experiments/batch_tables.hpp"
@@ -21,6 +22,8 @@ struct RunDiagnostics {
   double module_power_w = 0, module_mass_g = 0;  ///< what the module's parts cost (result.json's module)
 };
 RunDiagnostics diagnosticsOf(const nlohmann::json& result);
+/// Each diagnostic's mean over the runs.
+RunDiagnostics meanDiagnostics(const std::vector<RunDiagnostics>& runs);
 
 /// The mechanism with the largest share of error it can cause, in words with its number.
 std::string dominantReason(const RunDiagnostics& d);

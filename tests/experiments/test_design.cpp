@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -94,10 +97,38 @@ TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
   ASSERT_GE(r.best, 0);
   EXPECT_TRUE(r.results[r.best].confirmed);
   EXPECT_NEAR(r.rank_correlation, 1.0, 1.0);  // two designs: ±1
+  // 2 designs screened and confirmed on 2 runs each, then the recommendation at the unknown's 2
+  // ends, and on 2 samples and a seed the search did not use.
+  EXPECT_EQ(r.runs, 2u * 2 + 2 * 2 + 2 + 2);
+  ASSERT_TRUE(r.band_checked);
+  EXPECT_EQ(r.held_out.runs, 2u);
+  EXPECT_EQ(r.held_out.estimator, r.results[r.best].confirm.estimator);
+  EXPECT_NE(r.held_out.objective_pct, r.results[r.best].confirm.objective_pct);  // other flights, another answer
+  ASSERT_EQ(r.sensitivity.size(), 1u);
+  const UnknownSwing& swing = r.sensitivity.front();
+  EXPECT_EQ(swing.key, "scene.materials.concrete_floor.contrast");
+  EXPECT_DOUBLE_EQ(swing.low, 0.1);
+  EXPECT_DOUBLE_EQ(swing.high, 0.5);
+  EXPECT_TRUE(std::isfinite(swing.low_pct) && std::isfinite(swing.high_pct));
+  EXPECT_NE(swing.low_pct, swing.high_pct);  // a floor five times as textured is not flown the same
+  // The confirmed recommendation's one condition (only seeds in the batch) holds both its runs.
+  const DesignScore& c = r.results[r.best].confirm;
+  ASSERT_EQ(c.conditions.size(), 1u);
+  EXPECT_EQ(c.conditions[0].runs, 2u);
+  EXPECT_DOUBLE_EQ(c.conditions[0].objective_pct, c.objective_pct);
+  EXPECT_GT(c.conditions[0].mean.valid_frame_fraction, 0.0);
+  ASSERT_EQ(c.sample_pct.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::min(c.sample_pct[0], c.sample_pct[1]), c.unknowns_low_pct);
   const std::string md = designMarkdown(spec, r);
   EXPECT_NE(md.find("**Recommended:**"), std::string::npos) << md;
   EXPECT_NE(md.find("over the budget"), std::string::npos) << md;
   EXPECT_NE(md.find("Its band: within each sample of the unknowns"), std::string::npos) << md;
+  EXPECT_NE(md.find("Where it is bounded"), std::string::npos) << md;
+  EXPECT_NE(md.find("The band checked: on the next 2 sample(s)"), std::string::npos) << md;
+  EXPECT_NE(md.find("Measuring `scene.materials.concrete_floor.contrast` before the trip"), std::string::npos) << md;
+  // The recommendation's scenario is its overrides on the base, the unknown at its middle.
+  const ScenarioConfig flown = recommendedConfig(spec, r);
+  EXPECT_DOUBLE_EQ(flown.trajectory.distance_m, 0.6);
   const std::string best = designBestYaml(spec, r);
   EXPECT_EQ(best.find("trajectory.distance_m"), std::string::npos) << best;  // the design, not the search's length
   // Run again: every evaluation is found done, nothing is flown twice.
@@ -111,6 +142,48 @@ TEST_F(DesignSearch, ScreensEveryChoiceKeepsToTheBudgetAndConfirmsTheBest) {
   DesignOptions fresh = o;
   fresh.out_dir = (dir_ / "fresh").string();
   EXPECT_EQ(designCsv(changed, reused), designCsv(changed, searchDesigns(changed, fresh)));
+  // Without the sensitivity pass, nothing is flown past the confirmation.
+  DesignSpec quiet = spec;
+  quiet.sensitivity = false;
+  quiet.band_check = false;
+  fresh.out_dir = (dir_ / "quiet").string();
+  const DesignReport without = searchDesigns(quiet, fresh);
+  EXPECT_TRUE(without.sensitivity.empty());
+  EXPECT_FALSE(without.band_checked);
+  EXPECT_EQ(without.runs, 2u * 2 + 2 * 2);
+}
+
+TEST_F(DesignSearch, ShardsScreenTheirShareAndTheWholeSearchTakesThemIn) {
+  const DesignSpec spec = loadDesign(designFile(
+      "choices:\n"
+      "  sensor: {px4flow: {}, pmw3901: {module.flow.method: pmw3901}}\n"
+      "  lights: {leds: {}, laser: {module.lighting: leds_and_structured_light}}\n"
+      "unknowns:\n  scene.materials.concrete_floor.contrast: {min: 0.1, max: 0.5}\n"
+      "fidelity: {screen_distance_m: 0.3, confirm_distance_m: 0.6, confirm_best: 2}\n").string());
+  DesignOptions whole;
+  whole.out_dir = (dir_ / "whole").string();
+  const DesignReport plain = searchDesigns(spec, whole);
+  std::vector<std::string> shards;
+  size_t screened = 0;
+  for (int k = 0; k < 2; ++k) {
+    DesignOptions o;
+    o.out_dir = (dir_ / fmt::format("shard_{}", k)).string();
+    o.shard = k, o.shards = 2;
+    const DesignReport part = searchDesigns(spec, o);
+    EXPECT_TRUE(part.sharded);
+    EXPECT_EQ(part.best, -1);  // a shard confirms nothing
+    EXPECT_EQ(part.results.size(), 2u);  // combinations 0, 2 or 1, 3 of the four
+    screened += part.runs;
+    shards.push_back(o.out_dir);
+  }
+  DesignOptions merged;
+  merged.out_dir = (dir_ / "merged").string();
+  EXPECT_EQ(importEvaluations(shards, merged.out_dir), 4u);
+  const DesignReport all = searchDesigns(spec, merged);
+  EXPECT_EQ(designCsv(spec, all), designCsv(spec, plain));
+  EXPECT_EQ(designMarkdown(spec, all), designMarkdown(spec, plain));
+  EXPECT_EQ(screened + all.runs, plain.runs);  // no screening flown twice
+  EXPECT_EQ(importEvaluations(shards, merged.out_dir), 0u);  // nothing it has already
 }
 
 TEST(Design, TheParetoFrontKeepsTheDesignsNothingBeatsOnEveryCount) {
@@ -138,7 +211,7 @@ TEST(Design, TheShippedSewerSearchLoads) {
 }
 
 TEST_F(DesignSearch, ABadDesignFileNamesTheLineAndTheKey) {
-  const fs::path file = designFile("choices:\n  sensor: []\nranges:\n  module.leds.flux_lm: {min: 900, max: 100}\nobjectiv: {}\n");
+  const fs::path file = designFile("choices:\n  sensor: []\nranges:\n  module.leds.flux_lm: {min: 900, max: 100}\nobjectiv: {}\nsensitivity: maybe\n");
   try {
     loadDesign(file.string());
     FAIL() << "expected a ConfigError";
@@ -147,6 +220,7 @@ TEST_F(DesignSearch, ABadDesignFileNamesTheLineAndTheKey) {
     EXPECT_NE(text.find("design.yaml:6: objectiv: unknown key (did you mean 'objective'?)"), std::string::npos) << text;
     EXPECT_NE(text.find("design.yaml:3: choices.sensor: expected a map of named options"), std::string::npos) << text;
     EXPECT_NE(text.find("ranges.module.leds.flux_lm: expected min < max"), std::string::npos) << text;
+    EXPECT_NE(text.find("design.yaml:7: sensitivity: expected true or false"), std::string::npos) << text;
   }
 }
 

@@ -109,7 +109,12 @@ TEST_F(Cli, DesignWritesItsReportBestYamlAndParetoPlot) {
   const Outcome o = run("design " + design.string() + " --out " + (dir_ / "out").string() + " --jobs 1");
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.out.find("**Recommended:**"), std::string::npos) << o.out;
-  for (const char* f : {"design.md", "best.yaml", "designs.csv", "pareto.png"}) EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+  for (const char* f : {"design.md", "best.yaml", "designs.csv", "contact_sheet.png", "pareto.png"})
+    EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+  // The contact sheet: 3 surfaces × 4 lighting presets of what the recommendation sees.
+  const cv::Mat sheet = cv::imread((dir_ / "out" / "contact_sheet.png").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(sheet.empty());
+  EXPECT_GT(sheet.cols, sheet.rows);
   const Outcome bad = run("design " + write("bad.yaml", "batch: conditions.yaml\nchoices: 3\n").string() + " --out " +
                           (dir_ / "bad").string());
   EXPECT_EQ(bad.code, 2);
