@@ -4,9 +4,9 @@
 # of a condition (the wall or the crown, never the moving water); the laser grid shines alone
 # as well as beside the LEDs, whose light sets an exposure too short to show its dots; the
 # firmware's feature threshold BFLOW_F_THLD, which rejects most of the liner's frames, is set
-# from its 40 down to 10 (a parameter of the shipped firmware, set over MAVLink), or the
-# PX4Flow's camera is tracked by KLT instead. Flown over the same unknowns; screened at 4 m,
-# the best three confirmed at 12 m.
+# from its 40 down to 10, 5 or 0 (a parameter of the shipped firmware, set over MAVLink), or the
+# PX4Flow's camera is tracked by KLT instead. Flown over the same unknowns, four samples of
+# them; screened at 4 m, the best three confirmed at 12 m.
 batch: design_dtss_whatif_conditions.yaml
 choices:
   facing:
@@ -15,6 +15,8 @@ choices:
   flow:
     px4flow_f_thld_40: {}
     px4flow_f_thld_10: {module.flow.px4flow.feature_threshold: 10}
+    px4flow_f_thld_5: {module.flow.px4flow.feature_threshold: 5}
+    px4flow_f_thld_0: {module.flow.px4flow.feature_threshold: 0}
     klt: {module.flow.method: klt}
   lights:
     leds_and_laser_1200lm: {module.lighting: leds_and_structured_light, module.leds.flux_lm: 1200}
@@ -22,7 +24,7 @@ choices:
 unknowns:
   scene.materials.hdpe_liner.contrast: {min: 0.02, max: 0.08}
   scene.materials.used_water.flow_mps: [0.3, 0.6, 1.0]
-unknown_samples: 2
+unknown_samples: 4
 unknown_seed: 1
 constraints: {max_power_w: 25, max_mass_g: 150}
 objective: {percentile: 90}
