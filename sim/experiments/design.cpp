@@ -79,7 +79,7 @@ void parseRanges(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
   if (!n) return;
   if (!n.IsMap()) return p.add(n, "ranges", "expected {key path: {min, max}}");
   for (const auto& r : n) {
-    DesignRange range{r.first.as<std::string>()};
+    DesignRange range{r.first.as<std::string>(), 0, 0};
     const std::string where = "ranges." + range.key;
     if (!isBounds(r.second)) {
       p.add(r.second, where, "expected {min, max}");
@@ -95,7 +95,7 @@ void parseUnknowns(const YAML::Node& n, DesignSpec& spec, IssueList& p) {
   if (!n) return;
   if (!n.IsMap()) return p.add(n, "unknowns", "expected {key path: {min, max} or [values]}");
   for (const auto& u : n) {
-    DesignUnknown unknown{u.first.as<std::string>()};
+    DesignUnknown unknown{u.first.as<std::string>(), 0, 0, {}};
     const std::string where = "unknowns." + unknown.key;
     if (u.second.IsSequence() && u.second.size() > 0) {
       for (size_t i = 0; i < u.second.size(); ++i)
@@ -132,6 +132,7 @@ DesignSpec loadDesignUnchecked(const std::string& path) {
   if (spec.unknown_samples < 1) p.add(root["unknown_samples"], "unknown_samples", "expected at least 1");
   if (const YAML::Node c = root["constraints"]) {
     p.unknownKeys(c, {"max_power_w", "max_mass_g"}, "constraints");
+    spec.constraints_line = c.Mark().line + 1;
     spec.max_power_w = number(c["max_power_w"], "constraints.max_power_w", p, 0);
     spec.max_mass_g = number(c["max_mass_g"], "constraints.max_mass_g", p, 0);
   }
@@ -258,6 +259,50 @@ std::string conditionOf(const BatchSpec& b, const nlohmann::json& record) {
   return fmt::format("{}", fmt::join(labels, ", "));
 }
 
+/// What a design's module costs, from the parts table: nothing is flown.
+ModuleCost designCost(const BatchSpec& b) {
+  return moduleCost(loadRunConfig(b, expandBatch(b).front()).module);
+}
+
+bool withinBudget(const DesignSpec& spec, const ModuleCost& cost) {
+  return (spec.max_power_w <= 0 || cost.power_w <= spec.max_power_w) &&
+         (spec.max_mass_g <= 0 || cost.mass_g <= spec.max_mass_g);
+}
+
+/// The next combination of the choices' options (the first choice counting fastest); false
+/// after the last.
+bool nextCombination(const DesignSpec& spec, std::vector<int>& option) {
+  size_t c = 0;
+  while (c < option.size() && ++option[c] == int(spec.choices[c].options.size())) option[c++] = 0;
+  return c < option.size();
+}
+
+/// Throws ConfigError, naming the constraints' line, when no combination keeps to the budget
+/// at the centre or any corner of the ranges (where a module's cost is least or most).
+void requireADesignWithinBudget(const DesignSpec& spec) {
+  if (spec.max_power_w <= 0 && spec.max_mass_g <= 0) return;
+  double least_power = INFINITY, least_mass = INFINITY;
+  std::vector<int> option(spec.choices.size(), 0);
+  const size_t corners = size_t(1) << std::min<size_t>(spec.ranges.size(), 10);
+  do {
+    for (size_t corner = 0; corner <= corners; ++corner) {  // the last one is the centre
+      Design d{option, {}};
+      for (size_t r = 0; r < spec.ranges.size(); ++r) {
+        const DesignRange& range = spec.ranges[r];
+        d.values.push_back(corner == corners ? 0.5 * (range.min + range.max) : (corner >> r & 1) ? range.max : range.min);
+      }
+      const UnknownPoints centre{std::vector<double>(spec.unknowns.size(), 0.5)};
+      const ModuleCost cost = designCost(designBatch(spec, d, spec.screen_distance_m, centre));
+      if (withinBudget(spec, cost)) return;
+      least_power = std::min(least_power, cost.power_w), least_mass = std::min(least_mass, cost.mass_g);
+    }
+  } while (nextCombination(spec, option));
+  throw ConfigError({{spec.file, spec.constraints_line, "constraints",
+                      fmt::format("no design keeps to the budget: the least power any needs is {:.1f} W, the least "
+                                  "mass {:.0f} g",
+                                  least_power, least_mass)}});
+}
+
 class Evaluator {
  public:
   Evaluator(const DesignSpec& spec, const DesignOptions& o) : spec_(spec), o_(o) {}
@@ -269,12 +314,10 @@ class Evaluator {
     const BatchSpec b = designBatch(spec_, d, distance_m, points, seed_shift);
     const std::vector<BatchRun> batch_runs = expandBatch(b);
     DesignScore s;
-    const ScenarioConfig config = loadRunConfig(b, batch_runs.front());
-    const ModuleCost cost = moduleCost(config.module);
+    const ModuleCost cost = designCost(b);
     s.power_w = cost.power_w;
     s.mass_g = cost.mass_g;
-    s.feasible = (spec_.max_power_w <= 0 || s.power_w <= spec_.max_power_w) &&
-                 (spec_.max_mass_g <= 0 || s.mass_g <= spec_.max_mass_g);
+    s.feasible = withinBudget(spec_, cost);
     if (!s.feasible) return s;
     std::string text = seed_shift ? fmt::format("seeds+{};", seed_shift) : "";  // the evaluation's folder: its overrides and every sample's
     for (const BatchVariant& v : b.variants) {
@@ -409,7 +452,9 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 DesignSpec loadDesign(const std::string& path) {
-  return reportingYamlShape(path, [&] { return loadDesignUnchecked(path); });
+  const DesignSpec spec = reportingYamlShape(path, [&] { return loadDesignUnchecked(path); });
+  requireADesignWithinBudget(spec);
+  return spec;
 }
 
 std::vector<std::vector<double>> haltonPoints(size_t n, size_t d, uint64_t seed) {
@@ -440,7 +485,7 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
   report.sharded = o.shards > 1;
   int combination = 0;
   auto screen = [&](const Design& d) {
-    DesignResult r{d, labelOf(spec, d), eval.at(d, spec.screen_distance_m, searchPoints(spec))};
+    DesignResult r{d, labelOf(spec, d), eval.at(d, spec.screen_distance_m, searchPoints(spec)), false, {}};
     say(fmt::format("screen {}: {}", r.label,
                     r.screen.feasible ? fmt::format("{} p{:g} {:.1f} %, worst {:.1f} %, {:.1f} W, {:.0f} g", r.screen.estimator,
                                                     spec.percentile, r.screen.objective_pct, r.screen.worst_pct,
@@ -485,9 +530,7 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
         } catch (const nlopt::roundoff_limited&) {
         }
       }
-      size_t c = 0;
-      while (c < option.size() && ++option[c] == int(spec.choices[c].options.size())) option[c++] = 0;
-      if (c == option.size()) break;
+      if (!nextCombination(spec, option)) break;
     }
     if (report.sharded) {
       report.runs = eval.runs(), report.flights = eval.flights();
@@ -579,7 +622,7 @@ std::string bandCheckMarkdown(const DesignSpec& spec, const DesignReport& report
   if (!report.band_checked) return "";
   const DesignScore& c = report.results[report.best].confirm;
   const DesignScore& h = report.held_out;
-  const double low = std::min(c.unknowns_low_pct, c.seeds_low_pct) - spec.calibration_error_pct;
+  const double low = std::max(0.0, std::min(c.unknowns_low_pct, c.seeds_low_pct) - spec.calibration_error_pct);
   const double high = std::max(c.unknowns_high_pct, c.seeds_high_pct) + spec.calibration_error_pct;
   const bool inside = h.objective_pct >= low && h.objective_pct <= high;
   return fmt::format(

@@ -47,6 +47,7 @@ struct DesignSpec {
   int unknown_samples = 1;                ///< points of the unknowns' space each design is flown in
   uint64_t unknown_seed = 1;              ///< their space-filling sequence's shift
   double max_power_w = 0, max_mass_g = 0; ///< constraints (0: none)
+  int constraints_line = 0;               ///< where the file sets them
   double percentile = 90;                 ///< the objective: this percentile of |error %|
   std::vector<std::string> estimators;    ///< the algorithms a design may take (empty: every one)
   double screen_distance_m = 4, confirm_distance_m = 12;
@@ -62,7 +63,8 @@ struct DesignSpec {
 /// What a seed axis's values are shifted by for the band's check on seeds the search did not use.
 constexpr uint64_t kHeldOutSeedShift = 1000;
 
-/// Reads a design file; throws ConfigError with every problem found.
+/// Reads a design file; throws ConfigError with every problem found, and when no combination of
+/// its choices, at the centre or any corner of its ranges, keeps to its budget.
 DesignSpec loadDesign(const std::string& path);
 
 /// The first `n` points (from the origin) of a d-dimensional Halton sequence in [0, 1)^d, shifted (modulo 1) by a

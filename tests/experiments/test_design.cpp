@@ -34,7 +34,9 @@ TEST(Design, TheUnknownsAreSampledSpaceFillingAndTheSameForTheSameSeed) {
       eighths.insert(int(p[k] * 8));
       values.insert(p[k]);
     }
-    if (k == 0) EXPECT_EQ(eighths.size(), 8u);
+    if (k == 0) {
+      EXPECT_EQ(eighths.size(), 8u);
+    }
     EXPECT_EQ(values.size(), 8u);
   }
 }
@@ -222,6 +224,24 @@ TEST_F(DesignSearch, ABadDesignFileNamesTheLineAndTheKey) {
     EXPECT_NE(text.find("ranges.module.leds.flux_lm: expected min < max"), std::string::npos) << text;
     EXPECT_NE(text.find("design.yaml:7: sensitivity: expected true or false"), std::string::npos) << text;
   }
+}
+
+TEST_F(DesignSearch, ABudgetNoDesignMeetsIsAnErrorBeforeAnythingFlies) {
+  // Either module, with its two LEDs at 100 lm, its lidar and its logger, draws over 3 W.
+  const fs::path file = designFile("choices: {sensor: {px4flow: {}, pmw3901: {module.flow.method: pmw3901}}}\n"
+                                   "ranges: {module.leds.flux_lm: {min: 100, max: 1500}}\n"
+                                   "constraints: {max_power_w: 1, max_mass_g: 150}\n");
+  try {
+    loadDesign(file.string());
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string text = e.what();
+    EXPECT_NE(text.find("design.yaml:4: constraints: no design keeps to the budget: the least power any needs is"),
+              std::string::npos) << text;
+  }
+  // Within reach at the range's low end: the file loads.
+  EXPECT_NO_THROW(loadDesign(designFile("ranges: {module.leds.flux_lm: {min: 100, max: 1500}}\n"
+                                        "constraints: {max_power_w: 5}\n").string()));
 }
 
 }  // namespace
