@@ -1,11 +1,9 @@
-# The conditions configs/design_dtss.yaml flies each design in: the sewer of configs/dtss.yaml,
-# its water, wall and crown from 1 and 2 m at 0.5 and 1.5 m/s, two seeds (24 flights). The
-# water's speed is one of the design file's unknowns, not a condition here.
+# The conditions the sewer's design searches (configs/design_dtss*.yaml) fly each design in:
+# configs/dtss_flight.yaml's sewer from 1 and 2 m at 0.5 and 1.5 m/s, two seeds (8 flights).
+# The surface the sensor faces is a design's choice, not a condition; the water's speed is one
+# of the unknowns.
 base: dtss_flight.yaml
 matrix:
-  - name: facing
-    key: trajectory.facing
-    values: {water: floor, wall: left_wall, crown: ceiling}
   - name: height
     key: trajectory.standoff_m
     values: {1.0m: 1.0, 2.0m: 2.0}
@@ -15,4 +13,4 @@ matrix:
   - name: seed
     key: seed
     values: [1, 2]
-table: {rows: facing, columns: height, value: error_m}
+table: {rows: height, columns: speed, value: error_m}

@@ -1,13 +1,13 @@
-# What would break the bound configs/design_dtss.yaml finds (tunnelsim design
-# configs/design_dtss_whatif.yaml --out DIR): its recommendation (the PX4Flow behind its 16 mm
-# lens) with what bounds it changed. The surface it faces becomes the design's choice instead
+# Why the paper's module fails in the sewer, one part at a time (tunnelsim design
+# configs/design_dtss_whatif.yaml --out DIR): the PX4Flow behind its 16 mm lens, LEDs 4 cm from
+# the lens, with what bounds it changed. The surface it faces becomes the design's choice instead
 # of a condition (the wall or the crown, never the moving water); the laser grid shines alone
 # as well as beside the LEDs, whose light sets an exposure too short to show its dots; the
 # firmware's feature threshold BFLOW_F_THLD, which rejects most of the liner's frames, is set
 # from its 40 down to 10, 5 or 0 (a parameter of the shipped firmware, set over MAVLink), or the
 # PX4Flow's camera is tracked by KLT instead. Flown over the same unknowns, four samples of
 # them; screened at 4 m, the best three confirmed at 12 m.
-batch: design_dtss_whatif_conditions.yaml
+batch: design_dtss_conditions.yaml
 choices:
   facing:
     wall: {trajectory.facing: left_wall}

@@ -1,12 +1,12 @@
-# What would break the bound configs/design_dtss_whatif.yaml leaves (tunnelsim design
-# configs/design_dtss_whatif_leds.yaml --out DIR). Its recommendation faces the wall with every
+# What the LEDs' mount does (tunnelsim design configs/design_dtss_whatif_leds.yaml --out DIR).
+# configs/design_dtss_whatif.yaml's recommendation faces the wall with every
 # frame passing, yet reads short: the lights travel with the camera, so what they paint (the
 # LEDs' glint on the semi-glossy liner, the laser's dots) stands still in the image while the
 # liner's faint texture moves. Here the LEDs sit 4 cm from the lens (as built), or on arms 15
 # or 30 cm out, which puts their mirror glint outside the 5.5° view from 1.5 m; with the laser
 # grid or without it; BFLOW_F_THLD 40 or 10. The wall's conditions and the same unknowns as the
 # what-if, four samples of them; screened at 4 m, the best three confirmed at 12 m.
-batch: design_dtss_whatif_conditions.yaml
+batch: design_dtss_conditions.yaml
 choices:
   facing:
     wall: {trajectory.facing: left_wall, module.leds.flux_lm: 1200}

@@ -1,10 +1,9 @@
 # A whole flight, shaft to shaft down the DTSS trunk sewer: 2 km at 1 m/s, about a quadrotor's
-# endurance, facing the wall from 1.5 m, LEDs at 1200 lm. Three modules, each a design search's
-# recommendation: configs/design_dtss.yaml's (the PX4Flow behind its 16 mm lens, LEDs 4 cm from
-# the lens and the laser grid), configs/design_dtss_whatif.yaml's (the same with the firmware's
-# feature threshold BFLOW_F_THLD at 10 instead of 40) and configs/design_dtss_whatif_leds.yaml's
-# (F_THLD 10, the LEDs on arms 30 cm out, no laser). Every estimator; tools/plot_run on a run
-# draws each one's error as it grows along the flight.
+# endurance, facing the wall from 1.5 m, LEDs at 1200 lm. Three modules: the paper's (the
+# PX4Flow behind its 16 mm lens, LEDs 4 cm from the lens and the laser grid), the same with the
+# firmware's feature threshold BFLOW_F_THLD at 10 instead of 40 (configs/design_dtss_whatif.yaml),
+# and configs/design_dtss.yaml's recommendation (F_THLD 10, the LEDs on arms 30 cm out, no
+# laser). Every estimator; tools/plot_run on a run draws each one's error along the flight.
 base: dtss_flight.yaml
 overrides:
   scene.tunnel.length_m: 2020.0

@@ -205,11 +205,14 @@ TEST(Design, TheParetoFrontKeepsTheDesignsNothingBeatsOnEveryCount) {
   EXPECT_EQ(paretoFront(r), (std::vector<int>{0, 1, 2}));
 }
 
-TEST(Design, TheShippedSewerSearchLoads) {
+TEST(Design, TheShippedSewerSearchesLoad) {
   const DesignSpec spec = loadDesign(test::sourcePath("configs/design_dtss.yaml"));
-  EXPECT_EQ(spec.choices.size(), 2u);
+  EXPECT_EQ(spec.choices.size(), 4u);  // facing, sensor, firmware, lights
   EXPECT_EQ(spec.unknowns.size(), 2u);
   EXPECT_GT(spec.max_power_w, 0);
+  for (const char* what_if : {"configs/design_dtss_whatif.yaml", "configs/design_dtss_whatif_leds.yaml"}) {
+    EXPECT_EQ(loadDesign(test::sourcePath(what_if)).conditions.file, spec.conditions.file) << what_if;
+  }
 }
 
 TEST_F(DesignSearch, ABadDesignFileNamesTheLineAndTheKey) {
