@@ -1,8 +1,9 @@
 # configs/design_quick.yaml: the design search's machinery in about a minute on two cores: the
-# PX4Flow or a PMW3901, the LEDs' flux between 300 and 1500 lm, flown in configs/quick.yaml's
-# conditions over two samples of the concrete's texture contrast; screened at 0.5 m, the best
-# two confirmed at quick.yaml's 1.5 m. configs/design_dtss.yaml is the sewer's real search.
-batch: quick.yaml
+# PX4Flow or a PMW3901, the LEDs' flux between 300 and 1500 lm, flown in
+# configs/design_quick_conditions.yaml over two samples of the concrete's texture contrast;
+# screened at 0.5 m, the best two confirmed at 1.5 m. configs/design_dtss.yaml is the sewer's
+# real search.
+batch: design_quick_conditions.yaml
 choices:
   sensor:
     px4flow: {}
