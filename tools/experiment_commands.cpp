@@ -88,7 +88,7 @@ void writeContactSheet(const sim::BatchSpec& spec, const std::map<std::string, n
 /// Tables, report, contact sheet and plots of a batch folder.
 void summarise(const sim::BatchSpec& spec, const std::string& dir, const std::string& run_plots,
                const std::atomic<bool>* stop) {
-  const auto runs = sim::readRuns(dir);
+  const auto runs = sim::readBatchRuns(spec, dir);
   const sim::BatchTables tables = sim::makeTables(spec, runs);
   if (!tables.markdown.empty()) {
     sim::writeFileAtomic((fs::path(dir) / "table.md").string(), tables.markdown);
@@ -250,7 +250,7 @@ Subcommand addCheck(CLI::App& app) {
             args.out = outOrDefault(o->out, o->suite);
             const int code = runBatchInto(args, suite.batch);
             if (stopSignal()) return code;
-            const auto outcomes = sim::evaluateChecks(suite, sim::readRuns(args.out));
+            const auto outcomes = sim::evaluateChecks(suite, sim::readBatchRuns(suite.batch, args.out));
             int failures = 0;
             for (const sim::CheckOutcome& c : outcomes) {
               fmt::print("{} {}: {}\n", c.passed ? "PASS" : "FAIL", c.name, c.message);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <optional>
 #include <thread>
 
@@ -220,6 +221,14 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& o) {
   for (const auto& [id, j] : existing)
     if (j.value("status", "") != "ok") ++summary.failed;
   return summary;
+}
+
+std::map<std::string, nlohmann::json> readBatchRuns(const BatchSpec& spec, const std::string& dir) {
+  std::map<std::string, nlohmann::json> runs = readRuns(dir);
+  std::set<std::string> ids;
+  for (const BatchRun& run : expandBatch(spec)) ids.insert(run.id);
+  std::erase_if(runs, [&](const auto& kv) { return !ids.count(kv.first); });
+  return runs;
 }
 
 std::map<std::string, nlohmann::json> runSearchPoint(const BatchSpec& spec, const std::string& dir, int jobs,

@@ -47,6 +47,10 @@ struct BatchSummary {
 /// Runs the batch, appending to out_dir/runs.jsonl, then rewrites it in matrix order.
 BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& options);
 
+/// The records of `dir` that are runs of `spec` as it is now: a folder resumed after its batch
+/// file changed also holds runs of the earlier file (kept, never tabled with these).
+std::map<std::string, nlohmann::json> readBatchRuns(const BatchSpec& spec, const std::string& dir);
+
 /// One point of a search (a fit's parameter values, a design): its batch run into `dir`,
 /// resumed, without per-run folders; its records read back. Adds the runs it made to
 /// `runs_made`; throws ScenarioCancelled when `cancel` stops it.

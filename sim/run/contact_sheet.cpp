@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sim/module/pmw3901.hpp"
+
 namespace tunnelsim::sim {
 namespace {
 
@@ -39,6 +41,10 @@ std::pair<int, int> displayRange(const cv::Mat& frame) {
 }  // namespace
 
 FlowOutput flowToNextFrame(Scenario& scenario, const Scenario::SensorView& first, double t_s, Px4FlowDetail* detail) {
+  if (first.frame.rows != Px4FlowGeometry::kFrameSize || first.frame.cols != Px4FlowGeometry::kFrameSize) {
+    throw std::invalid_argument(fmt::format("compute_flow reads the PX4Flow's {0}×{0} frames, not this sensor's {1}×{2}",
+                                            Px4FlowGeometry::kFrameSize, first.frame.cols, first.frame.rows));
+  }
   const double next_t = t_s + scenario.camera().framePeriod_us() * 1e-6;
   const Scenario::SensorView second = scenario.view(next_t);
   return px4flowComputeFlow(first.frame.ptr<uint8_t>(), second.frame.ptr<uint8_t>(), {},
@@ -67,7 +73,14 @@ std::vector<SheetCell> sheetCells(const ScenarioConfig& base, double t_s, int se
       for (int y = 0; y < radiance.rows; ++y)
         for (int x = 0; x < radiance.cols; ++x)
           cell.native_8bit.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(camera.expectedDn8(radiance.at<float>(y, x)));
-      cell.quality = flowToNextFrame(scenario, first, t_s, &cell.tiles).quality;
+      if (c.module.flow.method == FlowMethodKind::Pmw3901) {
+        // The chip's own surface quality: SQUAL, its features / 4 (compute_flow reads 64×64 only).
+        cell.quality_name = "SQUAL";
+        const int features = Pmw3901(c.module.flow.pmw3901).onFrame(first.frame, cell.exposure_s, 0, c.trajectory.standoff_m).features;
+        cell.quality = std::min(255, features / 4);
+      } else {
+        cell.quality = flowToNextFrame(scenario, first, t_s, &cell.tiles).quality;
+      }
       cells.push_back(cell);
     }
   }
@@ -91,7 +104,7 @@ cv::Mat composeSheet(const std::vector<SheetCell>& cells) {
     const cv::Scalar ink(0);
     cv::putText(sheet, fmt::format("{} / {}", c.surface, c.lighting), {x + 4, y + 16},
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1, cv::LINE_AA);
-    cv::putText(sheet, fmt::format("quality {}   exposure {:.2f} ms  gain {:.2f}", c.quality, c.exposure_s * 1e3, c.gain),
+    cv::putText(sheet, fmt::format("{} {}   exposure {:.2f} ms  gain {:.2f}", c.quality_name, c.quality, c.exposure_s * 1e3, c.gain),
                 {x + 4, y + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
   }
   return sheet;

@@ -15,13 +15,15 @@ struct SheetCell {
   std::string surface, lighting;
   cv::Mat frame;          ///< 8-bit 64×64, as the firmware gets it
   cv::Mat native_8bit;    ///< the 256×256 radiance at the same exposure and gain, without noise
-  int quality = 0;        ///< compute_flow quality against the next frame
+  int quality = 0;        ///< compute_flow quality against the next frame (a PMW3901: its SQUAL)
+  std::string quality_name = "quality";
   Px4FlowDetail tiles;    ///< and what each of its tiles did
   double exposure_s = 0, gain = 0;
 };
 
 /// What `compute_flow` makes of `first` (the scenario's view at t) and the next frame its camera
-/// takes, with each tile's detail.
+/// takes, with each tile's detail. Throws std::invalid_argument unless the frames are the
+/// PX4Flow's 64×64.
 FlowOutput flowToNextFrame(Scenario& scenario, const Scenario::SensorView& first, double t_s, Px4FlowDetail* detail);
 
 /// Renders every surface × lighting preset of `base` at time t, after AEC/AGC settled for

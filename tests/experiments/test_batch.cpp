@@ -189,6 +189,21 @@ TEST_F(Batch, ResumeAfterAnInterruptionGivesTheSameRecords) {
   EXPECT_EQ(slurp(dir_ / "cut" / "runs.jsonl"), full);
 }
 
+TEST_F(Batch, AFolderResumedAfterItsFileChangedTablesOnlyTheFilesRuns) {
+  const BatchSpec before = loadBatch(batchFile("matrix:\n  - {name: speed, key: trajectory.speed_mps, values: {slow: 0.5}}\n").string());
+  runBatch(before, options("edited"));
+  // The same label, another value: another run, which the edited file's tables must not mix in.
+  const BatchSpec after = loadBatch(batchFile("matrix:\n  - {name: speed, key: trajectory.speed_mps, values: {slow: 0.6}}\n").string());
+  BatchOptions o = options("edited");
+  o.resume = true;
+  EXPECT_EQ(runBatch(after, o).done, 1u);
+  const std::string dir = (dir_ / "edited").string();
+  EXPECT_EQ(readRuns(dir).size(), 2u);  // the earlier file's run is kept
+  const auto runs = readBatchRuns(after, dir);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs.begin()->first, expandBatch(after).front().id);
+}
+
 TEST_F(Batch, ARunWithABadOverrideFailsAloneWithItsError) {
   const BatchSpec spec = loadBatch(batchFile(
       "matrix:\n  - {name: seed, key: seed, values: [1]}\n"

@@ -357,6 +357,24 @@ TEST(ContactSheet, TakesRenderedViewsOfAnyResolution) {
   }
 }
 
+TEST(ContactSheet, APmw3901ModuleShowsItsOwnFramesAndSqual) {
+  // compute_flow reads 64×64 frames only: a PMW3901's 35×35 is labelled with the chip's SQUAL.
+  ScenarioConfig c = loadScenario(test::sourcePath("configs/floor_leds.yaml"));
+  c.module.flow.method = FlowMethodKind::Pmw3901;
+  c.module.camera.render_samples_per_binned_px = 1;
+  const std::vector<SheetCell> cells = sheetCells(c, 0.5, 20);
+  ASSERT_EQ(cells.size(), 12u);
+  for (const SheetCell& cell : cells) {
+    EXPECT_EQ(cell.frame.cols, 35);
+    EXPECT_EQ(cell.quality_name, "SQUAL");
+  }
+  EXPECT_GT(cells[1].quality, 25);  // the textured floor under its LEDs: above the chip's squal_min
+  EXPECT_EQ(cells[0].quality, 0);   // and in the dark
+  Scenario scenario(c);
+  const Scenario::SensorView view = scenario.view(0.5, 20);
+  EXPECT_THROW(flowToNextFrame(scenario, view, 0.5, nullptr), std::invalid_argument);
+}
+
 TEST(ContactSheet, TilesShowWhatTheFeatureCheckReadAndWhatMatched) {
   // A texture moved by 2 px: every tile matched. The same frame with the left half flat: those
   // tiles never pass the check, and only their centre windows are drawn.
