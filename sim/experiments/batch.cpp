@@ -242,7 +242,7 @@ std::map<std::string, nlohmann::json> runSearchPoint(const BatchSpec& spec, cons
   const BatchSummary summary = runBatch(spec, o);
   runs_made += summary.done;
   if (summary.cancelled) throw ScenarioCancelled();
-  return readRuns(dir);
+  return readBatchRuns(spec, dir);
 }
 
 }  // namespace tunnelsim::sim

@@ -52,7 +52,7 @@ BatchSummary runBatch(const BatchSpec& spec, const BatchOptions& options);
 std::map<std::string, nlohmann::json> readBatchRuns(const BatchSpec& spec, const std::string& dir);
 
 /// One point of a search (a fit's parameter values, a design): its batch run into `dir`,
-/// resumed, without per-run folders; its records read back. Adds the runs it made to
+/// resumed, without per-run folders; its records (readBatchRuns) read back. Adds the runs it made to
 /// `runs_made`; throws ScenarioCancelled when `cancel` stops it.
 std::map<std::string, nlohmann::json> runSearchPoint(const BatchSpec& spec, const std::string& dir, int jobs,
                                                      const std::atomic<bool>* cancel, size_t& runs_made);

@@ -8,7 +8,6 @@
 #include <nlopt.hpp>
 #include <numeric>
 #include <random>
-#include <set>
 
 #include "sim/config/binder.hpp"
 #include "sim/experiments/batch.hpp"
@@ -210,6 +209,9 @@ UnknownPoints heldOutPoints(const DesignSpec& spec) {
   return points;
 }
 
+/// One point: every unknown at the middle of its range or list.
+UnknownPoints centrePoint(const DesignSpec& spec) { return {std::vector<double>(spec.unknowns.size(), 0.5)}; }
+
 /// Each unknown at its two ends, the others at the middle of theirs: 2 points per unknown.
 UnknownPoints endPoints(const DesignSpec& spec) {
   UnknownPoints points;
@@ -259,10 +261,11 @@ std::string conditionOf(const BatchSpec& b, const nlohmann::json& record) {
   return fmt::format("{}", fmt::join(labels, ", "));
 }
 
+/// The scenario of a design batch's first run.
+ScenarioConfig firstRunConfig(const BatchSpec& b) { return loadRunConfig(b, expandBatch(b).front()); }
+
 /// What a design's module costs, from the parts table: nothing is flown.
-ModuleCost designCost(const BatchSpec& b) {
-  return moduleCost(loadRunConfig(b, expandBatch(b).front()).module);
-}
+ModuleCost designCost(const BatchSpec& b) { return moduleCost(firstRunConfig(b).module); }
 
 bool withinBudget(const DesignSpec& spec, const ModuleCost& cost) {
   return (spec.max_power_w <= 0 || cost.power_w <= spec.max_power_w) &&
@@ -284,6 +287,7 @@ void requireADesignWithinBudget(const DesignSpec& spec) {
   double least_power = INFINITY, least_mass = INFINITY;
   std::vector<int> option(spec.choices.size(), 0);
   const size_t corners = size_t(1) << std::min<size_t>(spec.ranges.size(), 10);
+  const UnknownPoints centre = centrePoint(spec);
   do {
     for (size_t corner = 0; corner <= corners; ++corner) {  // the last one is the centre
       Design d{option, {}};
@@ -291,7 +295,6 @@ void requireADesignWithinBudget(const DesignSpec& spec) {
         const DesignRange& range = spec.ranges[r];
         d.values.push_back(corner == corners ? 0.5 * (range.min + range.max) : (corner >> r & 1) ? range.max : range.min);
       }
-      const UnknownPoints centre{std::vector<double>(spec.unknowns.size(), 0.5)};
       const ModuleCost cost = designCost(designBatch(spec, d, spec.screen_distance_m, centre));
       if (withinBudget(spec, cost)) return;
       least_power = std::min(least_power, cost.power_w), least_mass = std::min(least_mass, cost.mass_g);
@@ -312,7 +315,6 @@ class Evaluator {
   DesignScore at(const Design& d, double distance_m, const UnknownPoints& points, const std::string& estimator = "",
                  uint64_t seed_shift = 0) {
     const BatchSpec b = designBatch(spec_, d, distance_m, points, seed_shift);
-    const std::vector<BatchRun> batch_runs = expandBatch(b);
     DesignScore s;
     const ModuleCost cost = designCost(b);
     s.power_w = cost.power_w;
@@ -332,10 +334,7 @@ class Evaluator {
     std::map<std::string, std::map<std::string, std::vector<double>>> by_sample, by_seed, by_condition;
     std::map<std::string, std::vector<RunDiagnostics>> diagnostics;  // per condition
     std::vector<std::string> condition_order;
-    std::set<std::string> ids;  // this evaluation's runs: a folder may hold runs of an earlier file
-    for (const BatchRun& run : batch_runs) ids.insert(run.id);
-    for (const auto& [id, record] : records) {
-      if (!ids.count(id)) continue;
+    for (const auto& [id, record] : records) {  // this evaluation's runs only (readBatchRuns)
       ++s.runs;
       if (!record.contains("result")) {
         ++s.failed;
@@ -449,6 +448,41 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0;
 }
 
+/// Confirms the best screened designs at full length, picks the recommendation, and flies its
+/// sensitivity and its band's check as the spec asks.
+void confirmBest(const DesignSpec& spec, DesignReport& report, Evaluator& eval,
+                 const std::function<void(const std::string&)>& say) {
+  std::vector<int> order;
+  for (size_t i = 0; i < report.results.size(); ++i)
+    if (report.results[i].screen.feasible && report.results[i].screen.runs > report.results[i].screen.failed)
+      order.push_back(int(i));
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return report.results[a].screen.objective_pct < report.results[b].screen.objective_pct;
+  });
+  std::vector<double> screened, confirmed;
+  for (size_t k = 0; k < order.size() && int(k) < spec.confirm_best; ++k) {
+    DesignResult& r = report.results[order[k]];
+    r.confirm = eval.at(r.design, spec.confirm_distance_m, searchPoints(spec));
+    r.confirmed = true;
+    say(fmt::format("confirm {}: {} p{:g} {:.1f} %, worst {:.1f} %", r.label, r.confirm.estimator, spec.percentile,
+                    r.confirm.objective_pct, r.confirm.worst_pct));
+    screened.push_back(r.screen.objective_pct);
+    confirmed.push_back(r.confirm.objective_pct);
+    if (report.best < 0 || r.confirm.objective_pct < report.results[report.best].confirm.objective_pct)
+      report.best = order[k];
+  }
+  report.rank_correlation = spearman(screened, confirmed);
+  if (spec.sensitivity && report.best >= 0 && !spec.unknowns.empty()) report.sensitivity = sensitivityOf(spec, report, eval, say);
+  if (spec.band_check && report.best >= 0) {
+    const DesignResult& best = report.results[report.best];
+    report.held_out = eval.at(best.design, spec.confirm_distance_m, heldOutPoints(spec), best.confirm.estimator,
+                              kHeldOutSeedShift);
+    report.band_checked = true;
+    say(fmt::format("band check {}: p{:g} {:.1f} % on samples and seeds the search did not use", best.label,
+                    spec.percentile, report.held_out.objective_pct));
+  }
+}
+
 }  // namespace
 
 DesignSpec loadDesign(const std::string& path) {
@@ -532,40 +566,7 @@ DesignReport searchDesigns(const DesignSpec& spec, const DesignOptions& o) {
       }
       if (!nextCombination(spec, option)) break;
     }
-    if (report.sharded) {
-      report.runs = eval.runs(), report.flights = eval.flights();
-      return report;
-    }
-    // Confirm the best few screened designs at full length.
-    std::vector<int> order;
-    for (size_t i = 0; i < report.results.size(); ++i)
-      if (report.results[i].screen.feasible && report.results[i].screen.runs > report.results[i].screen.failed)
-        order.push_back(int(i));
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return report.results[a].screen.objective_pct < report.results[b].screen.objective_pct;
-    });
-    std::vector<double> screened, confirmed;
-    for (size_t k = 0; k < order.size() && int(k) < spec.confirm_best; ++k) {
-      DesignResult& r = report.results[order[k]];
-      r.confirm = eval.at(r.design, spec.confirm_distance_m, searchPoints(spec));
-      r.confirmed = true;
-      say(fmt::format("confirm {}: {} p{:g} {:.1f} %, worst {:.1f} %", r.label, r.confirm.estimator, spec.percentile,
-                      r.confirm.objective_pct, r.confirm.worst_pct));
-      screened.push_back(r.screen.objective_pct);
-      confirmed.push_back(r.confirm.objective_pct);
-      if (report.best < 0 || r.confirm.objective_pct < report.results[report.best].confirm.objective_pct)
-        report.best = order[k];
-    }
-    report.rank_correlation = spearman(screened, confirmed);
-    if (spec.sensitivity && report.best >= 0 && !spec.unknowns.empty()) report.sensitivity = sensitivityOf(spec, report, eval, say);
-    if (spec.band_check && report.best >= 0) {
-      const DesignResult& best = report.results[report.best];
-      report.held_out = eval.at(best.design, spec.confirm_distance_m, heldOutPoints(spec), best.confirm.estimator,
-                                kHeldOutSeedShift);
-      report.band_checked = true;
-      say(fmt::format("band check {}: p{:g} {:.1f} % on samples and seeds the search did not use", best.label,
-                      spec.percentile, report.held_out.objective_pct));
-    }
+    if (!report.sharded) confirmBest(spec, report, eval, say);  // a shard only screens
   } catch (const ScenarioCancelled&) {
     report.cancelled = true;
   }
@@ -594,9 +595,7 @@ size_t importEvaluations(const std::vector<std::string>& from, const std::string
 }
 
 ScenarioConfig recommendedConfig(const DesignSpec& spec, const DesignReport& report) {
-  const BatchSpec b = designBatch(spec, report.results.at(report.best).design, spec.confirm_distance_m,
-                                  {std::vector<double>(spec.unknowns.size(), 0.5)});
-  return loadRunConfig(b, expandBatch(b).front());
+  return firstRunConfig(designBatch(spec, report.results.at(report.best).design, spec.confirm_distance_m, centrePoint(spec)));
 }
 
 namespace {
