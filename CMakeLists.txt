@@ -44,6 +44,7 @@ add_subdirectory(estimator)
 add_subdirectory(render)
 add_subdirectory(sim)
 add_subdirectory(tools)
+add_subdirectory(examples)
 
 if(TUNNELSIM_FUZZ)
   add_subdirectory(tests/fuzz)

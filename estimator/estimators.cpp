@@ -4,6 +4,21 @@
 
 namespace tunnelsim::estimator {
 
+namespace {
+
+/// Ends a track: the estimator told no readout follows, and what an external one gave besides
+/// the distance kept.
+DistanceTrack finished(Estimator& estimator, DistanceTrack track) {
+  estimator.finish();
+  if (const auto* external = dynamic_cast<const ExternalEstimator*>(&estimator)) {
+    track.speed_mps.assign(external->answers().speed_mps.begin(), external->answers().speed_mps.end());
+    track.variance_m2.assign(external->answers().variance_m2.begin(), external->answers().variance_m2.end());
+  }
+  return track;
+}
+
+}  // namespace
+
 DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log) {
   DistanceTrack track;
   track.t_us.reserve(log.size());
@@ -12,7 +27,7 @@ DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log) {
     track.t_us.push_back(r.t_us);
     track.distance_m.push_back(estimator.update(r));
   }
-  return track;
+  return finished(estimator, std::move(track));
 }
 
 const std::vector<std::string>& estimatorNames() {
@@ -26,7 +41,16 @@ std::unique_ptr<Estimator> makeEstimator(const std::string& name, const Estimato
   if (name == "hold_last") return std::make_unique<HoldLastEstimator>(options.hold_last);
   if (name == "imu_prediction") return std::make_unique<ImuPredictionEstimator>(options.imu_prediction);
   if (name == "kalman") return std::make_unique<KalmanEstimator>(options.kalman);
+  if (const auto e = options.external.find(name); e != options.external.end()) return makeExternalEstimator(name, e->second);
   return nullptr;
+}
+
+std::vector<std::string> builtInTrackNames() {
+  std::vector<std::string> names = {"prediction_read_interval", "prediction_integration_timespan"};
+  for (const std::string& name : estimatorNames()) {
+    names.insert(names.end(), {name, name + "_raw", name + "_derotated"});
+  }
+  return names;
 }
 
 bool& gyroCompensation(EstimatorsOptions& o, const std::string& name) {
@@ -55,6 +79,7 @@ std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options) {
                      std::make_unique<PredictionEstimator>(other)});
     }
   }
+  for (const auto& [name, external] : options.external) set.push_back({name, makeExternalEstimator(name, external)});
   return set;
 }
 
@@ -114,7 +139,7 @@ DistanceTrack fusedTrack(Estimator& estimator, const SensorLog& log, const std::
     track.t_us.push_back(log[k].t_us);
     track.distance_m.push_back(estimator.updateSensors(rows, static_cast<int>(extra.size()) + 1));
   }
-  return track;
+  return finished(estimator, std::move(track));
 }
 
 }  // namespace

@@ -5,12 +5,14 @@
 //   hold_last                     the baseline the paper leaves out (estimator/hold_last.hpp)
 //   imu_prediction                the paper's future work (estimator/imu_prediction.hpp)
 //   kalman                        flow, lidar and accelerometer fused (estimator/kalman.hpp)
+//   external.<name>               the user's own: a program or a plug-in (estimator/external.hpp)
 
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "estimator/external.hpp"
 #include "estimator/hold_last.hpp"
 #include "estimator/imu_prediction.hpp"
 #include "estimator/kalman.hpp"
@@ -31,6 +33,8 @@ struct EstimatorsOptions {
   /// Also run every estimator with its gyro compensation the other way, as "<name>_derotated"
   /// (compensated, where it is not) or "<name>_raw": both readings from one flight's log.
   bool compare_gyro_compensation = false;
+  /// The user's own estimators by name, each a program or a plug-in; tabled after the built-ins.
+  std::map<std::string, ExternalEstimatorOptions> external;
 };
 
 struct NamedEstimator {
@@ -38,9 +42,12 @@ struct NamedEstimator {
   std::unique_ptr<Estimator> estimator;
 };
 
-/// The names makeEstimator knows, each the name of its options' section.
+/// The built-in estimators' names, each the name of its options' section.
 const std::vector<std::string>& estimatorNames();
-/// A fresh instance of one estimator by name; null for a name it does not know.
+/// Every name a run's tables may hold besides the externals': the built-ins and their variants.
+std::vector<std::string> builtInTrackNames();
+/// A fresh instance of one estimator by name, a built-in or one of `options.external` (whose
+/// program starts now); null for a name it does not know.
 std::unique_ptr<Estimator> makeEstimator(const std::string& name, const EstimatorsOptions& options);
 
 /// The gyro-compensation switch of the estimator of that name (one of estimatorNames()).
@@ -53,6 +60,7 @@ std::vector<NamedEstimator> makeEstimators(const EstimatorsOptions& options);
 struct DistanceTrack {
   std::vector<int64_t> t_us;
   std::vector<double> distance_m;
+  std::vector<double> speed_mps, variance_m2;  ///< where an external estimator gives them, else empty
 };
 
 DistanceTrack runEstimator(Estimator& estimator, const SensorLog& log);

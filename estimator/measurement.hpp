@@ -76,6 +76,9 @@ class Estimator {
   virtual bool fusesSensors() const { return false; }
   /// Consumes one read's rows, the module's own sensor first (n ≤ kMaxFlowSensors).
   virtual Real updateSensors(const Readout* rows, int n) { return n > 0 ? update(rows[0]) : 0; }
+  /// No readout follows: an estimator that runs elsewhere (estimator/external.hpp) checks that it
+  /// ended well.
+  virtual void finish() {}
 };
 
 }  // namespace tunnelsim::estimator

@@ -138,19 +138,20 @@ void writePmw3901Log(std::ostream& out, const SensorLog& log) {
 
 }  // namespace
 
+std::string logRow(const Readout& r) {
+  // The integer I2C fields are exact in these decimal formats, so a log round-trips.
+  return fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{:.3f},{:.2f},{},{},{},{:.7f},{:.7f},{:.7f}",
+                     r.t_us, r.frame_count_since_last_readout, r.pixel_flow_x_integral_rad,
+                     r.pixel_flow_y_integral_rad, r.gyro_x_rate_integral_rad, r.gyro_y_rate_integral_rad,
+                     r.gyro_z_rate_integral_rad, r.integration_timespan_us, r.sonar_timestamp_us,
+                     r.ground_distance_m, r.gyro_temperature_degc, r.quality, r.range_raw_cm, r.imu_samples,
+                     r.imu_dv_x_mps, r.imu_dv_y_mps, r.imu_dv_z_mps);
+}
+
 void writeLog(std::ostream& out, const SensorLog& log) {
   if (!log.empty() && log.front().sensor == FlowSensorKind::Pmw3901) return writePmw3901Log(out, log);
   out << fmt::format("{}\n", fmt::join(logColumns(), ","));
-  for (const Readout& r : log) {
-    // The integer I2C fields are exact in these decimal formats, so a log round-trips.
-    out << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{:.3f},{:.2f},{},{},{},{:.7f},{:.7f},{:.7f}\n",
-                       r.t_us, r.frame_count_since_last_readout, r.pixel_flow_x_integral_rad,
-                       r.pixel_flow_y_integral_rad, r.gyro_x_rate_integral_rad,
-                       r.gyro_y_rate_integral_rad, r.gyro_z_rate_integral_rad,
-                       r.integration_timespan_us, r.sonar_timestamp_us, r.ground_distance_m,
-                       r.gyro_temperature_degc, r.quality, r.range_raw_cm, r.imu_samples,
-                       r.imu_dv_x_mps, r.imu_dv_y_mps, r.imu_dv_z_mps);
-  }
+  for (const Readout& r : log) out << logRow(r) << '\n';
 }
 
 namespace {

@@ -49,6 +49,9 @@ struct LogReadReport {
 };
 
 void writeLog(std::ostream& out, const SensorLog& log);
+/// One readout as a PX4Flow module's log row (logColumns(), no newline). A PMW3901's row in this
+/// form carries its burst as fromMotionBurst reads it.
+std::string logRow(const Readout& r);
 /// Reads a log by column name (any order, extra columns ignored). Every value must be one the
 /// module can write (finite, within its I2C field's integer type, times increasing), else a
 /// LogError "source:line: column 'name': expected ..., got ...". `source` names the stream.

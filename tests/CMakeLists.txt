@@ -12,7 +12,13 @@ endfunction()
 tunnelsim_test(estimator_tests
   estimator/test_estimators.cpp
   estimator/test_estimators_beyond.cpp
-  estimator/test_sensor_log.cpp)
+  estimator/test_sensor_log.cpp
+  estimator/test_external.cpp)
+# The worked examples of the user's own estimator, run against the built-ins.
+target_compile_definitions(estimator_tests PRIVATE
+  TUNNELSIM_STANDARD_PIPE="$<TARGET_FILE:standard_pipe>"
+  TUNNELSIM_STANDARD_PLUGIN="$<TARGET_FILE:standard_plugin>")
+add_dependencies(estimator_tests standard_pipe standard_plugin)
 tunnelsim_test(render_tests
   render/test_renderer.cpp
   render/test_far_from_origin.cpp

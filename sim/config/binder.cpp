@@ -199,6 +199,26 @@ void Binder::field(const std::string& key, std::vector<Eigen::Vector3d>& v) {
   v = read;
 }
 
+void Binder::field(const std::string& key, std::vector<std::string>& v) {
+  if (!reading()) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    seq.SetStyle(YAML::EmitterStyle::Flow);
+    for (const std::string& item : v) seq.push_back(item);
+    return write(key, seq, "list of strings");
+  }
+  known_.insert(key);
+  const YAML::Node n = node_[key];
+  if (!n) return;
+  const char* expected = "expected a list of strings";
+  if (!n.IsSequence()) return issue(n, key, expected);
+  std::vector<std::string> read;
+  for (const YAML::Node& item : n) {
+    if (!item.IsScalar()) return issue(item, key, expected);
+    read.push_back(item.as<std::string>());
+  }
+  v = read;
+}
+
 void Binder::stringMap(const std::string& key, std::map<std::string, std::string>& m) {
   if (!reading()) {
     YAML::Node child(YAML::NodeType::Map);

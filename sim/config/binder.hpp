@@ -85,6 +85,7 @@ class Binder {
   void field(const std::string& key, std::string& v);
   void field(const std::string& key, Eigen::Vector3d& v);
   void field(const std::string& key, std::vector<Eigen::Vector3d>& v);
+  void field(const std::string& key, std::vector<std::string>& v);
 
   template <class E>
   void choice(const std::string& key, E& v, const std::vector<std::pair<std::string, E>>& names);

@@ -63,9 +63,43 @@ void bind(sim::Binder& b, KalmanOptions& o) {
   b.doc("then the filter re-anchors on the measurement").field("max_rejections", o.max_rejections, sim::Bounds::between(1, 100000));
   b.doc("a speed or distance step below zero becomes zero").field("clamp_negative", o.clamp_negative);
 }
+
+void bind(sim::Binder& b, ExternalEstimatorOptions& o) {
+  b.doc("a program and its arguments, started without a shell once per run; it reads one line per readout and answers one (protocol 1, docs/external_estimators.md)").field("command", o.command);
+  b.doc("or a shared library with the C ABI of estimator/plugin_abi.h, loaded by path").field("plugin", o.plugin);
+  b.doc("options given to it, each a key and a scalar; tune searches them").stringMap("options", o.options);
+  b.doc("the folder it runs in and relative paths are read from; empty: the folder of the file that names it").field("working_dir", o.working_dir);
+  b.doc("how long it may take to start or to answer one readout (s); then it is stopped and the run fails").field("timeout_s", o.timeout_s, sim::Bounds::positive());
+  if (!b.reading()) return;
+  if (o.command.empty() == o.plugin.empty()) {
+    b.issue(b.raw(o.command.empty() ? "plugin" : "command"), o.command.empty() ? "command" : "plugin",
+            "expected either command: [program, arguments...] or plugin: path.so, not both");
+  }
+  if (!o.command.empty() && o.command[0].empty()) b.issue(b.raw("command"), "command", "expected a program's name first");
+}
 }  // namespace tunnelsim::estimator
 
 namespace tunnelsim::sim {
+
+namespace {
+
+/// An external estimator's name is a column and a file name: it must not be a built-in's.
+void checkExternalNames(Binder& b, const EstimatorsOptions& e) {
+  const std::vector<std::string> taken = estimator::builtInTrackNames();
+  const YAML::Node node = b.raw("external");
+  for (const auto& [name, options] : e.external) {
+    const bool plain = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+    if (!plain) {
+      b.issue(node[name], "external." + name, "expected a name of lower-case letters, digits and _");
+    } else if (std::find(taken.begin(), taken.end(), name) != taken.end()) {
+      b.issue(node[name], "external." + name, "a built-in estimator's name: name it otherwise");
+    }
+  }
+}
+
+}  // namespace
 
 void bind(Binder& b, EstimatorsOptions& e) {
   b.doc("\"standard\": the paper's s = Σ θ·r").section("standard", e.standard);
@@ -75,6 +109,8 @@ void bind(Binder& b, EstimatorsOptions& e) {
   b.doc("\"hold_last\"").section("hold_last", e.hold_last);
   b.doc("\"imu_prediction\"").section("imu_prediction", e.imu_prediction);
   b.doc("\"kalman\"").section("kalman", e.kalman);
+  b.doc("The user's own estimators by name, each a program or a plug-in, scored and tabled beside the built-ins (docs/external_estimators.md). None by default.").map("external", e.external);
+  if (b.reading()) checkExternalNames(b, e);
 }
 
 }  // namespace tunnelsim::sim

@@ -87,6 +87,13 @@ void bindScene(Binder& b, ScenarioConfig& c, const std::string& base_dir, std::v
   }
 }
 
+/// An external estimator with no working folder runs in the folder of the file that named it.
+void resolveWorkingDirs(EstimatorsOptions& options, const std::string& base_dir) {
+  for (auto& [name, external] : options.external) {
+    if (external.working_dir.empty()) external.working_dir = fs::absolute(base_dir.empty() ? "." : base_dir).lexically_normal().string();
+  }
+}
+
 }  // namespace
 
 void bind(Binder& b, ScenarioConfig& c) {
@@ -106,6 +113,7 @@ static ScenarioConfig loadScenarioTextUnchecked(const std::string& text, const s
   bindScene(b, c, base_dir, &issues);
   bind(b, c);
   b.finish();
+  resolveWorkingDirs(c.estimators, base_dir);
   if (!issues.empty()) {
     std::stable_sort(issues.begin(), issues.end(), [](const ConfigIssue& x, const ConfigIssue& y) {
       return std::tie(x.file, x.line) < std::tie(y.file, y.line);
@@ -136,6 +144,7 @@ void readEstimators(const YAML::Node& block, const std::string& source, Estimato
   bind(b, options);
   b.finish();
   if (!issues.empty()) throw ConfigError(issues);
+  resolveWorkingDirs(options, fs::path(source).parent_path().string());
 }
 
 EstimatorsOptions loadEstimators(const std::string& path) {

@@ -22,7 +22,7 @@ render::SceneOptions loadSceneOptions(const std::string& path);
 std::string dumpScenario(const ScenarioConfig& config);
 
 /// An `estimators:` block (as a scenario has it) read over `options`: the keys it names
-/// replace theirs, the rest stand. Throws ConfigError naming `source`, the line and the key.
+/// replace theirs, the rest stand; an external estimator without a working folder runs in source's. Throws ConfigError naming `source`, the line and the key.
 void readEstimators(const YAML::Node& block, const std::string& source, EstimatorsOptions& options);
 /// The estimators' options of a file: a scenario's, or a file holding only an `estimators:`
 /// block (a tune's best.yaml). Throws ConfigError.

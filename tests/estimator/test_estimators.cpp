@@ -215,7 +215,9 @@ TEST(PredictionEstimator, QualityAtTheThresholdIsPredicted) {
 }
 
 TEST(Score, FinalErrorAndRmseAgainstReference) {
-  DistanceTrack est{{100000, 200000}, {1.0, 2.5}};
+  DistanceTrack est;
+  est.t_us = {100000, 200000};
+  est.distance_m = {1.0, 2.5};
   ReferenceTrack ref{{0, 200000}, {0.0, 2.0}};
   const Score s = score(est, ref);
   EXPECT_DOUBLE_EQ(s.distance_m, 2.5);
