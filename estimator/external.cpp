@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <mutex>
 
 #include "estimator/plugin_abi.h"
 #include "estimator/sensor_log.hpp"
@@ -290,7 +292,7 @@ F symbol(void* handle, const char* name, const std::string& estimator, const std
   return reinterpret_cast<F>(s);
 }
 
-PluginLibrary loadPlugin(const std::string& name, const std::string& path) {
+PluginLibrary openPlugin(const std::string& name, const std::string& path) {
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) throw ExternalEstimatorError(fmt::format("estimator '{}': cannot load plug-in: {}", name, ::dlerror()));
   PluginLibrary lib;
@@ -304,6 +306,18 @@ PluginLibrary loadPlugin(const std::string& name, const std::string& path) {
   lib.update = symbol<decltype(lib.update)>(handle, "tunnelsim_estimator_update", name, path);
   lib.finish = symbol<decltype(lib.finish)>(handle, "tunnelsim_estimator_finish", name, path);
   lib.destroy = symbol<decltype(lib.destroy)>(handle, "tunnelsim_estimator_destroy", name, path);
+  return lib;
+}
+
+/// A library once loaded stays loaded until the process ends, so that a tune's thousands of
+/// evaluations do not each load it again from disk.
+PluginLibrary loadPlugin(const std::string& name, const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, PluginLibrary> loaded;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = loaded.find(path); it != loaded.end()) return it->second;
+  PluginLibrary lib = openPlugin(name, path);
+  loaded[path] = lib;
   return lib;
 }
 
@@ -337,17 +351,19 @@ class PluginEstimator final : public ExternalEstimator {
   Real update(const Readout& r) override {
     const tunnelsim_readout readout = abiReadout(r);
     tunnelsim_estimate e{0, 0, 0, 0};
-    char error[512] = "";
-    const std::string where = readoutText(name_, count_, r.t_us);
+    char error[512];
+    error[0] = '\0';
+    auto where = [&] { return readoutText(name_, count_, r.t_us); };  // built only for a message
     if (lib_.update(state_, &readout, &e, error, sizeof error) != 0) {
-      throw ExternalEstimatorError(fmt::format("{}: {}", where, terminated(error)));
+      throw ExternalEstimatorError(fmt::format("{}: {}", where(), terminated(error)));
     }
     const Real values[3] = {static_cast<Real>(e.distance_m), static_cast<Real>(e.speed_mps), static_cast<Real>(e.variance_m2)};
-    if (e.fields < 1 || e.fields > 3) throw ExternalEstimatorError(fmt::format("{}: fields {}, expected 1 to 3", where, e.fields));
+    if (e.fields < 1 || e.fields > 3) throw ExternalEstimatorError(fmt::format("{}: fields {}, expected 1 to 3", where(), e.fields));
     for (int i = 0; i < e.fields; ++i) {
-      if (!std::isfinite(values[i])) throw ExternalEstimatorError(fmt::format("{}: answered {}, expected a finite number", where, values[i]));
+      if (!std::isfinite(values[i])) throw ExternalEstimatorError(fmt::format("{}: answered {}, expected a finite number", where(), values[i]));
     }
-    keepAnswer(answers_, fields_, e.fields, values, where);
+    // A distance alone, as every answer before it gave, leaves nothing to keep.
+    if (e.fields != fields_ || fields_ > 1) keepAnswer(answers_, fields_, e.fields, values, where());
     ++count_;
     return values[0];
   }

@@ -53,7 +53,8 @@ tunnelsim_test(experiments_tests
 tunnelsim_test(cli_tests
   tools/test_cli.cpp
   tools/test_one_writer.cpp)
-add_dependencies(cli_tests tunnelsim)
+add_dependencies(cli_tests tunnelsim standard_plugin)
+target_compile_definitions(cli_tests PRIVATE TUNNELSIM_STANDARD_PLUGIN="$<TARGET_FILE:standard_plugin>")
 
 # A real single-node Slurm (installs slurm-wlm and munge, starts the daemons): labelled, so
 # `tools/test` leaves it out; run it with TUNNELSIM_LONG=1 tools/test -L slurm.

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 
 #include <iostream>
@@ -283,10 +284,35 @@ struct WalkLog {
   }
 };
 
+/// The worked examples of the user's own estimator (examples/), each the paper's standard: as a
+/// C++ program and a Python one over the pipe, and as a plug-in. Named as estimators.external is.
+estimator::EstimatorsOptions withExamples() {
+  estimator::EstimatorsOptions o;
+  o.external["pipe_cpp"].command = {TUNNELSIM_STANDARD_PIPE};
+  o.external["pipe_python"].command = {"/usr/bin/python3", std::string(TUNNELSIM_SOURCE_DIR) + "/examples/python/standard.py"};
+  o.external["plugin"].plugin = TUNNELSIM_STANDARD_PLUGIN;
+  return o;
+}
+
+/// An estimator of withExamples(), or null with the benchmark skipped when its example is not
+/// where the build put it (an installed tunnelsim).
+std::unique_ptr<estimator::Estimator> benchEstimator(benchmark::State& state, const std::string& name) {
+  const estimator::EstimatorsOptions o = withExamples();
+  if (const auto e = o.external.find(name); e != o.external.end()) {
+    const std::string file = e->second.plugin.empty() ? e->second.command.back() : e->second.plugin;
+    if (!std::filesystem::exists(file)) {
+      state.SkipWithError(("the example is not built here: " + file).c_str());
+      return nullptr;
+    }
+  }
+  return estimator::makeEstimator(name, o);
+}
+
 /// One estimator's update, readout by readout.
 void BM_EstimatorUpdate(benchmark::State& state, const std::string& name) {
   const WalkLog walk;
-  auto e = estimator::makeEstimator(name, {});
+  auto e = benchEstimator(state, name);
+  if (!e) return;
   size_t k = 0;
   for (auto _ : state) benchmark::DoNotOptimize(e->update(walk.log[k++ % walk.log.size()]));
   state.SetItemsProcessed(state.iterations());
@@ -297,7 +323,8 @@ void BM_EstimatorUpdate(benchmark::State& state, const std::string& name) {
 void BM_TuneEvaluation(benchmark::State& state, const std::string& name) {
   const WalkLog walk;
   for (auto _ : state) {
-    auto e = estimator::makeEstimator(name, {});
+    auto e = benchEstimator(state, name);
+    if (!e) return;
     benchmark::DoNotOptimize(estimator::score(estimator::runEstimator(*e, walk.log), walk.truth));
   }
   state.SetItemsProcessed(state.iterations());
@@ -421,10 +448,10 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("sim/pmw3901_frame", BM_Pmw3901Frame)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/integral_accumulator", BM_IntegralAccumulator);
   RegisterBenchmark("estimator/prediction_update", BM_PredictionEstimator);
-  for (const char* name : {"hold_last", "imu_prediction", "kalman"}) {
+  for (const char* name : {"standard", "hold_last", "imu_prediction", "kalman", "plugin", "pipe_cpp", "pipe_python"}) {
     RegisterBenchmark(fmt::format("estimator/{}_update", name).c_str(), BM_EstimatorUpdate, std::string(name));
   }
-  for (const char* name : {"standard", "prediction", "kalman"}) {
+  for (const char* name : {"standard", "prediction", "kalman", "plugin", "pipe_cpp", "pipe_python"}) {
     RegisterBenchmark(fmt::format("tune/evaluation_{}_1000_readouts", name).c_str(), BM_TuneEvaluation, std::string(name))
         ->Unit(benchmark::kMicrosecond);
   }

@@ -40,7 +40,8 @@ std::vector<std::string> spacedValues(double min, double max, int n, bool log) {
   return out;
 }
 
-TuneParameter parseParameter(const YAML::Node& node, size_t index, const YAML::Node& known, IssueList& p) {
+/// `known`: the estimator's options; an external estimator's are those it is given (the start).
+TuneParameter parseParameter(const YAML::Node& node, size_t index, const YAML::Node& known, bool external, IssueList& p) {
   const std::string where = fmt::format("parameters[{}]", index);
   TuneParameter t;
   if (!node.IsMap()) {
@@ -56,7 +57,9 @@ TuneParameter parseParameter(const YAML::Node& node, size_t index, const YAML::N
   if (!known[t.key]) {
     std::string list;
     for (const auto& kv : known) list += (list.empty() ? "" : ", ") + kv.first.as<std::string>();
-    p.add(node["key"], where + ".key", fmt::format("'{}' is not an option of this estimator (its options: {})", t.key, list));
+    p.add(node["key"], where + ".key",
+          fmt::format("'{}' is not an option of this estimator (its options: {}){}", t.key, list,
+                      external ? "; an external estimator is tuned from the options its entry gives it" : ""));
   }
   t.continuous = node["min"] || node["max"];
   if (t.continuous) {
@@ -105,31 +108,32 @@ TuneSpec loadTuneUnchecked(const std::string& path) {
   } else {
     spec.runs_dir = (fs::path(path).parent_path() / root["runs"].as<std::string>()).lexically_normal().string();
   }
-  const std::vector<std::string>& names = estimator::estimatorNames();
-  if (!root["estimator"] || !root["estimator"].IsScalar() ||
-      std::find(names.begin(), names.end(), root["estimator"].as<std::string>()) == names.end()) {
-    p.add(root["estimator"] ? root["estimator"] : root, "estimator",
-          fmt::format("expected one of {}", fmt::join(names, ", ")));
-    throw ConfigError(p.issues);
-  }
-  spec.estimator = root["estimator"].as<std::string>();
+  estimator::EstimatorsOptions base;
   if (root["estimators"]) {
     spec.base = root["estimators"];
     try {
-      estimator::EstimatorsOptions check;
-      readEstimators(spec.base, path, check);
+      readEstimators(spec.base, path, base);
     } catch (const ConfigError& e) {
       p.issues.insert(p.issues.end(), e.issues().begin(), e.issues().end());
     }
   }
-  const YAML::Node known = estimatorsYaml({})[spec.estimator];
+  std::vector<std::string> names = estimator::estimatorNames();
+  for (const auto& [name, external] : base.external) names.push_back(name);
+  if (!root["estimator"] || !root["estimator"].IsScalar() ||
+      std::find(names.begin(), names.end(), root["estimator"].as<std::string>()) == names.end()) {
+    p.add(root["estimator"] ? root["estimator"] : root, "estimator",
+          fmt::format("expected one of {} (an external one named under estimators.external)", fmt::join(names, ", ")));
+    throw ConfigError(p.issues);
+  }
+  spec.estimator = root["estimator"].as<std::string>();
+  const YAML::Node known = estimatorSection(estimatorsYaml(base), spec.estimator);
   const YAML::Node params = root["parameters"];
   if (!params || !params.IsSequence() || params.size() == 0) {
     p.add(params ? params : root, "parameters", "expected a non-empty list of parameters");
   } else {
     size_t grid = 1;
     for (size_t i = 0; i < params.size(); ++i) {
-      spec.parameters.push_back(parseParameter(params[i], i, known, p));
+      spec.parameters.push_back(parseParameter(params[i], i, known, isExternal(base, spec.estimator), p));
       grid *= std::max<size_t>(1, spec.parameters.back().grid.size());
     }
     if (grid > kMaxGrid) p.add(params, "parameters", fmt::format("the grid has {} settings, more than {}: fewer grid values", grid, kMaxGrid));

@@ -94,12 +94,21 @@ void writeTruthCsv(std::ostream& out, const std::vector<TruthSample>& truth) {
 }
 
 void writeEstimatesCsv(std::ostream& out, const RunResult& result) {
+  // An external estimator's speed and variance, where it gives them, follow its distance.
   out << "t_us,truth_m";
-  for (const auto& [name, track] : result.tracks) out << "," << name << "_m";
+  for (const auto& [name, track] : result.tracks) {
+    out << "," << name << "_m";
+    if (!track.speed_mps.empty()) out << "," << name << "_speed_mps";
+    if (!track.variance_m2.empty()) out << "," << name << "_variance_m2";
+  }
   out << "\n";
   for (size_t i = 0; i < result.truth.size(); ++i) {
     out << fmt::format("{},{:.6f}", result.truth[i].t_us, result.truth[i].distance_m);
-    for (const auto& [name, track] : result.tracks) out << fmt::format(",{:.6f}", track.distance_m.at(i));
+    for (const auto& [name, track] : result.tracks) {
+      out << fmt::format(",{:.6f}", track.distance_m.at(i));
+      if (!track.speed_mps.empty()) out << fmt::format(",{:.6f}", track.speed_mps.at(i));
+      if (!track.variance_m2.empty()) out << fmt::format(",{:.6g}", track.variance_m2.at(i));
+    }
     out << "\n";
   }
 }

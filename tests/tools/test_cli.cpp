@@ -196,6 +196,87 @@ TEST_F(Cli, TuneOnABatchWritesADropInBlockAndBadFilesExitTwo) {
   EXPECT_NE(slurp(dir_ / "options.hpp").find("o.hold_last.quality_threshold = "), std::string::npos);
 }
 
+TEST_F(Cli, TheUsersOwnEstimatorRunsThroughRunBatchReplayAndTune) {
+  // The Python example (the paper's standard over the pipe), the C++ plug-in, and a program
+  // that fails at the readout its option names.
+  write("fails.py", "import sys\n"
+                    "at = 0\n"
+                    "for line in sys.stdin:\n"
+                    "    if line.startswith('option fail_at '): at = int(line.split()[-1])\n"
+                    "    if line.startswith('columns '): break\n"
+                    "for k, line in enumerate(sys.stdin):\n"
+                    "    if k + 1 == at: sys.exit('failing as told')\n"
+                    "    print(0.0, flush=True)\n");
+  const std::string estimators = fmt::format(
+      "estimators:\n  external:\n"
+      "    yours: {{command: [/usr/bin/python3, {}]}}\n"
+      "    plugin: {{plugin: {}}}\n",
+      test::sourcePath("examples/python/standard.py"), TUNNELSIM_STANDARD_PLUGIN);
+  write("base.yaml", shortScenario() + estimators);
+  const Outcome o = run("run " + (dir_ / "base.yaml").string() + " --out " + (dir_ / "one").string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "one/result.json"));
+  const double standard = j["estimators"]["standard"]["distance_m"].get<double>();
+  EXPECT_GT(standard, 0.1);
+  EXPECT_EQ(j["estimators"]["yours"]["distance_m"].get<double>(), standard);
+  EXPECT_EQ(j["estimators"]["plugin"]["distance_m"].get<double>(), standard);
+  EXPECT_NE(slurp(dir_ / "one/estimates.csv").find(",plugin_m,"), std::string::npos);
+
+  // replay --config: the same estimators on the stored log.
+  const Outcome replay = run("replay " + (dir_ / "one/log.csv").string() + " --config " + (dir_ / "base.yaml").string());
+  ASSERT_EQ(replay.code, 0) << replay.err;
+  EXPECT_NE(replay.out.find(fmt::format("  {:<31} {:8.3f} m", "yours", standard)), std::string::npos) << replay.out;
+
+  // A batch: the run whose estimator fails is recorded with the estimator and the readout; the other goes on.
+  write("failing.yaml", shortScenario() + "estimators:\n  external:\n    flaky: {command: [/usr/bin/python3, fails.py], "
+                        "options: {fail_at: 0}}\n");
+  write("batch.yaml", "base: failing.yaml\nmatrix:\n  - {name: fail, key: estimators.external.flaky.options.fail_at, values: [0, 3]}\n"
+                      "table: {rows: fail, columns: fail}\n");
+  const Outcome batch = run("batch " + (dir_ / "batch.yaml").string() + " --out " + (dir_ / "runs").string());
+  EXPECT_EQ(batch.code, 1) << batch.err;
+  std::istringstream records(slurp(dir_ / "runs/runs.jsonl"));
+  std::map<std::string, nlohmann::json> by_fail;
+  for (std::string line; std::getline(records, line);) {
+    const nlohmann::json r = nlohmann::json::parse(line);
+    by_fail[r["labels"]["fail"].get<std::string>()] = r;
+  }
+  ASSERT_EQ(by_fail.size(), 2u);
+  EXPECT_EQ(by_fail["0"]["status"], "ok");
+  EXPECT_EQ(by_fail["3"]["status"], "failed");
+  EXPECT_NE(by_fail["3"]["error"].get<std::string>().find("estimator 'flaky', readout 3 "), std::string::npos)
+      << by_fail["3"]["error"];
+  EXPECT_NE(by_fail["3"]["error"].get<std::string>().find("failing as told"), std::string::npos);
+
+  // tune sets its options; best.yaml names the program, so a replay takes it as it is.
+  write("lit.yaml", "base: base.yaml\nmatrix:\n  - {name: lighting, key: module.lighting, values: [leds, no_leds]}\n"
+                    "table: {rows: lighting, columns: lighting}\n");
+  ASSERT_EQ(run("batch " + (dir_ / "lit.yaml").string() + " --out " + (dir_ / "lit").string()).code, 0);
+  const fs::path tune = write("tune.yaml", "runs: lit\nestimator: yours\nestimators:\n  external:\n    yours: {command: "
+                                               "[/usr/bin/python3, " + test::sourcePath("examples/python/standard.py") +
+                                               "], options: {range_scale: 1.07}}\n" +
+                                               "parameters:\n  - {key: range_scale, grid: [0.9, 1.07]}\nfolds: {by: lighting}\n");
+  const Outcome tuned = run("tune " + tune.string() + " --out " + (dir_ / "tuned").string());
+  ASSERT_EQ(tuned.code, 0) << tuned.err;
+  const std::string best = slurp(dir_ / "tuned/best.yaml");
+  EXPECT_NE(best.find("standard.py"), std::string::npos) << best;
+  EXPECT_NE(best.find("range_scale: 1.07"), std::string::npos) << best;  // the module's own calibration wins
+  const Outcome again = run("replay " + (dir_ / "one/log.csv").string() + " --config " + (dir_ / "tuned/best.yaml").string());
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find(fmt::format("  {:<31} {:8.3f} m", "yours", standard)), std::string::npos) << again.out;
+
+  // Bad names: a built-in's, or one no file can carry.
+  write("clash.yaml", shortScenario() + "estimators:\n  external:\n    kalman_raw: {command: [x]}\n    Bad-Name: {plugin: x.so}\n"
+                      "    both: {command: [x], plugin: x.so}\n");
+  const Outcome clash = run("run " + (dir_ / "clash.yaml").string() + " --out " + (dir_ / "clash").string());
+  EXPECT_EQ(clash.code, 2);
+  for (const char* e : {"estimators.external.kalman_raw: a built-in estimator's name",
+                        "estimators.external.Bad-Name: expected a name of lower-case letters",
+                        "estimators.external.both.plugin: expected either command"}) {
+    EXPECT_NE(clash.err.find(e), std::string::npos) << e << "\n" << clash.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "clash"));
+}
+
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
   const Outcome o = run("config " + test::sourcePath("configs/floor_leds.yaml"));
   ASSERT_EQ(o.code, 0) << o.err;
