@@ -27,6 +27,9 @@ find_package(fmt REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(NLopt REQUIRED)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(TUNNELSIM_SANITIZE)
   # Any undefined behaviour is an error, not a warning that scrolls by.
@@ -45,6 +48,31 @@ add_subdirectory(render)
 add_subdirectory(sim)
 add_subdirectory(tools)
 add_subdirectory(examples)
+
+# cmake --install: the CLI in bin/, what it reads in share/tunnelsim/ (scenes, configs, the plot
+# helpers it finds beside itself, the examples, the GLSL sources it carries compiled in), the
+# docs; estimator/CMakeLists.txt adds the CMake package. CPack makes it a Debian package.
+install(TARGETS tunnelsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(share_dir ${CMAKE_INSTALL_DATADIR}/tunnelsim)
+install(DIRECTORY scenes configs examples DESTINATION ${share_dir})
+install(PROGRAMS tools/plot_run tools/plot_batch tools/plot_tune DESTINATION ${share_dir}/tools)
+install(FILES tools/plotting.py DESTINATION ${share_dir}/tools)
+install(DIRECTORY render/shaders/ DESTINATION ${share_dir}/shaders FILES_MATCHING PATTERN "*.glsl" PATTERN "*.vert" PATTERN "*.frag")
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME tunnelsim)
+set(CPACK_PACKAGE_VENDOR "TunnelSim")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Optical-flow odometry in dark tunnels, simulated: renderer, PX4Flow emulator, estimators")
+set(CPACK_PACKAGE_CONTACT "TunnelSim developers <tunnelsim@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)              # its libraries' packages, from dpkg-shlibdeps
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3")          # the plot helpers' and the examples' interpreter
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, libfmt-dev")  # plots; find_package(TunnelSim)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+include(CPack)
 
 if(TUNNELSIM_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -68,7 +68,6 @@ add_test(NAME CrashResume.KilledFullAndReadOnlyBatchesResumeByteIdentical
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/crash_resume_test)
 set_tests_properties(CrashResume.KilledFullAndReadOnlyBatchesResumeByteIdentical PROPERTIES LABELS "long;crash" TIMEOUT 1800)
 
-# Every command the README shows, run on the shipped configs cut to 0.3 m runs.
 # The estimators as flight code: Cortex-M4F and M7, float and double, under QEMU, against the
 # host build on stored logs (about a minute: five small builds and a few QEMU runs).
 add_test(NAME Flight.CortexMBuildsMatchTheHostOnStoredLogs
@@ -105,7 +104,17 @@ set_tests_properties(Docs.YourTunnelStepByStep PROPERTIES TIMEOUT 900)
 add_test(NAME Layers.OnlyWhatDrawsIncludesGl
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/gl_reach_test --build ${CMAKE_BINARY_DIR})
 
+# Every command the README shows, run on the shipped configs cut to 0.3 m runs.
 add_test(NAME ReadmeCommands
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_commands_test
           --cli $<TARGET_FILE:tunnelsim> --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(ReadmeCommands PROPERTIES TIMEOUT 900)
+
+# The Debian package unpacked into a scratch root and run there, the CI recipe's check, and a
+# find_package(TunnelSim) consumer. Not in a sanitizer build: its package's static library would
+# need the sanitizers' runtime in every consumer.
+if(NOT TUNNELSIM_SANITIZE)
+  add_test(NAME Package.TheDebianPackageRunsFromAScratchRootAndFindPackageBuildsAConsumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/package_test ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Package.TheDebianPackageRunsFromAScratchRootAndFindPackageBuildsAConsumer PROPERTIES TIMEOUT 600)
+endif()

@@ -23,6 +23,7 @@
 #include "sim/module/px4flow.hpp"
 #include "sim/module/px4flow_i2c.hpp"
 #include "sim/random.hpp"
+#include "tools/helper_process.hpp"
 
 namespace tunnelsim::tools {
 namespace {
@@ -289,7 +290,7 @@ struct WalkLog {
 estimator::EstimatorsOptions withExamples() {
   estimator::EstimatorsOptions o;
   o.external["pipe_cpp"].command = {TUNNELSIM_STANDARD_PIPE};
-  o.external["pipe_python"].command = {"/usr/bin/python3", std::string(TUNNELSIM_SOURCE_DIR) + "/examples/python/standard.py"};
+  o.external["pipe_python"].command = {"/usr/bin/python3", cli::projectFile("examples/python/standard.py")};
   o.external["plugin"].plugin = TUNNELSIM_STANDARD_PLUGIN;
   return o;
 }
@@ -400,7 +401,7 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   dark.module.lighting = sim::LightingPreset::NoLeds;
   sim::ScenarioConfig unlit = dark;
   unlit.scene.lamps.spacing_m = 0.0;
-  const sim::ScenarioConfig sewer = sim::loadScenario(std::string(TUNNELSIM_SOURCE_DIR) + "/configs/dtss_flight.yaml");
+  const sim::ScenarioConfig sewer = sim::loadScenario(cli::projectFile("configs/dtss_flight.yaml"));
   auto facing = [&](sim::Facing f) {
     sim::ScenarioConfig c = sewer;
     c.trajectory.facing = f;

@@ -67,10 +67,20 @@ HelperExit runHelper(const std::vector<std::string>& argv, const std::atomic<boo
   }
 }
 
+std::string projectFile(const std::string& relative) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = self.parent_path().parent_path() / "share" / "tunnelsim" / relative;
+    if (std::filesystem::exists(installed, ec)) return installed.string();
+  }
+  return (std::filesystem::path(TUNNELSIM_SOURCE_DIR) / relative).string();
+}
+
 std::string runPlotHelper(const std::string& name, const std::vector<std::string>& args,
                           const std::atomic<bool>* stop) {
   constexpr const char* kPython = "/usr/bin/python3";  // Debian's: python3-matplotlib is its
-  const std::string script = (std::filesystem::path(TUNNELSIM_SOURCE_DIR) / "tools" / name).string();
+  const std::string script = projectFile("tools/" + name);
   std::vector<std::string> argv{kPython, script};
   argv.insert(argv.end(), args.begin(), args.end());
   const HelperExit done = runHelper(argv, stop);

@@ -19,6 +19,11 @@ struct HelperExit {
 /// SIGTERM (then SIGKILL after a second) and the result is Stopped.
 HelperExit runHelper(const std::vector<std::string>& argv, const std::atomic<bool>* stop = nullptr);
 
+/// A file the project ships (tools/plot_run, configs/dtss_flight.yaml, ...): where an installed
+/// tunnelsim keeps it (<prefix>/share/tunnelsim/, found from the running program's own path), or
+/// else in the source tree this program was built from.
+std::string projectFile(const std::string& relative);
+
 /// One of the project's Python helpers (tools/NAME) on Debian's interpreter, which has
 /// python3-matplotlib: "" when it ran, else a warning for a dependency that is missing; throws
 /// OutputError (exit 3: it could not write) or std::runtime_error (it failed or was killed).
