@@ -225,7 +225,9 @@ TEST_F(Cli, TheUsersOwnEstimatorRunsThroughRunBatchReplayAndTune) {
   // replay --config: the same estimators on the stored log.
   const Outcome replay = run("replay " + (dir_ / "one/log.csv").string() + " --config " + (dir_ / "base.yaml").string());
   ASSERT_EQ(replay.code, 0) << replay.err;
-  EXPECT_NE(replay.out.find(fmt::format("  {:<31} {:8.3f} m", "yours", standard)), std::string::npos) << replay.out;
+  for (const char* name : {"yours", "plugin"}) {
+    EXPECT_NE(replay.out.find(fmt::format("  {:<31} {:8.3f} m", name, standard)), std::string::npos) << replay.out;
+  }
 
   // A batch: the run whose estimator fails is recorded with the estimator and the readout; the other goes on.
   write("failing.yaml", shortScenario() + "estimators:\n  external:\n    flaky: {command: [/usr/bin/python3, fails.py], "
@@ -263,6 +265,14 @@ TEST_F(Cli, TheUsersOwnEstimatorRunsThroughRunBatchReplayAndTune) {
   const Outcome again = run("replay " + (dir_ / "one/log.csv").string() + " --config " + (dir_ / "tuned/best.yaml").string());
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.out.find(fmt::format("  {:<31} {:8.3f} m", "yours", standard)), std::string::npos) << again.out;
+  // The plug-in tunes the same way.
+  const fs::path tune_plugin = write("tune_plugin.yaml", fmt::format("runs: lit\nestimator: plugin\nestimators:\n  external:\n"
+                                                                     "    plugin: {{plugin: {}, options: {{range_offset_cm: -100}}}}\n"
+                                                                     "parameters:\n  - {{key: range_offset_cm, grid: [-100, -60]}}\n",
+                                                                     TUNNELSIM_STANDARD_PLUGIN));
+  const Outcome plugin_tuned = run("tune " + tune_plugin.string() + " --out " + (dir_ / "tuned_plugin").string());
+  ASSERT_EQ(plugin_tuned.code, 0) << plugin_tuned.err;
+  EXPECT_NE(slurp(dir_ / "tuned_plugin/best.yaml").find("standard_plugin.so"), std::string::npos);
 
   // Bad names: a built-in's, or one no file can carry.
   write("clash.yaml", shortScenario() + "estimators:\n  external:\n    kalman_raw: {command: [x]}\n    Bad-Name: {plugin: x.so}\n"
