@@ -17,6 +17,7 @@
 #include "sim/experiments/check.hpp"
 #include "sim/config/scenario_yaml.hpp"
 #include "sim/experiments/fit.hpp"
+#include "estimator/ulog.hpp"
 
 namespace tunnelsim::fuzz {
 
@@ -59,6 +60,21 @@ inline void logTarget(const uint8_t* data, size_t size) {
   });
 }
 
+/// A ULog file, every topic's every field read back.
+inline void ulogTarget(const uint8_t* data, size_t size) {
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  expectOnlyInputErrors([&] {
+    const estimator::ULogFile file = estimator::readULog(bytes, "fuzz.ulg");
+    for (const estimator::ULogTopic& t : file.topics) {
+      for (size_t k = 0; k < t.samples.size(); ++k) {
+        for (const estimator::ULogField& f : t.format->fields) {
+          if (t.has(f.name)) t.value(k, f.name);
+        }
+      }
+    }
+  });
+}
+
 /// A mesh through assimp: the first byte picks the format.
 inline void meshTarget(const uint8_t* data, size_t size) {
   if (size == 0) return;
@@ -78,6 +94,7 @@ inline const std::map<std::string, Target>& targets() {
   static const std::map<std::string, Target> all = {{"fuzz_scenario", scenarioTarget},
                                                     {"fuzz_scene", sceneTarget},
                                                     {"fuzz_batch", batchTarget},
+                                                    {"fuzz_ulog", ulogTarget},
                                                     {"fuzz_log", logTarget},
                                                     {"fuzz_mesh", meshTarget}};
   return all;
