@@ -108,6 +108,7 @@ void requireSameReads(const SensorLog& own, const std::vector<SensorLog>& extra)
 SensorLog mergeByQuality(const SensorLog& own, const std::vector<SensorLog>& extra) {
   requireSameReads(own, extra);
   std::vector<int> last_range(extra.size() + 1, 0);
+  std::vector<Real> last_range_m(extra.size() + 1, 0);
   SensorLog merged;
   merged.reserve(own.size());
   for (size_t k = 0; k < own.size(); ++k) {
@@ -115,11 +116,13 @@ SensorLog mergeByQuality(const SensorLog& own, const std::vector<SensorLog>& ext
     for (size_t s = 0; s <= extra.size(); ++s) {
       const Readout& r = s == 0 ? own[k] : extra[s - 1][k];
       if (r.range_raw_cm > 0) last_range[s] = r.range_raw_cm;
+      if (r.range_m > 0) last_range_m[s] = r.range_m;
       const Readout& b = best == 0 ? own[k] : extra[best - 1][k];
       if (r.quality > b.quality) best = s;
     }
     Readout row = best == 0 ? own[k] : extra[best - 1][k];
     row.range_raw_cm = last_range[best];
+    row.range_m = last_range_m[best];
     row.imu_samples = own[k].imu_samples;
     row.imu_dv_x_mps = own[k].imu_dv_x_mps, row.imu_dv_y_mps = own[k].imu_dv_y_mps, row.imu_dv_z_mps = own[k].imu_dv_z_mps;
     merged.push_back(row);

@@ -21,6 +21,7 @@ Real Measurement::angleRad(const Readout& r) const {
 }
 
 Real Measurement::updateRange(const Readout& r) {
+  if (r.range_m > 0) return range_m_ = r.range_m;  // an autopilot's, calibrated already
   // 0 is the Lidar Lite's "no return"; a raw value the calibration maps to no range at all
   // (below 93 cm raw) can only be a fault. Either way the last good range stands.
   const Real range_m = (options_.range_scale * r.range_raw_cm + options_.range_offset_cm) / Real(100);

@@ -26,8 +26,8 @@ class Measurement {
  public:
   explicit Measurement(MeasurementOptions options = {}) : options_(options) {}
   Real angleRad(const Readout& r) const;
-  /// Range in metres from this readout's lidar value; a zero (no return) or a value that
-  /// calibrates to no positive range keeps the last one.
+  /// Range in metres from this readout's lidar value (an autopilot's calibrated range_m as it
+  /// is); a zero (no return) or a value that calibrates to no positive range keeps the last one.
   Real updateRange(const Readout& r);
   const MeasurementOptions& options() const { return options_; }
 

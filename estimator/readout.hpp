@@ -49,6 +49,9 @@ struct Readout {
   Real gyro_temperature_degc = 0;
   int quality = 0;                          ///< 0..255, mean over valid frames
   int range_raw_cm = 0;                     ///< Lidar Lite raw reading, 0 = no return
+  /// A range an autopilot logged, already in metres and calibrated: used as it is, in place of
+  /// the raw reading and the module's calibration (0: none in this row).
+  Real range_m = 0;
   /// The Teensy's accelerometer: samples summed since the previous row (0: none, or a log
   /// written without the imu_* columns), and their sum × sample period, i.e. the velocity
   /// increment Σ f·Δt of the specific force f in the camera frame (m/s; gravity included).

@@ -95,6 +95,7 @@ class ULogSample {
   ULogSample& u8(uint8_t v) { return raw(&v, 1); }
   ULogSample& i8(int8_t v) { return raw(&v, 1); }
   ULogSample& u16(uint16_t v) { return raw(&v, 2); }
+  ULogSample& i16(int16_t v) { return raw(&v, 2); }
   ULogSample& u32(uint32_t v) { return raw(&v, 4); }
   ULogSample& i32(int32_t v) { return raw(&v, 4); }
   ULogSample& u64(uint64_t v) { return raw(&v, 8); }

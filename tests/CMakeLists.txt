@@ -14,7 +14,8 @@ tunnelsim_test(estimator_tests
   estimator/test_estimators_beyond.cpp
   estimator/test_sensor_log.cpp
   estimator/test_external.cpp
-  estimator/test_ulog.cpp)
+  estimator/test_ulog.cpp
+  estimator/test_autopilot_log.cpp)
 # The worked examples of the user's own estimator, run against the built-ins.
 target_compile_definitions(estimator_tests PRIVATE
   TUNNELSIM_STANDARD_PIPE="$<TARGET_FILE:standard_pipe>"

@@ -8,6 +8,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 
+#include "estimator/autopilot_log.hpp"
 #include "estimator/estimators.hpp"
 #include "estimator/sensor_log.hpp"
 #include "render/scene_export.hpp"
@@ -184,7 +185,7 @@ Subcommand addReplay(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* replay = app.add_subcommand("replay", "Run the estimators on a log.csv (simulated or recorded)");
-  replay->add_option("log", o->log, "log.csv")->required();
+  replay->add_option("log", o->log, "log.csv, or a PX4 ULog (.ulg), told apart by content")->required();
   replay->add_option("--truth", o->truth, "truth.csv to score against");
   replay->add_option("--sensor", o->sensors,
                      "an extra sensor's log (a run's log_<name>.csv), fused with the module's own; repeat for each, "
@@ -194,7 +195,8 @@ Subcommand addReplay(CLI::App& app) {
                    "drop rows with values the module cannot write (counted on stderr) instead of failing");
   return {replay, [o] {
             estimator::LogReadReport read;
-            const estimator::SensorLog log = estimator::readLogFile(o->log, {o->skip_bad_rows}, &read);
+            // A ULog or a module CSV, by content; a ULog's own ground truth scores it when no --truth is given.
+            const estimator::SensorLog log = estimator::readAnyLogFile(o->log, {o->skip_bad_rows}, &read);
             std::vector<estimator::SensorLog> extra;
             for (const std::string& path : o->sensors) extra.push_back(estimator::readLogFile(path, {o->skip_bad_rows}, &read));
             if (read.skipped_rows > 0) {
@@ -206,6 +208,7 @@ Subcommand addReplay(CLI::App& app) {
             const auto tracks = estimator::runEstimators(options, log, extra);
             std::optional<estimator::ReferenceTrack> reference;
             if (!o->truth.empty()) reference = estimator::readReferenceFile(o->truth);
+            else if (estimator::isULogFile(o->log)) reference = estimator::groundTruthFromULog(estimator::readULogFile(o->log));
             fmt::print("{} readouts from {}\n", log.size(), o->log);
             for (const auto& [name, track] : tracks) {
               if (reference) {

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "estimator/ulog.hpp"
 #include "support.hpp"
 
 namespace tunnelsim {
@@ -285,6 +286,35 @@ TEST_F(Cli, TheUsersOwnEstimatorRunsThroughRunBatchReplayAndTune) {
     EXPECT_NE(clash.err.find(e), std::string::npos) << e << "\n" << clash.err;
   }
   EXPECT_FALSE(fs::exists(dir_ / "clash"));
+}
+
+TEST_F(Cli, ReplayTakesAPx4ULogByItsContentAndScoresItAgainstItsGroundTruth) {
+  std::ostringstream out;
+  estimator::ULogWriter w(out, 0);
+  w.format("sensor_optical_flow:uint64_t timestamp;float[2] pixel_flow;float[3] delta_angle;uint32_t integration_timespan_us;"
+           "uint8_t quality;uint8_t[3] _padding0");
+  w.format("distance_sensor:uint64_t timestamp;float min_distance;float max_distance;float current_distance");
+  w.format("vehicle_local_position_groundtruth:uint64_t timestamp;float x;float y;float z");
+  const uint16_t flow = w.subscribe("sensor_optical_flow"), range = w.subscribe("distance_sensor");
+  const uint16_t truth = w.subscribe("vehicle_local_position_groundtruth");
+  for (int k = 1; k <= 20; ++k) {
+    const uint64_t t = 100000 * k;
+    w.data(range, estimator::ULogSample().u64(t).f32(0.05f).f32(40).f32(2.0f).bytes());
+    w.data(flow, estimator::ULogSample().u64(t).f32(0.025f).f32(0).f32(0).f32(0).f32(0).u32(100000).u8(200).bytes());
+    w.data(truth, estimator::ULogSample().u64(t).f32(0.05f * k).f32(0).f32(0).bytes());
+  }
+  // Named .csv on purpose: the content decides.
+  const fs::path log = write("flight.csv", out.str());
+  const Outcome o = run("replay " + log.string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("20 readouts from"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("standard"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("error"), std::string::npos) << o.out;  // scored against the log's own ground truth
+  const fs::path cut = write("cut.ulg", out.str().substr(0, out.str().size() - 5));
+  const Outcome bad = run("replay " + cut.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("cut.ulg: offset "), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("truncated"), std::string::npos) << bad.err;
 }
 
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {

@@ -1,0 +1,34 @@
+#pragma once
+// An autopilot's flight log as the estimators' input: PX4's ULog topics mapped onto the
+// readouts the module's own log holds (docs/autopilot_logs.md lists every field).
+//   flow   sensor_optical_flow (PX4 1.14 on), or optical_flow (before): integrated flow and gyro
+//          (rad), integration timespan, quality; one readout per sample, at its timestamp
+//   range  distance_sensor: current_distance (m, calibrated) where min <= it <= max and its
+//          signal quality is not 0; the latest sample at or before the readout, else the
+//          flow topic's own distance. Used as it is (Readout::range_m): no module calibration.
+//   accel  sensor_combined: accelerometer_m_s2 × accelerometer_integral_dt summed over each
+//          readout's interval, the body frame (FRD) taken as the camera frame of a sensor
+//          looking down with its x forward
+//   truth  vehicle_local_position_groundtruth, else nothing: its path length over time
+
+#include <optional>
+#include <string>
+
+#include "estimator/score.hpp"
+#include "estimator/sensor_log.hpp"
+#include "estimator/ulog.hpp"
+
+namespace tunnelsim::estimator {
+
+/// The readouts of a ULog's flow topic; throws LogError naming the file when it has none.
+SensorLog fromULog(const ULogFile& file);
+/// Ground truth a ULog carries (vehicle_local_position_groundtruth), as a path length.
+std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file);
+
+/// A log `replay` and `tune` take, chosen by its content, not its name: a ULog, or else a
+/// module's CSV (readLogFile).
+SensorLog readAnyLogFile(const std::string& path, LogReadOptions options = {}, LogReadReport* report = nullptr);
+/// Whether the file at `path` is a ULog.
+bool isULogFile(const std::string& path);
+
+}  // namespace tunnelsim::estimator
