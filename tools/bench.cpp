@@ -11,7 +11,9 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+#include <sstream>
 
+#include "estimator/autopilot_log.hpp"
 #include "estimator/estimators.hpp"
 #include "estimator/score.hpp"
 #include "sim/config/scenario_yaml.hpp"
@@ -319,6 +321,30 @@ void BM_EstimatorUpdate(benchmark::State& state, const std::string& name) {
   state.SetItemsProcessed(state.iterations());
 }
 
+/// A PX4 ULog of a flow sensor at 400 Hz for 100 s (40,000 sensor_optical_flow samples in
+/// PX4's fields), read: the container alone, and on to readouts. bytes/s is the file's size.
+void BM_ULogRead(benchmark::State& state, bool to_readouts) {
+  std::ostringstream out;
+  estimator::ULogWriter w(out, 0);
+  w.format("sensor_optical_flow:uint64_t timestamp;uint64_t timestamp_sample;uint32_t device_id;float[2] pixel_flow;"
+           "float[3] delta_angle;float distance_m;uint32_t integration_timespan_us;uint32_t error_count;"
+           "float max_flow_rate;float min_ground_distance;float max_ground_distance;bool delta_angle_available;"
+           "bool distance_available;uint8_t quality;uint8_t mode;uint8_t[4] _padding0");
+  const uint16_t id = w.subscribe("sensor_optical_flow");
+  for (int k = 1; k <= 40000; ++k) {
+    const uint64_t t = 2500ull * k;
+    w.data(id, estimator::ULogSample().u64(t).u64(t).u32(1).f32(0.01f).f32(0).f32(0).f32(0).f32(0).f32(1.5f).u32(2500)
+                   .u32(0).f32(7.4f).f32(0.08f).f32(30).u8(1).u8(1).u8(200).u8(0).bytes());
+  }
+  const std::string bytes = out.str();
+  for (auto _ : state) {
+    const estimator::ULogFile file = estimator::readULog(bytes, "bench.ulg");
+    if (to_readouts) benchmark::DoNotOptimize(estimator::fromULog(file).size());
+    else benchmark::DoNotOptimize(file.topics.size());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes.size()));
+}
+
 /// What `tune` does per setting and run: a fresh estimator over a whole 1,000-readout log,
 /// scored against its truth. items/s is estimator evaluations a second.
 void BM_TuneEvaluation(benchmark::State& state, const std::string& name) {
@@ -449,6 +475,8 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("sim/pmw3901_frame", BM_Pmw3901Frame)->Unit(benchmark::kMicrosecond);
   RegisterBenchmark("sim/integral_accumulator", BM_IntegralAccumulator);
   RegisterBenchmark("estimator/prediction_update", BM_PredictionEstimator);
+  RegisterBenchmark("estimator/ulog_read_container", BM_ULogRead, false)->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("estimator/ulog_read_to_readouts", BM_ULogRead, true)->Unit(benchmark::kMillisecond);
   for (const char* name : {"standard", "hold_last", "imu_prediction", "kalman", "plugin", "pipe_cpp", "pipe_python"}) {
     RegisterBenchmark(fmt::format("estimator/{}_update", name).c_str(), BM_EstimatorUpdate, std::string(name));
   }
