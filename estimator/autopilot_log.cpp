@@ -131,17 +131,14 @@ std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file) {
   return track;
 }
 
-bool isULogFile(const std::string& path) {
+FlightLog readFlightLogFile(const std::string& path, LogReadOptions options, LogReadReport* report) {
   std::ifstream in(path, std::ios::binary);
   std::string head(8, '\0');
   in.read(head.data(), 8);
   head.resize(static_cast<size_t>(in.gcount()));
-  return isULog(head);
-}
-
-SensorLog readAnyLogFile(const std::string& path, LogReadOptions options, LogReadReport* report) {
-  if (isULogFile(path)) return fromULog(readULogFile(path));
-  return readLogFile(path, options, report);
+  if (!isULog(head)) return {readLogFile(path, options, report), std::nullopt};
+  const ULogFile file = readULogFile(path);
+  return {fromULog(file), groundTruthFromULog(file)};
 }
 
 }  // namespace tunnelsim::estimator

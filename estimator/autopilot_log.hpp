@@ -25,10 +25,13 @@ SensorLog fromULog(const ULogFile& file);
 /// Ground truth a ULog carries (vehicle_local_position_groundtruth), as a path length.
 std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file);
 
-/// A log `replay` and `tune` take, chosen by its content, not its name: a ULog, or else a
-/// module's CSV (readLogFile).
-SensorLog readAnyLogFile(const std::string& path, LogReadOptions options = {}, LogReadReport* report = nullptr);
-/// Whether the file at `path` is a ULog.
-bool isULogFile(const std::string& path);
+/// A flight's log and, where the log carries it, its ground truth.
+struct FlightLog {
+  SensorLog log;
+  std::optional<ReferenceTrack> truth;
+};
+/// A log `replay` takes, chosen by its content, not its name: a ULog (read once, its readouts
+/// and its ground truth), or else a module's CSV (readLogFile), which carries no truth.
+FlightLog readFlightLogFile(const std::string& path, LogReadOptions options = {}, LogReadReport* report = nullptr);
 
 }  // namespace tunnelsim::estimator

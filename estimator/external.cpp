@@ -34,21 +34,38 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Where an answer belongs, for the messages.
-std::string readoutText(const std::string& name, size_t index, int64_t t_us) {
-  return fmt::format("estimator '{}', readout {} (t_us {})", name, index + 1, t_us);
-}
+/// What both kinds share: the readouts answered so far and what they answered besides the
+/// distance. The first answer fixes how many fields every answer gives.
+class AnsweringEstimator : public ExternalEstimator {
+ public:
+  explicit AnsweringEstimator(std::string name) : name_(std::move(name)) {}
+  const ExternalAnswers& answers() const override { return answers_; }
 
-/// Records an answer's optional fields; the first answer fixes how many it gives.
-void keepAnswer(ExternalAnswers& answers, int& fields, int given, const Real* values, const std::string& where) {
-  if (fields == 0) fields = given;
-  if (given != fields) {
-    throw ExternalEstimatorError(fmt::format("{}: answered {} value(s), the first answer {}: every answer gives the "
-                                             "same fields", where, given, fields));
+ protected:
+  /// "estimator 'x', readout N (t_us T)" for the readout being answered: built for messages only.
+  std::string where(int64_t t_us) const {
+    return fmt::format("estimator '{}', readout {} (t_us {})", name_, count_ + 1, t_us);
   }
-  if (fields >= 2) answers.speed_mps.push_back(values[1]);
-  if (fields >= 3) answers.variance_m2.push_back(values[2]);
-}
+  /// Keeps one answer of `given` values and returns its distance.
+  Real answered(const Real* values, int given, int64_t t_us) {
+    if (fields_ == 0) fields_ = given;
+    if (given != fields_) {
+      throw ExternalEstimatorError(fmt::format("{}: answered {} value(s), the first answer {}: every answer gives the "
+                                               "same fields", where(t_us), given, fields_));
+    }
+    if (fields_ >= 2) answers_.speed_mps.push_back(values[1]);
+    if (fields_ >= 3) answers_.variance_m2.push_back(values[2]);
+    ++count_;
+    return values[0];
+  }
+
+  std::string name_;
+
+ private:
+  size_t count_ = 0;
+  int fields_ = 0;
+  ExternalAnswers answers_;
+};
 
 /// One answer line: the distance, optionally a speed and a variance, separated by commas or
 /// blanks, each a finite number. Returns how many it holds.
@@ -77,9 +94,10 @@ int parseAnswer(const std::string& line, Real* values, const std::string& where)
 /// A program spoken to over a socket pair (its standard input and output) and read on its
 /// standard error. A socket, unlike a pipe, lets a write to a program that died fail with EPIPE
 /// instead of raising SIGPIPE in the harness.
-class PipeEstimator final : public ExternalEstimator {
+class PipeEstimator final : public AnsweringEstimator {
  public:
-  PipeEstimator(std::string name, ExternalEstimatorOptions options) : name_(std::move(name)), options_(std::move(options)) {
+  PipeEstimator(std::string name, ExternalEstimatorOptions options)
+      : AnsweringEstimator(std::move(name)), options_(std::move(options)) {
     start();
     std::string header = externalGreeting(name_) + "\n";
     for (const auto& [key, value] : options_.options) header += fmt::format("option {} {}\n", key, value);
@@ -89,13 +107,11 @@ class PipeEstimator final : public ExternalEstimator {
   ~PipeEstimator() override { stop(); }
 
   Real update(const Readout& r) override {
-    const std::string where = readoutText(name_, count_, r.t_us);
+    const std::string where = this->where(r.t_us);
     send(logRow(r) + "\n", where);
     const std::string line = receiveLine(where);
     Real values[3] = {0, 0, 0};
-    keepAnswer(answers_, fields_, parseAnswer(line, values, where), values, where);
-    ++count_;
-    return values[0];
+    return answered(values, parseAnswer(line, values, where), r.t_us);
   }
 
   void finish() override {
@@ -112,7 +128,6 @@ class PipeEstimator final : public ExternalEstimator {
     }
   }
 
-  const ExternalAnswers& answers() const override { return answers_; }
 
  private:
   std::chrono::milliseconds timeout() const {
@@ -265,15 +280,11 @@ class PipeEstimator final : public ExternalEstimator {
     if (stderr_ >= 0) ::close(stderr_), stderr_ = -1;
   }
 
-  std::string name_;
   ExternalEstimatorOptions options_;
   pid_t pid_ = -1;
   int status_ = -1;
   int socket_ = -1, stderr_ = -1;
   std::string output_, errors_;
-  size_t count_ = 0;
-  int fields_ = 0;
-  ExternalAnswers answers_;
 };
 
 /// A loaded plug-in library's functions; the library stays loaded while any estimator uses it.
@@ -334,10 +345,10 @@ tunnelsim_readout abiReadout(const Readout& r) {
           r.quality, r.range_raw_cm, r.imu_samples, r.imu_dv_x_mps, r.imu_dv_y_mps, r.imu_dv_z_mps};
 }
 
-class PluginEstimator final : public ExternalEstimator {
+class PluginEstimator final : public AnsweringEstimator {
  public:
   PluginEstimator(std::string name, const ExternalEstimatorOptions& options)
-      : name_(std::move(name)), lib_(loadPlugin(name_, pluginPath(options))) {
+      : AnsweringEstimator(std::move(name)), lib_(loadPlugin(name_, pluginPath(options))) {
     std::vector<tunnelsim_option> list;
     for (const auto& [key, value] : options.options) list.push_back({key.c_str(), value.c_str()});
     char error[512] = "";
@@ -353,19 +364,15 @@ class PluginEstimator final : public ExternalEstimator {
     tunnelsim_estimate e{0, 0, 0, 0};
     char error[512];
     error[0] = '\0';
-    auto where = [&] { return readoutText(name_, count_, r.t_us); };  // built only for a message
     if (lib_.update(state_, &readout, &e, error, sizeof error) != 0) {
-      throw ExternalEstimatorError(fmt::format("{}: {}", where(), terminated(error)));
+      throw ExternalEstimatorError(fmt::format("{}: {}", where(r.t_us), terminated(error)));
     }
     const Real values[3] = {static_cast<Real>(e.distance_m), static_cast<Real>(e.speed_mps), static_cast<Real>(e.variance_m2)};
-    if (e.fields < 1 || e.fields > 3) throw ExternalEstimatorError(fmt::format("{}: fields {}, expected 1 to 3", where(), e.fields));
+    if (e.fields < 1 || e.fields > 3) throw ExternalEstimatorError(fmt::format("{}: fields {}, expected 1 to 3", where(r.t_us), e.fields));
     for (int i = 0; i < e.fields; ++i) {
-      if (!std::isfinite(values[i])) throw ExternalEstimatorError(fmt::format("{}: answered {}, expected a finite number", where(), values[i]));
+      if (!std::isfinite(values[i])) throw ExternalEstimatorError(fmt::format("{}: answered {}, expected a finite number", where(r.t_us), values[i]));
     }
-    // A distance alone, as every answer before it gave, leaves nothing to keep.
-    if (e.fields != fields_ || fields_ > 1) keepAnswer(answers_, fields_, e.fields, values, where());
-    ++count_;
-    return values[0];
+    return answered(values, e.fields, r.t_us);
   }
 
   void finish() override {
@@ -375,7 +382,6 @@ class PluginEstimator final : public ExternalEstimator {
     }
   }
 
-  const ExternalAnswers& answers() const override { return answers_; }
 
  private:
   static std::string terminated(char* error) {
@@ -383,12 +389,8 @@ class PluginEstimator final : public ExternalEstimator {
     return error[0] ? error : "(no message)";
   }
 
-  std::string name_;
   PluginLibrary lib_;
   void* state_ = nullptr;
-  size_t count_ = 0;
-  int fields_ = 0;
-  ExternalAnswers answers_;
 };
 
 }  // namespace

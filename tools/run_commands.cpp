@@ -196,7 +196,8 @@ Subcommand addReplay(CLI::App& app) {
   return {replay, [o] {
             estimator::LogReadReport read;
             // A ULog or a module CSV, by content; a ULog's own ground truth scores it when no --truth is given.
-            const estimator::SensorLog log = estimator::readAnyLogFile(o->log, {o->skip_bad_rows}, &read);
+            estimator::FlightLog flight = estimator::readFlightLogFile(o->log, {o->skip_bad_rows}, &read);
+            const estimator::SensorLog& log = flight.log;
             std::vector<estimator::SensorLog> extra;
             for (const std::string& path : o->sensors) extra.push_back(estimator::readLogFile(path, {o->skip_bad_rows}, &read));
             if (read.skipped_rows > 0) {
@@ -206,9 +207,8 @@ Subcommand addReplay(CLI::App& app) {
             sim::EstimatorsOptions options;
             if (!o->config.empty()) options = sim::loadEstimators(o->config);
             const auto tracks = estimator::runEstimators(options, log, extra);
-            std::optional<estimator::ReferenceTrack> reference;
+            std::optional<estimator::ReferenceTrack> reference = std::move(flight.truth);
             if (!o->truth.empty()) reference = estimator::readReferenceFile(o->truth);
-            else if (estimator::isULogFile(o->log)) reference = estimator::groundTruthFromULog(estimator::readULogFile(o->log));
             fmt::print("{} readouts from {}\n", log.size(), o->log);
             for (const auto& [name, track] : tracks) {
               if (reference) {

@@ -25,16 +25,15 @@ bool isExternal(const estimator::EstimatorsOptions& options, const std::string& 
   return options.external.count(name) > 0;
 }
 
-YAML::Node estimatorSection(const YAML::Node& estimators, const std::string& name) {
-  if (estimators[name]) return estimators[name];
-  return estimators["external"][name]["options"];
+YAML::Node estimatorSection(YAML::Node estimators, const std::string& name, bool external) {
+  return external ? estimators["external"][name]["options"] : estimators[name];
 }
 
 estimator::EstimatorsOptions tunedOptions(const TuneSpec& spec, const std::vector<std::string>& values) {
   estimator::EstimatorsOptions options;
   if (spec.base.IsMap()) readEstimators(spec.base, spec.file, options);
-  YAML::Node block;
-  YAML::Node section = isExternal(options, spec.estimator) ? block["external"][spec.estimator]["options"] : block[spec.estimator];
+  YAML::Node block(YAML::NodeType::Map);  // a node of its own, which the section below shares
+  YAML::Node section = estimatorSection(block, spec.estimator, isExternal(options, spec.estimator));
   for (size_t i = 0; i < spec.parameters.size(); ++i) section[spec.parameters[i].key] = values[i];
   readEstimators(block, spec.file + " (parameters)", options);
   return options;
@@ -165,7 +164,7 @@ std::string foldLabel(const TuneSpec& spec, const std::vector<StoredRun>& runs) 
 std::vector<std::string> baseValues(const TuneSpec& spec) {
   estimator::EstimatorsOptions options;
   if (spec.base.IsMap()) readEstimators(spec.base, spec.file, options);
-  const YAML::Node section = estimatorSection(estimatorsYaml(options), spec.estimator);
+  const YAML::Node section = estimatorSection(estimatorsYaml(options), spec.estimator, isExternal(options, spec.estimator));
   std::vector<std::string> values;
   for (const TuneParameter& p : spec.parameters) values.push_back(section[p.key].Scalar());
   return values;
@@ -297,17 +296,15 @@ std::string tuneMarkdown(const TuneSpec& spec, const TuneReport& report, const s
 }
 
 std::string bestYaml(const TuneSpec& spec, const TuneReport& report) {
-  YAML::Node root;
   const estimator::EstimatorsOptions best = tunedOptions(spec, report.best.values);
-  if (isExternal(best, spec.estimator)) {
-    // The whole entry, so that the block names the program it tunes.
-    root["estimators"]["external"][spec.estimator] = estimatorsYaml(best)["external"][spec.estimator];
-  }
-  for (size_t i = 0; i < spec.parameters.size(); ++i) {
-    YAML::Node section = isExternal(best, spec.estimator) ? root["estimators"]["external"][spec.estimator]["options"]
-                                                          : root["estimators"][spec.estimator];
-    section[spec.parameters[i].key] = YAML::Load(report.best.values[i]);
-  }
+  const bool external = isExternal(best, spec.estimator);
+  YAML::Node estimators(YAML::NodeType::Map);  // a node of its own, which the section below shares
+  // An external one's whole entry, so that the block names the program it tunes.
+  if (external) estimators["external"][spec.estimator] = estimatorsYaml(best)["external"][spec.estimator];
+  YAML::Node section = estimatorSection(estimators, spec.estimator, external);
+  for (size_t i = 0; i < spec.parameters.size(); ++i) section[spec.parameters[i].key] = YAML::Load(report.best.values[i]);
+  YAML::Node root;
+  root["estimators"] = estimators;
   YAML::Emitter out;
   out << root;
   return fmt::format("# tunnelsim tune {}: {} tuned on {} runs ({} |{}| {:.3f}; held out {:.3f}; start {:.3f}).\n"

@@ -88,9 +88,9 @@ TuneReport tune(const TuneSpec& spec, const std::vector<StoredRun>& runs, const 
 
 /// Whether `name` is one of the user's estimators (estimators.external) in `options`.
 bool isExternal(const estimator::EstimatorsOptions& options, const std::string& name);
-/// The section of an `estimators:` block that holds the options of the estimator `name`: a
-/// built-in's own section, an external one's `options`.
-YAML::Node estimatorSection(const YAML::Node& estimators, const std::string& name);
+/// The node of an `estimators:` block that holds the options of the estimator `name`: a
+/// built-in's own section, an external one's `options` (a new node is made where written).
+YAML::Node estimatorSection(YAML::Node estimators, const std::string& name, bool external);
 /// The estimators' options with the base block and then `values` applied; throws ConfigError.
 estimator::EstimatorsOptions tunedOptions(const TuneSpec& spec, const std::vector<std::string>& values);
 /// One run's value (spec.value) for the estimator under `options`.

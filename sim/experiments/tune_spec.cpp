@@ -126,14 +126,15 @@ TuneSpec loadTuneUnchecked(const std::string& path) {
     throw ConfigError(p.issues);
   }
   spec.estimator = root["estimator"].as<std::string>();
-  const YAML::Node known = estimatorSection(estimatorsYaml(base), spec.estimator);
+  const bool external = isExternal(base, spec.estimator);
+  const YAML::Node known = estimatorSection(estimatorsYaml(base), spec.estimator, external);
   const YAML::Node params = root["parameters"];
   if (!params || !params.IsSequence() || params.size() == 0) {
     p.add(params ? params : root, "parameters", "expected a non-empty list of parameters");
   } else {
     size_t grid = 1;
     for (size_t i = 0; i < params.size(); ++i) {
-      spec.parameters.push_back(parseParameter(params[i], i, known, isExternal(base, spec.estimator), p));
+      spec.parameters.push_back(parseParameter(params[i], i, known, external, p));
       grid *= std::max<size_t>(1, spec.parameters.back().grid.size());
     }
     if (grid > kMaxGrid) p.add(params, "parameters", fmt::format("the grid has {} settings, more than {}: fewer grid values", grid, kMaxGrid));
