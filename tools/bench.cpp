@@ -297,25 +297,26 @@ estimator::EstimatorsOptions withExamples() {
   return o;
 }
 
-/// An estimator of withExamples(), or null with the benchmark skipped when its example is not
-/// where the build put it (an installed tunnelsim).
-std::unique_ptr<estimator::Estimator> benchEstimator(benchmark::State& state, const std::string& name) {
-  const estimator::EstimatorsOptions o = withExamples();
+/// withExamples(), or nothing with the benchmark skipped when `name`'s example is not where the
+/// build put it (an installed tunnelsim). Made once per benchmark: it looks for files.
+std::optional<estimator::EstimatorsOptions> benchOptions(benchmark::State& state, const std::string& name) {
+  estimator::EstimatorsOptions o = withExamples();
   if (const auto e = o.external.find(name); e != o.external.end()) {
     const std::string file = e->second.plugin.empty() ? e->second.command.back() : e->second.plugin;
     if (!std::filesystem::exists(file)) {
       state.SkipWithError(("the example is not built here: " + file).c_str());
-      return nullptr;
+      return std::nullopt;
     }
   }
-  return estimator::makeEstimator(name, o);
+  return o;
 }
 
 /// One estimator's update, readout by readout.
 void BM_EstimatorUpdate(benchmark::State& state, const std::string& name) {
   const WalkLog walk;
-  auto e = benchEstimator(state, name);
-  if (!e) return;
+  const auto options = benchOptions(state, name);
+  if (!options) return;
+  auto e = estimator::makeEstimator(name, *options);
   size_t k = 0;
   for (auto _ : state) benchmark::DoNotOptimize(e->update(walk.log[k++ % walk.log.size()]));
   state.SetItemsProcessed(state.iterations());
@@ -349,9 +350,10 @@ void BM_ULogRead(benchmark::State& state, bool to_readouts) {
 /// scored against its truth. items/s is estimator evaluations a second.
 void BM_TuneEvaluation(benchmark::State& state, const std::string& name) {
   const WalkLog walk;
+  const auto options = benchOptions(state, name);
+  if (!options) return;
   for (auto _ : state) {
-    auto e = benchEstimator(state, name);
-    if (!e) return;
+    auto e = estimator::makeEstimator(name, *options);
     benchmark::DoNotOptimize(estimator::score(estimator::runEstimator(*e, walk.log), walk.truth));
   }
   state.SetItemsProcessed(state.iterations());
