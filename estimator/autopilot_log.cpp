@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 
@@ -10,76 +11,32 @@ namespace tunnelsim::estimator {
 
 namespace {
 
-/// A field of sample k, or `otherwise` when the topic's format lacks it.
-double valueOr(const ULogTopic& t, size_t k, const std::string& field, double otherwise) {
-  return t.has(field) ? t.value(k, field) : otherwise;
-}
+/// A range reading an autopilot logged as valid: its time and metres.
+struct Range {
+  int64_t t_us;
+  double m;
+};
 
-/// The flow topic's sample k as a readout: the topic of PX4 1.14 on, or the one before it.
-Readout flowReadout(const ULogTopic& flow, size_t k) {
-  Readout r;
-  r.t_us = static_cast<int64_t>(valueOr(flow, k, "timestamp_sample", flow.value(k, "timestamp")));
-  if (flow.name == "sensor_optical_flow") {
-    r.pixel_flow_x_integral_rad = flow.value(k, "pixel_flow[0]");
-    r.pixel_flow_y_integral_rad = flow.value(k, "pixel_flow[1]");
-    if (valueOr(flow, k, "delta_angle_available", 1) != 0) {
-      r.gyro_x_rate_integral_rad = valueOr(flow, k, "delta_angle[0]", 0);
-      r.gyro_y_rate_integral_rad = valueOr(flow, k, "delta_angle[1]", 0);
-      r.gyro_z_rate_integral_rad = valueOr(flow, k, "delta_angle[2]", 0);
-    }
-    r.integration_timespan_us = static_cast<uint32_t>(flow.value(k, "integration_timespan_us"));
-    if (valueOr(flow, k, "distance_available", 0) != 0) r.range_m = valueOr(flow, k, "distance_m", 0);
-  } else {
-    r.pixel_flow_x_integral_rad = flow.value(k, "pixel_flow_x_integral");
-    r.pixel_flow_y_integral_rad = flow.value(k, "pixel_flow_y_integral");
-    r.gyro_x_rate_integral_rad = valueOr(flow, k, "gyro_x_rate_integral", 0);
-    r.gyro_y_rate_integral_rad = valueOr(flow, k, "gyro_y_rate_integral", 0);
-    r.gyro_z_rate_integral_rad = valueOr(flow, k, "gyro_z_rate_integral", 0);
-    r.integration_timespan_us = static_cast<uint32_t>(flow.value(k, "integration_timespan"));
-    r.frame_count_since_last_readout = static_cast<uint16_t>(valueOr(flow, k, "frame_count_since_last_readout", 0));
-    r.gyro_temperature_degc = valueOr(flow, k, "gyro_temperature", 0) / 100.0;
-    r.range_m = std::max(0.0, valueOr(flow, k, "ground_distance_m", 0));
-  }
-  r.quality = static_cast<int>(flow.value(k, "quality"));
-  return r;
-}
-
-/// distance_sensor's valid ranges in time order: (t_us, metres).
-std::vector<std::pair<int64_t, double>> validRanges(const ULogTopic& d) {
-  std::vector<std::pair<int64_t, double>> ranges;
-  for (size_t k = 0; k < d.samples.size(); ++k) {
-    const double r = d.value(k, "current_distance");
-    const bool within = r >= valueOr(d, k, "min_distance", 0) && r <= valueOr(d, k, "max_distance", INFINITY);
-    if (within && r > 0 && valueOr(d, k, "signal_quality", -1) != 0) ranges.emplace_back(int64_t(d.value(k, "timestamp")), r);
-  }
-  std::stable_sort(ranges.begin(), ranges.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  return ranges;
-}
+/// An accelerometer sample: its time and its velocity increment (m/s, body frame).
+struct Increment {
+  int64_t t_us;
+  double dv[3];
+};
 
 /// Each row gets the latest valid range at or before it (rows in time order).
-void matchRanges(SensorLog& log, const std::vector<std::pair<int64_t, double>>& ranges) {
+void matchRanges(SensorLog& log, std::vector<Range> ranges) {
+  std::stable_sort(ranges.begin(), ranges.end(), [](const Range& a, const Range& b) { return a.t_us < b.t_us; });
   size_t next = 0;
   double latest = 0;
   for (Readout& r : log) {
-    while (next < ranges.size() && ranges[next].first <= r.t_us) latest = ranges[next++].second;
+    while (next < ranges.size() && ranges[next].t_us <= r.t_us) latest = ranges[next++].m;
     if (latest > 0) r.range_m = latest;
   }
 }
 
-/// The accelerometer's samples summed over each row's interval (the previous row's time, its own].
-void matchAccelerometer(SensorLog& log, const ULogTopic& imu) {
-  struct Sample {
-    int64_t t_us;
-    double dv[3];
-  };
-  std::vector<Sample> samples;
-  for (size_t k = 0; k < imu.samples.size(); ++k) {
-    const double dt_s = valueOr(imu, k, "accelerometer_integral_dt", 0) * 1e-6;
-    const int64_t t = int64_t(imu.value(k, "timestamp")) + int64_t(valueOr(imu, k, "accelerometer_timestamp_relative", 0));
-    samples.push_back({t, {imu.value(k, "accelerometer_m_s2[0]") * dt_s, imu.value(k, "accelerometer_m_s2[1]") * dt_s,
-                           imu.value(k, "accelerometer_m_s2[2]") * dt_s}});
-  }
-  std::stable_sort(samples.begin(), samples.end(), [](const Sample& a, const Sample& b) { return a.t_us < b.t_us; });
+/// The accelerometer's increments summed over each row's interval (the previous row's time, its own].
+void matchAccelerometer(SensorLog& log, std::vector<Increment> samples) {
+  std::stable_sort(samples.begin(), samples.end(), [](const Increment& a, const Increment& b) { return a.t_us < b.t_us; });
   size_t next = 0;
   for (size_t i = 0; i < log.size(); ++i) {
     Readout& r = log[i];
@@ -93,6 +50,185 @@ void matchAccelerometer(SensorLog& log, const ULogTopic& imu) {
   }
 }
 
+/// Rows must come in time order: the estimators integrate over the intervals between them.
+void append(SensorLog& log, const Readout& r, const std::string& what, size_t k) {
+  if (!log.empty() && r.t_us <= log.back().t_us) {
+    throw LogError(fmt::format("{} {}: timestamp {} is not after the previous {}", what, k + 1, r.t_us, log.back().t_us));
+  }
+  log.push_back(r);
+}
+
+// ---- PX4 ULog ----
+
+/// A topic's field resolved once, or absent from this firmware's format.
+std::optional<PackedField> optional(const ULogTopic& t, const std::string& field) {
+  return t.has(field) ? std::optional(t.field(field)) : std::nullopt;
+}
+double valueOr(const ULogTopic& t, size_t k, const std::optional<PackedField>& f, double otherwise) {
+  return f ? t.value(k, *f) : otherwise;
+}
+
+/// The flow topic's fields, resolved once: PX4 1.14 on (sensor_optical_flow) or before (optical_flow).
+struct FlowFields {
+  explicit FlowFields(const ULogTopic& t) : current(t.name == "sensor_optical_flow") {
+    time = current && t.has("timestamp_sample") ? t.field("timestamp_sample") : t.field("timestamp");
+    quality = t.field("quality");
+    if (current) {
+      flow = {t.field("pixel_flow[0]"), t.field("pixel_flow[1]")};
+      gyro = {optional(t, "delta_angle[0]"), optional(t, "delta_angle[1]"), optional(t, "delta_angle[2]")};
+      gyro_available = optional(t, "delta_angle_available");
+      timespan = t.field("integration_timespan_us");
+      range = optional(t, "distance_m"), range_available = optional(t, "distance_available");
+    } else {
+      flow = {t.field("pixel_flow_x_integral"), t.field("pixel_flow_y_integral")};
+      gyro = {optional(t, "gyro_x_rate_integral"), optional(t, "gyro_y_rate_integral"), optional(t, "gyro_z_rate_integral")};
+      timespan = t.field("integration_timespan");
+      frames = optional(t, "frame_count_since_last_readout"), temperature = optional(t, "gyro_temperature");
+      range = optional(t, "ground_distance_m");
+    }
+  }
+
+  Readout readout(const ULogTopic& t, size_t k) const {
+    Readout r;
+    r.t_us = static_cast<int64_t>(t.value(k, time));
+    r.pixel_flow_x_integral_rad = t.value(k, flow[0]);
+    r.pixel_flow_y_integral_rad = t.value(k, flow[1]);
+    if (valueOr(t, k, gyro_available, 1) != 0) {
+      r.gyro_x_rate_integral_rad = valueOr(t, k, gyro[0], 0);
+      r.gyro_y_rate_integral_rad = valueOr(t, k, gyro[1], 0);
+      r.gyro_z_rate_integral_rad = valueOr(t, k, gyro[2], 0);
+    }
+    r.integration_timespan_us = static_cast<uint32_t>(t.value(k, timespan));
+    r.frame_count_since_last_readout = static_cast<uint16_t>(valueOr(t, k, frames, 0));
+    r.gyro_temperature_degc = valueOr(t, k, temperature, 0) / 100.0;
+    // PX4 1.14 on says whether its distance is there; the older topic's is negative when unknown.
+    if (valueOr(t, k, range_available, current ? 0 : 1) != 0) r.range_m = std::max(0.0, valueOr(t, k, range, 0));
+    r.quality = static_cast<int>(t.value(k, quality));
+    return r;
+  }
+
+  bool current;
+  PackedField time, quality, timespan;
+  std::array<PackedField, 2> flow;
+  std::array<std::optional<PackedField>, 3> gyro;
+  std::optional<PackedField> gyro_available, range, range_available, frames, temperature;
+};
+
+/// distance_sensor's valid readings: within its min and max, and of a quality other than 0.
+std::vector<Range> validRanges(const ULogTopic& d) {
+  const PackedField time = d.field("timestamp"), distance = d.field("current_distance");
+  const auto low = optional(d, "min_distance"), high = optional(d, "max_distance"), quality = optional(d, "signal_quality");
+  std::vector<Range> ranges;
+  for (size_t k = 0; k < d.samples.size(); ++k) {
+    const double r = d.value(k, distance);
+    const bool within = r >= valueOr(d, k, low, 0) && r <= valueOr(d, k, high, INFINITY);
+    if (within && r > 0 && valueOr(d, k, quality, -1) != 0) ranges.push_back({int64_t(d.value(k, time)), r});
+  }
+  return ranges;
+}
+
+/// sensor_combined's accelerometer: m/s² over its integration time, at its own timestamp.
+std::vector<Increment> increments(const ULogTopic& imu) {
+  const PackedField time = imu.field("timestamp");
+  const auto relative = optional(imu, "accelerometer_timestamp_relative"), dt = optional(imu, "accelerometer_integral_dt");
+  const PackedField a[3] = {imu.field("accelerometer_m_s2[0]"), imu.field("accelerometer_m_s2[1]"), imu.field("accelerometer_m_s2[2]")};
+  std::vector<Increment> samples;
+  for (size_t k = 0; k < imu.samples.size(); ++k) {
+    const double dt_s = valueOr(imu, k, dt, 0) * 1e-6;
+    const int64_t t = int64_t(imu.value(k, time)) + int64_t(valueOr(imu, k, relative, 0));
+    samples.push_back({t, {imu.value(k, a[0]) * dt_s, imu.value(k, a[1]) * dt_s, imu.value(k, a[2]) * dt_s}});
+  }
+  return samples;
+}
+
+// ---- ArduPilot DataFlash ----
+
+/// A type's column resolved once, or absent from this firmware's FMT.
+std::optional<PackedField> optional(const DataFlashMessages& m, const std::string& column) {
+  return m.has(column) ? std::optional(m.field(column)) : std::nullopt;
+}
+
+/// The messages of one instance: the FMTU's '#' column, else the named one, else every message.
+std::vector<size_t> instance(const DataFlashMessages& m, int wanted, const std::string& fallback_column) {
+  std::optional<PackedField> column;
+  if (m.format->instance_column >= 0) column = optional(m, m.format->columns[size_t(m.format->instance_column)]);
+  if (!column) column = optional(m, fallback_column);
+  std::vector<size_t> picked;
+  for (size_t k = 0; k < m.payloads.size(); ++k) {
+    if (!column || int(m.value(k, *column)) == wanted) picked.push_back(k);
+  }
+  return picked;
+}
+
+/// OF's rates (rad/s) integrated over the interval since the previous OF message; the first
+/// message takes the interval to the next. ArduPilot divides the PX4Flow's integrals by its
+/// integration time and logs no time, so the interval stands in for it.
+SensorLog flowReadouts(const DataFlashMessages& of) {
+  const PackedField time = of.field("TimeUS"), quality = of.field("Qual"), fx = of.field("flowX"), fy = of.field("flowY");
+  const auto bx = optional(of, "bodyX"), by = optional(of, "bodyY");
+  SensorLog log;
+  const size_t n = of.payloads.size();
+  for (size_t k = 0; k < n; ++k) {
+    Readout r;
+    r.t_us = int64_t(of.value(k, time));
+    const int64_t dt_us = k > 0 ? r.t_us - int64_t(of.value(k - 1, time)) : n > 1 ? int64_t(of.value(1, time)) - r.t_us : 0;
+    const double dt_s = std::max<int64_t>(dt_us, 0) * 1e-6;
+    r.integration_timespan_us = uint32_t(std::clamp<int64_t>(dt_us, 0, UINT32_MAX));
+    r.pixel_flow_x_integral_rad = of.value(k, fx) * dt_s;
+    r.pixel_flow_y_integral_rad = of.value(k, fy) * dt_s;
+    if (bx) r.gyro_x_rate_integral_rad = of.value(k, *bx) * dt_s;
+    if (by) r.gyro_y_rate_integral_rad = of.value(k, *by) * dt_s;
+    r.quality = int(of.value(k, quality));
+    append(log, r, "OF message", k);
+  }
+  return log;
+}
+
+/// RFND's good readings (Stat 4) of the downward rangefinder (Orient 25), else of instance 0.
+std::vector<Range> validRanges(const DataFlashMessages& rfnd) {
+  constexpr int kGood = 4, kDownward = 25;  // RangeFinder::Status::Good, ROTATION_PITCH_270
+  const PackedField time = rfnd.field("TimeUS"), distance = rfnd.field("Dist");
+  const auto status = optional(rfnd, "Stat"), orientation = optional(rfnd, "Orient"), quality = optional(rfnd, "Quality");
+  std::vector<size_t> picked;
+  if (orientation) {
+    for (size_t k = 0; k < rfnd.payloads.size(); ++k) {
+      if (int(rfnd.value(k, *orientation)) == kDownward) picked.push_back(k);
+    }
+  }
+  if (picked.empty()) picked = instance(rfnd, 0, "Instance");
+  std::vector<Range> ranges;
+  for (const size_t k : picked) {
+    const double m = rfnd.value(k, distance);
+    const bool good = (!status || int(rfnd.value(k, *status)) == kGood) && (!quality || rfnd.value(k, *quality) != 0);
+    if (good && m > 0) ranges.push_back({int64_t(rfnd.value(k, time)), m});
+  }
+  return ranges;
+}
+
+/// IMU instance 0's accelerometer (m/s²) times the interval since its previous message.
+std::vector<Increment> increments(const DataFlashMessages& imu) {
+  const PackedField time = imu.field("TimeUS");
+  const PackedField a[3] = {imu.field("AccX"), imu.field("AccY"), imu.field("AccZ")};
+  std::vector<Increment> samples;
+  const std::vector<size_t> picked = instance(imu, 0, "I");
+  for (size_t i = 1; i < picked.size(); ++i) {
+    const size_t k = picked[i];
+    const int64_t t = int64_t(imu.value(k, time));
+    const double dt_s = double(t - int64_t(imu.value(picked[i - 1], time))) * 1e-6;
+    samples.push_back({t, {imu.value(k, a[0]) * dt_s, imu.value(k, a[1]) * dt_s, imu.value(k, a[2]) * dt_s}});
+  }
+  return samples;
+}
+
+/// A log's content tells its format: ULog's magic, DataFlash's first FMT, else a module CSV.
+std::string head(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes(8, '\0');
+  in.read(bytes.data(), 8);
+  bytes.resize(static_cast<size_t>(in.gcount()));
+  return bytes;
+}
+
 }  // namespace
 
 SensorLog fromULog(const ULogFile& file) {
@@ -100,16 +236,11 @@ SensorLog fromULog(const ULogFile& file) {
   if (!flow) flow = file.topic("optical_flow");
   if (!flow) throw LogError(fmt::format("{}: no flow topic: a ULog needs sensor_optical_flow (PX4 1.14 on) or optical_flow", file.source));
   try {
+    const FlowFields fields(*flow);
     SensorLog log;
-    for (size_t k = 0; k < flow->samples.size(); ++k) {
-      Readout r = flowReadout(*flow, k);
-      if (!log.empty() && r.t_us <= log.back().t_us) {
-        throw LogError(fmt::format("{} sample {}: timestamp {} is not after the previous {}", flow->name, k + 1, r.t_us, log.back().t_us));
-      }
-      log.push_back(r);
-    }
+    for (size_t k = 0; k < flow->samples.size(); ++k) append(log, fields.readout(*flow, k), flow->name + " sample", k);
     if (const ULogTopic* d = file.topic("distance_sensor")) matchRanges(log, validRanges(*d));
-    if (const ULogTopic* imu = file.topic("sensor_combined")) matchAccelerometer(log, *imu);
+    if (const ULogTopic* imu = file.topic("sensor_combined")) matchAccelerometer(log, increments(*imu));
     return log;
   } catch (const LogError& e) {
     throw LogError(fmt::format("{}: {}", file.source, e.what()));
@@ -119,26 +250,40 @@ SensorLog fromULog(const ULogFile& file) {
 std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file) {
   const ULogTopic* truth = file.topic("vehicle_local_position_groundtruth");
   if (!truth) return std::nullopt;
+  const PackedField time = truth->field("timestamp"), x = truth->field("x"), y = truth->field("y"), z = truth->field("z");
   ReferenceTrack track;
   double travelled = 0, x0 = 0, y0 = 0, z0 = 0;
   for (size_t k = 0; k < truth->samples.size(); ++k) {
-    const double x = truth->value(k, "x"), y = truth->value(k, "y"), z = truth->value(k, "z");
-    if (k > 0) travelled += std::sqrt((x - x0) * (x - x0) + (y - y0) * (y - y0) + (z - z0) * (z - z0));
-    x0 = x, y0 = y, z0 = z;
-    track.t_us.push_back(int64_t(truth->value(k, "timestamp")));
+    const double xk = truth->value(k, x), yk = truth->value(k, y), zk = truth->value(k, z);
+    if (k > 0) travelled += std::sqrt((xk - x0) * (xk - x0) + (yk - y0) * (yk - y0) + (zk - z0) * (zk - z0));
+    x0 = xk, y0 = yk, z0 = zk;
+    track.t_us.push_back(int64_t(truth->value(k, time)));
     track.distance_m.push_back(travelled);
   }
   return track;
 }
 
+SensorLog fromDataFlash(const DataFlashFile& file) {
+  const DataFlashMessages* of = file.find("OF");
+  if (!of || of->payloads.empty()) throw LogError(fmt::format("{}: no flow messages: a DataFlash log needs OF", file.source));
+  try {
+    SensorLog log = flowReadouts(*of);
+    if (const DataFlashMessages* rfnd = file.find("RFND")) matchRanges(log, validRanges(*rfnd));
+    if (const DataFlashMessages* imu = file.find("IMU")) matchAccelerometer(log, increments(*imu));
+    return log;
+  } catch (const LogError& e) {
+    throw LogError(fmt::format("{}: {}", file.source, e.what()));
+  }
+}
+
 FlightLog readFlightLogFile(const std::string& path, LogReadOptions options, LogReadReport* report) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(8, '\0');
-  in.read(head.data(), 8);
-  head.resize(static_cast<size_t>(in.gcount()));
-  if (!isULog(head)) return {readLogFile(path, options, report), std::nullopt};
-  const ULogFile file = readULogFile(path);
-  return {fromULog(file), groundTruthFromULog(file)};
+  const std::string start = head(path);
+  if (isULog(start)) {
+    const ULogFile file = readULogFile(path);
+    return {fromULog(file), groundTruthFromULog(file)};
+  }
+  if (isDataFlash(start)) return {fromDataFlash(readDataFlashFile(path)), std::nullopt};
+  return {readLogFile(path, options, report), std::nullopt};
 }
 
 }  // namespace tunnelsim::estimator

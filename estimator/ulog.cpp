@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -25,9 +26,7 @@ const std::map<std::string, size_t>& basicSizes() {
 
 template <class T>
 T load(const char* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+  return loadPacked<T>(p);
 }
 
 /// A failure at a file offset.
@@ -227,17 +226,15 @@ class Reader {
   std::map<uint16_t, size_t> ids_;                                     ///< message id -> topic index
 };
 
-double decode(const std::string& type, const char* p) {
-  if (type == "float") return load<float>(p);
-  if (type == "double") return load<double>(p);
-  if (type == "int8_t") return load<int8_t>(p);
-  if (type == "uint8_t" || type == "bool" || type == "char") return load<uint8_t>(p);
-  if (type == "int16_t") return load<int16_t>(p);
-  if (type == "uint16_t") return load<uint16_t>(p);
-  if (type == "int32_t") return load<int32_t>(p);
-  if (type == "uint32_t") return load<uint32_t>(p);
-  if (type == "int64_t") return static_cast<double>(load<int64_t>(p));
-  return static_cast<double>(load<uint64_t>(p));  // uint64_t
+/// How a basic type is stored; nullopt for a nested format.
+std::optional<PackedField::Kind> basicKind(const std::string& type) {
+  using K = PackedField::Kind;
+  static const std::map<std::string, K> kinds = {
+      {"int8_t", K::I8}, {"uint8_t", K::U8}, {"bool", K::U8}, {"char", K::U8}, {"int16_t", K::I16},
+      {"uint16_t", K::U16}, {"int32_t", K::I32}, {"uint32_t", K::U32}, {"int64_t", K::I64}, {"uint64_t", K::U64},
+      {"float", K::F32}, {"double", K::F64}};
+  const auto k = kinds.find(type);
+  return k == kinds.end() ? std::nullopt : std::optional(k->second);
 }
 
 /// "q[2]" -> ("q", 2); "x" -> ("x", 0).
@@ -256,20 +253,25 @@ const ULogField* ULogFormat::field(const std::string& name) const {
   return nullptr;
 }
 
-bool ULogTopic::has(const std::string& field) const {
-  const auto [name, index] = fieldIndex(field);
-  const ULogField* f = format->field(name);
-  return f && index >= 0 && index < f->count && basicSizes().count(f->type);
+bool ULogTopic::has(const std::string& field_name) const {
+  const auto [base, index] = fieldIndex(field_name);
+  const ULogField* f = format->field(base);
+  return f && index >= 0 && index < f->count && basicKind(f->type);
 }
 
-double ULogTopic::value(size_t k, const std::string& field) const {
-  const auto [name, index] = fieldIndex(field);
-  const ULogField* f = format->field(name);
-  if (!has(field)) throw LogError(fmt::format("topic '{}' has no numeric field '{}'", this->name, field));
-  const size_t at = f->offset + size_t(index) * f->element_size;
+PackedField ULogTopic::field(const std::string& field_name) const {
+  if (!has(field_name)) throw LogError(fmt::format("topic '{}' has no numeric field '{}'", name, field_name));
+  const auto [base, index] = fieldIndex(field_name);
+  const ULogField* f = format->field(base);
+  return {f->offset + size_t(index) * f->element_size, *basicKind(f->type)};
+}
+
+double ULogTopic::value(size_t k, const PackedField& field) const {
   const std::string& s = samples.at(k);
-  if (at + f->element_size > s.size()) throw LogError(fmt::format("topic '{}': sample {} ends before '{}'", this->name, k + 1, field));
-  return decode(f->type, s.data() + at);
+  if (field.offset + field.size() > s.size()) {
+    throw LogError(fmt::format("topic '{}': sample {} ends before byte {}", name, k + 1, field.offset + field.size()));
+  }
+  return field.read(s.data());
 }
 
 const ULogTopic* ULogFile::topic(const std::string& name, uint8_t multi_id) const {
@@ -324,11 +326,6 @@ uint16_t ULogWriter::subscribe(const std::string& name, uint8_t multi_id) {
 
 void ULogWriter::data(uint16_t msg_id, const std::string& sample) {
   message('D', std::string(reinterpret_cast<const char*>(&msg_id), 2) + sample);
-}
-
-ULogSample& ULogSample::raw(const void* v, size_t n) {
-  bytes_.append(static_cast<const char*>(v), n);
-  return *this;
 }
 
 }  // namespace tunnelsim::estimator

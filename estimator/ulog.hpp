@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/packed_bytes.hpp"
 #include "estimator/sensor_log.hpp"
 
 namespace tunnelsim::estimator {
@@ -42,9 +43,13 @@ struct ULogTopic {
   std::vector<std::string> samples;  ///< each sample's bytes, as logged (trailing padding may be cut)
   /// A numeric field of sample k as a double ("x", or "q[2]" for an array's element); throws
   /// LogError naming the topic when the field is not there.
-  double value(size_t k, const std::string& field) const;
-  /// Whether the topic's format has that field (an array element too).
-  bool has(const std::string& field) const;
+  double value(size_t k, const std::string& field_name) const { return value(k, field(field_name)); }
+  /// Whether the topic's format has that numeric field (an array element too).
+  bool has(const std::string& field_name) const;
+  /// A numeric field resolved once, for reading every sample (throws as value does).
+  PackedField field(const std::string& field_name) const;
+  /// Sample k's value of a resolved field; throws LogError when the sample ends before it.
+  double value(size_t k, const PackedField& field) const;
 };
 
 struct ULogFile {
@@ -71,7 +76,7 @@ ULogFile readULog(const std::string& bytes, const std::string& source);
 ULogFile readULogFile(const std::string& path);
 
 /// Writes a ULog: the header and flag bits at once, then formats, info and subscriptions
-/// (the definitions section), then data. Samples are packed by the caller (ULogSample).
+/// (the definitions section), then data. Samples are packed by the caller (PackedBytes).
 class ULogWriter {
  public:
   ULogWriter(std::ostream& out, uint64_t start_us);
@@ -87,26 +92,6 @@ class ULogWriter {
   void message(char type, const std::string& payload);
   std::ostream& out_;
   uint16_t next_id_ = 0;
-};
-
-/// Packs one sample's fields, little endian, in the format's order.
-class ULogSample {
- public:
-  ULogSample& u8(uint8_t v) { return raw(&v, 1); }
-  ULogSample& i8(int8_t v) { return raw(&v, 1); }
-  ULogSample& u16(uint16_t v) { return raw(&v, 2); }
-  ULogSample& i16(int16_t v) { return raw(&v, 2); }
-  ULogSample& u32(uint32_t v) { return raw(&v, 4); }
-  ULogSample& i32(int32_t v) { return raw(&v, 4); }
-  ULogSample& u64(uint64_t v) { return raw(&v, 8); }
-  ULogSample& f32(float v) { return raw(&v, 4); }
-  ULogSample& f64(double v) { return raw(&v, 8); }
-  ULogSample& pad(size_t n) { bytes_.append(n, '\0'); return *this; }
-  const std::string& bytes() const { return bytes_; }
-
- private:
-  ULogSample& raw(const void* v, size_t n);  // the host is little endian, as ULog is
-  std::string bytes_;
 };
 
 }  // namespace tunnelsim::estimator

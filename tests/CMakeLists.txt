@@ -15,6 +15,7 @@ tunnelsim_test(estimator_tests
   estimator/test_sensor_log.cpp
   estimator/test_external.cpp
   estimator/test_ulog.cpp
+  estimator/test_dataflash.cpp
   estimator/test_autopilot_log.cpp)
 # The worked examples of the user's own estimator, run against the built-ins.
 target_compile_definitions(estimator_tests PRIVATE

@@ -334,7 +334,7 @@ void BM_ULogRead(benchmark::State& state, bool to_readouts) {
   const uint16_t id = w.subscribe("sensor_optical_flow");
   for (int k = 1; k <= 40000; ++k) {
     const uint64_t t = 2500ull * k;
-    w.data(id, estimator::ULogSample().u64(t).u64(t).u32(1).f32(0.01f).f32(0).f32(0).f32(0).f32(0).f32(1.5f).u32(2500)
+    w.data(id, estimator::PackedBytes().u64(t).u64(t).u32(1).f32(0.01f).f32(0).f32(0).f32(0).f32(0).f32(1.5f).u32(2500)
                    .u32(0).f32(7.4f).f32(0.08f).f32(30).u8(1).u8(1).u8(200).u8(0).bytes());
   }
   const std::string bytes = out.str();

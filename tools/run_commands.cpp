@@ -181,12 +181,17 @@ Subcommand addReplay(CLI::App& app) {
   struct Options {
     std::string log, truth, config;
     std::vector<std::string> sensors;
+    std::optional<double> distance;
     bool skip_bad_rows = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* replay = app.add_subcommand("replay", "Run the estimators on a log.csv (simulated or recorded)");
-  replay->add_option("log", o->log, "log.csv, or a PX4 ULog (.ulg), told apart by content")->required();
+  CLI::App* replay = app.add_subcommand("replay", "Run the estimators on a log (simulated or recorded)");
+  replay->add_option("log", o->log, "the module's log.csv, a PX4 ULog or an ArduPilot DataFlash log, told apart by content")
+      ->required();
   replay->add_option("--truth", o->truth, "truth.csv to score against");
+  replay->add_option("--distance", o->distance, "the distance the flight covered (m), measured by hand, to score the final estimate against")
+      ->check(CLI::PositiveNumber)
+      ->excludes("--truth");
   replay->add_option("--sensor", o->sensors,
                      "an extra sensor's log (a run's log_<name>.csv), fused with the module's own; repeat for each, "
                      "in name order");
@@ -211,10 +216,14 @@ Subcommand addReplay(CLI::App& app) {
             if (!o->truth.empty()) reference = estimator::readReferenceFile(o->truth);
             fmt::print("{} readouts from {}\n", log.size(), o->log);
             for (const auto& [name, track] : tracks) {
-              if (reference) {
+              const double final_m = track.distance_m.empty() ? 0.0 : track.distance_m.back();
+              if (o->distance) {
+                fmt::print("  {:<31} {:8.3f} m  error {:+7.3f} m ({:+6.2f} %) against the given {:.3f} m\n", name, final_m,
+                           final_m - *o->distance, 100 * (final_m - *o->distance) / *o->distance, *o->distance);
+              } else if (reference) {
                 fmt::print("{}", scoreLine(name, estimator::score(track, *reference)));
               } else {
-                fmt::print("  {:<31} {:8.3f} m\n", name, track.distance_m.empty() ? 0.0 : track.distance_m.back());
+                fmt::print("  {:<31} {:8.3f} m\n", name, final_m);
               }
             }
             return 0;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "estimator/autopilot_log.hpp"
+#include "estimator/dataflash.hpp"
 #include "estimator/estimators.hpp"
 
 namespace tunnelsim::estimator {
@@ -59,16 +60,16 @@ Flight asULog(const SensorLog& csv) {
     const uint64_t t = static_cast<uint64_t>(r.t_us);
     const float px = float(r.pixel_flow_x_integral_rad), py = float(r.pixel_flow_y_integral_rad);
     const float gx = float(r.gyro_x_rate_integral_rad), gy = float(r.gyro_y_rate_integral_rad), gz = float(r.gyro_z_rate_integral_rad);
-    w.data(flow, ULogSample().u64(t).u64(t).u32(1).f32(px).f32(py).f32(gx).f32(gy).f32(gz).f32(0).u32(r.integration_timespan_us)
+    w.data(flow, PackedBytes().u64(t).u64(t).u32(1).f32(px).f32(py).f32(gx).f32(gy).f32(gz).f32(0).u32(r.integration_timespan_us)
                      .u32(0).f32(7.4f).f32(0.08f).f32(30).u8(1).u8(0).u8(static_cast<uint8_t>(r.quality)).u8(0).bytes());
     const float d = calibratedRange(r);
-    w.data(range, ULogSample().u64(t).u32(2).f32(0.05f).f32(40).f32(d > 0 ? d : 0).f32(0).f32(0.01f).f32(0.01f)
+    w.data(range, PackedBytes().u64(t).u32(2).f32(0.05f).f32(40).f32(d > 0 ? d : 0).f32(0).f32(0.01f).f32(0.01f)
                       .f32(1).f32(0).f32(0).f32(0).i8(d > 0 ? -1 : 0).u8(0).u8(25).bytes());
     const uint32_t dt_us = k > 0 ? uint32_t(r.t_us - csv[k - 1].t_us) : 0;
     const double dt_s = dt_us * 1e-6;
     const float ax = dt_us ? float(r.imu_dv_x_mps / dt_s) : 0, ay = dt_us ? float(r.imu_dv_y_mps / dt_s) : 0;
     const float az = dt_us ? float(r.imu_dv_z_mps / dt_s) : 0;
-    w.data(imu, ULogSample().u64(t).f32(0).f32(0).f32(0).u32(dt_us).i32(0).f32(ax).f32(ay).f32(az).u32(dt_us)
+    w.data(imu, PackedBytes().u64(t).f32(0).f32(0).f32(0).u32(dt_us).i32(0).f32(ax).f32(ay).f32(az).u32(dt_us)
                     .u8(0).u8(0).u8(0).u8(0).bytes());
     Readout same;
     same.t_us = r.t_us;
@@ -109,6 +110,113 @@ TEST(AutopilotLog, AFieldFlightAsAPx4ULogGivesEveryEstimatorTheCsvsDistance) {
   EXPECT_GT(field.at("standard"), 10.0);
 }
 
+/// The field log as ArduPilot logs it: OF's rates (the PX4Flow backend divides each integral by
+/// its integration time, and reads nothing when no frame was valid), a forward rangefinder as
+/// instance 0 beside the downward one, RFND in the format before ArduPilot 4.1 (centimetres),
+/// and two IMUs. `same_inputs` holds what those values give, taken the way docs/autopilot_logs.md
+/// says; `whole_interval` is the CSV with each integral spread over its whole interval, the
+/// one case where a rate loses nothing.
+struct ArduPilotFlight {
+  std::string bin;
+  SensorLog same_inputs;
+};
+
+ArduPilotFlight asDataFlash(const SensorLog& csv) {
+  std::ostringstream out;
+  DataFlashWriter w(out);
+  w.format(105, "OF", "QBffff", "TimeUS,Qual,flowX,flowY,bodyX,bodyY");
+  w.format(106, "RFND", "QBCBB", "TimeUS,Instance,Dist,Stat,Orient");
+  w.format(107, "IMU", "QBffffff", "TimeUS,I,GyrX,GyrY,GyrZ,AccX,AccY,AccZ");
+  w.format(108, "FMTU", "QBNN", "TimeUS,FmtType,UnitIds,MultIds");
+  w.write(108, PackedBytes().u64(0).u8(107).text("s#EEEooo", 16).text("F-000000", 16).bytes());
+  ArduPilotFlight f;
+  std::vector<std::pair<int64_t, double>> increments;  // instance 0's, as the reader forms them
+  double latest_range = 0;
+  size_t next_increment = 0;
+  for (size_t k = 0; k < csv.size(); ++k) {
+    const Readout& r = csv[k];
+    const uint64_t t = uint64_t(r.t_us);
+    const uint16_t cm = uint16_t(std::lround(calibratedRange(r) * 100));
+    w.write(106, PackedBytes().u64(t - 5).u8(0).u16(987).u8(4).u8(0).bytes());  // forward: not the floor
+    w.write(106, PackedBytes().u64(t - 5).u8(1).u16(cm).u8(cm > 0 ? 4 : 1).u8(25).bytes());
+    if (cm > 0) latest_range = cm * 1e-2;
+    const double dt_s = k > 0 ? (r.t_us - csv[k - 1].t_us) * 1e-6 : 0.1;
+    const float acc[3] = {float(r.imu_dv_x_mps / dt_s), float(r.imu_dv_y_mps / dt_s), float(r.imu_dv_z_mps / dt_s)};
+    w.write(107, PackedBytes().u64(t).u8(1).f32(9).f32(9).f32(9).f32(99).f32(99).f32(99).bytes());
+    w.write(107, PackedBytes().u64(t).u8(0).f32(0).f32(0).f32(0).f32(acc[0]).f32(acc[1]).f32(acc[2]).bytes());
+    if (k > 0) increments.push_back({r.t_us, dt_s});
+    if (r.integration_timespan_us == 0) continue;
+    const double ts_s = r.integration_timespan_us * 1e-6;
+    const float rate[4] = {float(r.pixel_flow_x_integral_rad / ts_s), float(r.pixel_flow_y_integral_rad / ts_s),
+                           float(r.gyro_x_rate_integral_rad / ts_s), float(r.gyro_y_rate_integral_rad / ts_s)};
+    w.write(105, PackedBytes().u64(t).u8(uint8_t(r.quality)).f32(rate[0]).f32(rate[1]).f32(rate[2]).f32(rate[3]).bytes());
+    Readout same;
+    same.t_us = r.t_us;
+    same.quality = r.quality;
+    same.range_m = latest_range;
+    const int64_t since = f.same_inputs.empty() ? 0 : r.t_us - f.same_inputs.back().t_us;
+    same.integration_timespan_us = uint32_t(since);
+    same.pixel_flow_x_integral_rad = rate[0] * (since * 1e-6), same.pixel_flow_y_integral_rad = rate[1] * (since * 1e-6);
+    same.gyro_x_rate_integral_rad = rate[2] * (since * 1e-6), same.gyro_y_rate_integral_rad = rate[3] * (since * 1e-6);
+    for (; next_increment < increments.size() && increments[next_increment].first <= r.t_us; ++next_increment) {
+      if (f.same_inputs.empty()) continue;  // nothing is summed before the first row
+      const size_t row = size_t(std::find_if(csv.begin(), csv.end(), [&](const Readout& c) { return c.t_us == increments[next_increment].first; }) - csv.begin());
+      const double step = increments[next_increment].second;
+      ++same.imu_samples;
+      same.imu_dv_x_mps += float(csv[row].imu_dv_x_mps / step) * step;
+      same.imu_dv_y_mps += float(csv[row].imu_dv_y_mps / step) * step;
+      same.imu_dv_z_mps += float(csv[row].imu_dv_z_mps / step) * step;
+    }
+    f.same_inputs.push_back(same);
+  }
+  f.bin = out.str();
+  return f;
+}
+
+TEST(AutopilotLog, AFieldFlightAsAnArduPilotDataFlashLogGivesEveryEstimatorWhatItsRatesSay) {
+  const SensorLog csv = readLogFile(kSource + "/tests/estimator/data/ceiling_leds_50m.csv");
+  ArduPilotFlight flight = asDataFlash(csv);
+  // The first OF message has no interval before it and takes the one after it.
+  ASSERT_GE(flight.same_inputs.size(), 2u);
+  const int64_t first = flight.same_inputs[1].t_us - flight.same_inputs[0].t_us;
+  Readout& r0 = flight.same_inputs[0];
+  const Readout& c0 = *std::find_if(csv.begin(), csv.end(), [](const Readout& c) { return c.integration_timespan_us > 0; });
+  const double ts0 = c0.integration_timespan_us * 1e-6;
+  r0.integration_timespan_us = uint32_t(first);
+  r0.pixel_flow_x_integral_rad = float(c0.pixel_flow_x_integral_rad / ts0) * (first * 1e-6);
+  r0.pixel_flow_y_integral_rad = float(c0.pixel_flow_y_integral_rad / ts0) * (first * 1e-6);
+  r0.gyro_x_rate_integral_rad = float(c0.gyro_x_rate_integral_rad / ts0) * (first * 1e-6);
+  r0.gyro_y_rate_integral_rad = float(c0.gyro_y_rate_integral_rad / ts0) * (first * 1e-6);
+
+  const SensorLog from_bin = fromDataFlash(readDataFlash(flight.bin, "flight.bin"));
+  ASSERT_EQ(from_bin.size(), flight.same_inputs.size());
+  const auto bin = finalDistances(from_bin), same = finalDistances(flight.same_inputs), field = finalDistances(csv);
+  ASSERT_EQ(bin.size(), field.size());
+  for (const auto& [name, d] : same) EXPECT_EQ(bin.at(name), d) << name;  // the mapping itself: bit for bit
+  EXPECT_GT(bin.at("standard"), 10.0);
+}
+
+TEST(AutopilotLog, WhereTheFlowCoversItsWholeIntervalDataFlashGivesTheCsvsDistance) {
+  // A rate times its interval is the integral when the PX4Flow integrated the whole interval.
+  SensorLog csv = readLogFile(kSource + "/tests/estimator/data/ceiling_leds_50m.csv");
+  SensorLog whole;
+  for (size_t k = 1; k < csv.size(); ++k) {
+    Readout r = csv[k];
+    if (r.integration_timespan_us == 0) continue;
+    r.integration_timespan_us = uint32_t(r.t_us - (whole.empty() ? csv[k - 1].t_us : whole.back().t_us));
+    whole.push_back(r);
+  }
+  whole.erase(whole.begin());  // the first's interval would be the next one's
+  const SensorLog from_bin = fromDataFlash(readDataFlash(asDataFlash(whole).bin, "whole.bin"));
+  ASSERT_EQ(from_bin.size(), whole.size());
+  const auto bin = finalDistances(SensorLog(from_bin.begin() + 1, from_bin.end()));
+  const auto csv_d = finalDistances(SensorLog(whole.begin() + 1, whole.end()));
+  for (const auto& name : {"standard", "prediction"}) {
+    // float32 rates, and RFND's range in whole centimetres (at most 0.5 cm in about 1.6 m)
+    EXPECT_NEAR(bin.at(name), csv_d.at(name), 5e-3 * std::abs(csv_d.at(name))) << name;
+  }
+}
+
 TEST(AutopilotLog, ARangeOutsideItsLimitsOrOfNoQualityKeepsTheLast) {
   std::ostringstream out;
   ULogWriter w(out, 0);
@@ -119,9 +227,9 @@ TEST(AutopilotLog, ARangeOutsideItsLimitsOrOfNoQualityKeepsTheLast) {
   const int8_t quality[] = {-1, -1, 0, 100};
   for (int k = 0; k < 4; ++k) {
     const uint64_t t = 100000 * (k + 1);
-    w.data(range, ULogSample().u64(t - 10).u32(2).f32(0.05f).f32(40).f32(ranges[k]).f32(0).f32(0).f32(0).f32(1).f32(0).f32(0)
+    w.data(range, PackedBytes().u64(t - 10).u32(2).f32(0.05f).f32(40).f32(ranges[k]).f32(0).f32(0).f32(0).f32(1).f32(0).f32(0)
                       .f32(0).i8(quality[k]).u8(0).u8(25).bytes());
-    w.data(flow, ULogSample().u64(t).u64(t).u32(1).f32(0.01f).f32(0).f32(0).f32(0).f32(0).f32(0).u32(100000).u32(0).f32(7.4f)
+    w.data(flow, PackedBytes().u64(t).u64(t).u32(1).f32(0.01f).f32(0).f32(0).f32(0).f32(0).f32(0).u32(100000).u32(0).f32(7.4f)
                      .f32(0.08f).f32(30).u8(1).u8(0).u8(200).u8(0).bytes());
   }
   const SensorLog log = fromULog(readULog(out.str(), "t.ulg"));
@@ -140,7 +248,7 @@ TEST(AutopilotLog, TheTopicBeforePx4OneFourteenReadsToo) {
            "uint32_t time_since_last_sonar_update;uint16_t frame_count_since_last_readout;int16_t gyro_temperature;"
            "uint8_t sensor_id;uint8_t quality;uint8_t[2] _padding0");
   const uint16_t id = w.subscribe("optical_flow");
-  w.data(id, ULogSample().u64(100000).f32(0.02f).f32(-0.01f).f32(0.001f).f32(0).f32(0).f32(1.25f).u32(90000).u32(0).u16(10)
+  w.data(id, PackedBytes().u64(100000).f32(0.02f).f32(-0.01f).f32(0.001f).f32(0).f32(0).f32(1.25f).u32(90000).u32(0).u16(10)
                  .i16(2150).u8(0).u8(180).bytes());
   const SensorLog log = fromULog(readULog(out.str(), "old.ulg"));
   ASSERT_EQ(log.size(), 1u);
@@ -171,9 +279,9 @@ TEST(AutopilotLog, GroundTruthIsThePathLength) {
   ULogWriter w(out, 0);
   w.format("vehicle_local_position_groundtruth:uint64_t timestamp;float x;float y;float z");
   const uint16_t id = w.subscribe("vehicle_local_position_groundtruth");
-  w.data(id, ULogSample().u64(0).f32(0).f32(0).f32(0).bytes());
-  w.data(id, ULogSample().u64(1000000).f32(3).f32(4).f32(0).bytes());
-  w.data(id, ULogSample().u64(2000000).f32(3).f32(4).f32(-2).bytes());
+  w.data(id, PackedBytes().u64(0).f32(0).f32(0).f32(0).bytes());
+  w.data(id, PackedBytes().u64(1000000).f32(3).f32(4).f32(0).bytes());
+  w.data(id, PackedBytes().u64(2000000).f32(3).f32(4).f32(-2).bytes());
   const auto truth = groundTruthFromULog(readULog(out.str(), "t.ulg"));
   ASSERT_TRUE(truth.has_value());
   EXPECT_EQ(truth->distance_m, (std::vector<double>{0, 5, 7}));

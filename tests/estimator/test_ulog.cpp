@@ -24,7 +24,7 @@ std::string sampleLog(bool cut_padding = true) {
   const uint16_t a = w.subscribe("flow", 0);
   const uint16_t b = w.subscribe("flow", 1);
   for (int k = 0; k < 3; ++k) {
-    ULogSample s;
+    PackedBytes s;
     s.u64(1000 * k).f32(0.5f * k).f32(-0.25f).f32(1).f32(2).f32(3 + k).u8(static_cast<uint8_t>(200 + k));
     if (!cut_padding) s.pad(3);
     w.data(a, s.bytes());
@@ -87,7 +87,7 @@ TEST(ULog, FieldsAreFoundByNameWhateverTheirOrder) {
   ULogWriter w(out, 0);
   w.format("flow:uint8_t quality;float[2] pixel_flow;uint64_t timestamp");
   const uint16_t id = w.subscribe("flow");
-  w.data(id, ULogSample().u8(202).f32(1.0f).f32(-0.25f).u64(2000).bytes());
+  w.data(id, PackedBytes().u8(202).f32(1.0f).f32(-0.25f).u64(2000).bytes());
   const ULogFile file = readULog(out.str(), "t.ulg");
   const ULogTopic* flow = file.topic("flow");
   ASSERT_NE(flow, nullptr);
@@ -134,18 +134,18 @@ std::string logWith(F body) {
 TEST(ULog, ASampleWhoseSizeDisagreesWithItsFormatIsRefused) {
   const std::string shorter = logWith([](ULogWriter& w) {
     w.format("t:uint64_t timestamp;float x;uint8_t[4] _padding0");
-    w.data(w.subscribe("t"), ULogSample().u64(1).u16(0).bytes());
+    w.data(w.subscribe("t"), PackedBytes().u64(1).u16(0).bytes());
   });
   EXPECT_THAT(errorOf(shorter), HasSubstr("a 't' sample of 10 bytes, its format is 16 (12 without its trailing padding)"));
   const std::string longer = logWith([](ULogWriter& w) {
     w.format("t:uint64_t timestamp");
-    w.data(w.subscribe("t"), ULogSample().u64(1).u8(0).bytes());
+    w.data(w.subscribe("t"), PackedBytes().u64(1).u8(0).bytes());
   });
   EXPECT_THAT(errorOf(longer), HasSubstr("a 't' sample of 9 bytes, its format is 8"));
 }
 
 TEST(ULog, UnknownIdsFormatsAndFlagsAreRefused) {
-  EXPECT_THAT(errorOf(logWith([](ULogWriter& w) { w.data(7, ULogSample().u64(1).bytes()); })),
+  EXPECT_THAT(errorOf(logWith([](ULogWriter& w) { w.data(7, PackedBytes().u64(1).bytes()); })),
               HasSubstr("data for message id 7, which no subscription names"));
   EXPECT_THAT(errorOf(logWith([](ULogWriter& w) { w.subscribe("nothing"); })),
               HasSubstr("subscription to 'nothing', which no format defines"));

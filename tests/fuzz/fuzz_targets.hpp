@@ -17,6 +17,8 @@
 #include "sim/experiments/check.hpp"
 #include "sim/config/scenario_yaml.hpp"
 #include "sim/experiments/fit.hpp"
+#include "estimator/autopilot_log.hpp"
+#include "estimator/dataflash.hpp"
 #include "estimator/ulog.hpp"
 
 namespace tunnelsim::fuzz {
@@ -60,7 +62,7 @@ inline void logTarget(const uint8_t* data, size_t size) {
   });
 }
 
-/// A ULog file, every topic's every field read back.
+/// A ULog file, every topic's every field read back, and its readouts.
 inline void ulogTarget(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   expectOnlyInputErrors([&] {
@@ -72,6 +74,24 @@ inline void ulogTarget(const uint8_t* data, size_t size) {
         }
       }
     }
+    estimator::groundTruthFromULog(file);
+    estimator::fromULog(file);
+  });
+}
+
+/// A DataFlash log, every message's every column read back, and its readouts.
+inline void dataflashTarget(const uint8_t* data, size_t size) {
+  expectOnlyInputErrors([&] {
+    const estimator::DataFlashFile file = estimator::readDataFlash(std::string(reinterpret_cast<const char*>(data), size), "fuzz.bin");
+    for (const auto& [name, messages] : file.messages) {
+      for (size_t k = 0; k < messages.payloads.size(); ++k) {
+        for (const std::string& column : messages.format->columns) {
+          if (messages.has(column)) messages.value(k, column);
+          else messages.text(k, column);
+        }
+      }
+    }
+    estimator::fromDataFlash(file);
   });
 }
 
@@ -95,6 +115,7 @@ inline const std::map<std::string, Target>& targets() {
                                                     {"fuzz_scene", sceneTarget},
                                                     {"fuzz_batch", batchTarget},
                                                     {"fuzz_ulog", ulogTarget},
+                                                    {"fuzz_dataflash", dataflashTarget},
                                                     {"fuzz_log", logTarget},
                                                     {"fuzz_mesh", meshTarget}};
   return all;

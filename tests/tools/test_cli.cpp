@@ -10,6 +10,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "estimator/dataflash.hpp"
 #include "estimator/ulog.hpp"
 #include "support.hpp"
 
@@ -299,9 +300,9 @@ TEST_F(Cli, ReplayTakesAPx4ULogByItsContentAndScoresItAgainstItsGroundTruth) {
   const uint16_t truth = w.subscribe("vehicle_local_position_groundtruth");
   for (int k = 1; k <= 20; ++k) {
     const uint64_t t = 100000 * k;
-    w.data(range, estimator::ULogSample().u64(t).f32(0.05f).f32(40).f32(2.0f).bytes());
-    w.data(flow, estimator::ULogSample().u64(t).f32(0.025f).f32(0).f32(0).f32(0).f32(0).u32(100000).u8(200).bytes());
-    w.data(truth, estimator::ULogSample().u64(t).f32(0.05f * k).f32(0).f32(0).bytes());
+    w.data(range, estimator::PackedBytes().u64(t).f32(0.05f).f32(40).f32(2.0f).bytes());
+    w.data(flow, estimator::PackedBytes().u64(t).f32(0.025f).f32(0).f32(0).f32(0).f32(0).u32(100000).u8(200).bytes());
+    w.data(truth, estimator::PackedBytes().u64(t).f32(0.05f * k).f32(0).f32(0).bytes());
   }
   // Named .csv on purpose: the content decides.
   const fs::path log = write("flight.csv", out.str());
@@ -315,6 +316,30 @@ TEST_F(Cli, ReplayTakesAPx4ULogByItsContentAndScoresItAgainstItsGroundTruth) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("cut.ulg: offset "), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("truncated"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, ReplayTakesAnArduPilotDataFlashLogAndADistanceMeasuredByHand) {
+  std::ostringstream out;
+  estimator::DataFlashWriter w(out);
+  w.format(105, "OF", "QBffff", "TimeUS,Qual,flowX,flowY,bodyX,bodyY");
+  w.format(106, "RFND", "QBfBBb", "TimeUS,Instance,Dist,Stat,Orient,Quality");
+  for (int k = 1; k <= 20; ++k) {
+    const uint64_t t = 100000 * k;
+    w.write(106, estimator::PackedBytes().u64(t).u8(0).f32(2.0f).u8(4).u8(25).i8(100).bytes());
+    w.write(105, estimator::PackedBytes().u64(t).u8(200).f32(0.25f).f32(0).f32(0).f32(0).bytes());
+  }
+  const fs::path log = write("flight.log", out.str());  // no extension the reader looks at
+  const Outcome o = run("replay " + log.string() + " --distance 1");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("20 readouts from"), std::string::npos) << o.out;
+  // 0.25 rad/s for 2 s at 2 m: 1 m, and the first readout takes the next one's interval
+  EXPECT_NE(o.out.find("standard                           1.000 m  error  +0.000 m ( +0.00 %) against the given 1.000 m"),
+            std::string::npos) << o.out;
+  const fs::path cut = write("cut.bin", out.str().substr(0, out.str().size() - 5));
+  const Outcome bad = run("replay " + cut.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("cut.bin: offset "), std::string::npos) << bad.err;
+  EXPECT_EQ(run("replay " + log.string() + " --distance -3").code, 2);
 }
 
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
