@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 namespace tunnelsim::estimator {
 
@@ -50,6 +51,31 @@ void matchAccelerometer(SensorLog& log, std::vector<Increment> samples) {
   }
 }
 
+/// A logged time (µs since boot) as an integer: LogError for NaN, a negative time or one past
+/// 2^62 µs (146,000 years), so that differences of two never overflow.
+int64_t microseconds(double v, const char* field) {
+  if (!(v >= 0 && v <= 4.611686018427388e18)) throw LogError(fmt::format("{} is {}, not a time in microseconds", field, v));
+  return static_cast<int64_t>(v);
+}
+
+/// A logged count or level as an integer of type T: LogError when T cannot hold it.
+template <class T>
+T whole(double v, const char* field) {
+  if (!(v >= double(std::numeric_limits<T>::lowest()) && v <= double(std::numeric_limits<T>::max()))) {
+    throw LogError(fmt::format("{} is {}, outside what a {}-bit integer holds", field, v, 8 * sizeof(T)));
+  }
+  return static_cast<T>(v);
+}
+
+/// A gyro's integral, where PX4 writes NaN for an axis its sensor lacks: 0 then.
+double angleOrZero(double v) { return std::isfinite(v) ? v : 0.0; }
+
+/// A flow integral: LogError when it is not a number.
+double finiteFlow(double v, const char* field) {
+  if (!std::isfinite(v)) throw LogError(fmt::format("{} is {}, not a flow angle", field, v));
+  return v;
+}
+
 /// Rows must come in time order: the estimators integrate over the intervals between them.
 void append(SensorLog& log, const Readout& r, const std::string& what, size_t k) {
   if (!log.empty() && r.t_us <= log.back().t_us) {
@@ -90,20 +116,20 @@ struct FlowFields {
 
   Readout readout(const ULogTopic& t, size_t k) const {
     Readout r;
-    r.t_us = static_cast<int64_t>(t.value(k, time));
-    r.pixel_flow_x_integral_rad = t.value(k, flow[0]);
-    r.pixel_flow_y_integral_rad = t.value(k, flow[1]);
+    r.t_us = microseconds(t.value(k, time), "the flow's timestamp");
+    r.pixel_flow_x_integral_rad = finiteFlow(t.value(k, flow[0]), "the flow's x integral");
+    r.pixel_flow_y_integral_rad = finiteFlow(t.value(k, flow[1]), "the flow's y integral");
     if (valueOr(t, k, gyro_available, 1) != 0) {
-      r.gyro_x_rate_integral_rad = valueOr(t, k, gyro[0], 0);
-      r.gyro_y_rate_integral_rad = valueOr(t, k, gyro[1], 0);
-      r.gyro_z_rate_integral_rad = valueOr(t, k, gyro[2], 0);
+      r.gyro_x_rate_integral_rad = angleOrZero(valueOr(t, k, gyro[0], 0));
+      r.gyro_y_rate_integral_rad = angleOrZero(valueOr(t, k, gyro[1], 0));
+      r.gyro_z_rate_integral_rad = angleOrZero(valueOr(t, k, gyro[2], 0));
     }
-    r.integration_timespan_us = static_cast<uint32_t>(t.value(k, timespan));
-    r.frame_count_since_last_readout = static_cast<uint16_t>(valueOr(t, k, frames, 0));
+    r.integration_timespan_us = whole<uint32_t>(t.value(k, timespan), "the integration timespan");
+    r.frame_count_since_last_readout = whole<uint16_t>(valueOr(t, k, frames, 0), "the frame count");
     r.gyro_temperature_degc = valueOr(t, k, temperature, 0) / 100.0;
     // PX4 1.14 on says whether its distance is there; the older topic's is negative when unknown.
     if (valueOr(t, k, range_available, current ? 0 : 1) != 0) r.range_m = std::max(0.0, valueOr(t, k, range, 0));
-    r.quality = static_cast<int>(t.value(k, quality));
+    r.quality = whole<uint8_t>(t.value(k, quality), "the flow's quality");
     return r;
   }
 
@@ -122,7 +148,7 @@ std::vector<Range> validRanges(const ULogTopic& d) {
   for (size_t k = 0; k < d.samples.size(); ++k) {
     const double r = d.value(k, distance);
     const bool within = r >= valueOr(d, k, low, 0) && r <= valueOr(d, k, high, INFINITY);
-    if (within && r > 0 && valueOr(d, k, quality, -1) != 0) ranges.push_back({int64_t(d.value(k, time)), r});
+    if (within && r > 0 && valueOr(d, k, quality, -1) != 0) ranges.push_back({microseconds(d.value(k, time), "distance_sensor's timestamp"), r});
   }
   return ranges;
 }
@@ -135,7 +161,9 @@ std::vector<Increment> increments(const ULogTopic& imu) {
   std::vector<Increment> samples;
   for (size_t k = 0; k < imu.samples.size(); ++k) {
     const double dt_s = valueOr(imu, k, dt, 0) * 1e-6;
-    const int64_t t = int64_t(imu.value(k, time)) + int64_t(valueOr(imu, k, relative, 0));
+    const int64_t t = microseconds(imu.value(k, time), "sensor_combined's timestamp") +
+                      whole<int32_t>(valueOr(imu, k, relative, 0), "accelerometer_timestamp_relative");
+    if (!std::isfinite(dt_s)) continue;
     samples.push_back({t, {imu.value(k, a[0]) * dt_s, imu.value(k, a[1]) * dt_s, imu.value(k, a[2]) * dt_s}});
   }
   return samples;
@@ -155,7 +183,7 @@ std::vector<size_t> instance(const DataFlashMessages& m, int wanted, const std::
   if (!column) column = optional(m, fallback_column);
   std::vector<size_t> picked;
   for (size_t k = 0; k < m.payloads.size(); ++k) {
-    if (!column || int(m.value(k, *column)) == wanted) picked.push_back(k);
+    if (!column || m.value(k, *column) == wanted) picked.push_back(k);
   }
   return picked;
 }
@@ -170,15 +198,16 @@ SensorLog flowReadouts(const DataFlashMessages& of) {
   const size_t n = of.payloads.size();
   for (size_t k = 0; k < n; ++k) {
     Readout r;
-    r.t_us = int64_t(of.value(k, time));
-    const int64_t dt_us = k > 0 ? r.t_us - int64_t(of.value(k - 1, time)) : n > 1 ? int64_t(of.value(1, time)) - r.t_us : 0;
+    r.t_us = microseconds(of.value(k, time), "OF's TimeUS");
+    const auto at = [&](size_t j) { return microseconds(of.value(j, time), "OF's TimeUS"); };
+    const int64_t dt_us = k > 0 ? r.t_us - at(k - 1) : n > 1 ? at(1) - r.t_us : 0;
     const double dt_s = std::max<int64_t>(dt_us, 0) * 1e-6;
     r.integration_timespan_us = uint32_t(std::clamp<int64_t>(dt_us, 0, UINT32_MAX));
-    r.pixel_flow_x_integral_rad = of.value(k, fx) * dt_s;
-    r.pixel_flow_y_integral_rad = of.value(k, fy) * dt_s;
-    if (bx) r.gyro_x_rate_integral_rad = of.value(k, *bx) * dt_s;
-    if (by) r.gyro_y_rate_integral_rad = of.value(k, *by) * dt_s;
-    r.quality = int(of.value(k, quality));
+    r.pixel_flow_x_integral_rad = finiteFlow(of.value(k, fx), "OF's flowX") * dt_s;
+    r.pixel_flow_y_integral_rad = finiteFlow(of.value(k, fy), "OF's flowY") * dt_s;
+    if (bx) r.gyro_x_rate_integral_rad = angleOrZero(of.value(k, *bx)) * dt_s;
+    if (by) r.gyro_y_rate_integral_rad = angleOrZero(of.value(k, *by)) * dt_s;
+    r.quality = whole<uint8_t>(of.value(k, quality), "OF's Qual");
     append(log, r, "OF message", k);
   }
   return log;
@@ -192,15 +221,15 @@ std::vector<Range> validRanges(const DataFlashMessages& rfnd) {
   std::vector<size_t> picked;
   if (orientation) {
     for (size_t k = 0; k < rfnd.payloads.size(); ++k) {
-      if (int(rfnd.value(k, *orientation)) == kDownward) picked.push_back(k);
+      if (rfnd.value(k, *orientation) == kDownward) picked.push_back(k);
     }
   }
   if (picked.empty()) picked = instance(rfnd, 0, "Instance");
   std::vector<Range> ranges;
   for (const size_t k : picked) {
     const double m = rfnd.value(k, distance);
-    const bool good = (!status || int(rfnd.value(k, *status)) == kGood) && (!quality || rfnd.value(k, *quality) != 0);
-    if (good && m > 0) ranges.push_back({int64_t(rfnd.value(k, time)), m});
+    const bool good = (!status || rfnd.value(k, *status) == kGood) && (!quality || rfnd.value(k, *quality) != 0);
+    if (good && m > 0 && std::isfinite(m)) ranges.push_back({microseconds(rfnd.value(k, time), "RFND's TimeUS"), m});
   }
   return ranges;
 }
@@ -213,8 +242,8 @@ std::vector<Increment> increments(const DataFlashMessages& imu) {
   const std::vector<size_t> picked = instance(imu, 0, "I");
   for (size_t i = 1; i < picked.size(); ++i) {
     const size_t k = picked[i];
-    const int64_t t = int64_t(imu.value(k, time));
-    const double dt_s = double(t - int64_t(imu.value(picked[i - 1], time))) * 1e-6;
+    const int64_t t = microseconds(imu.value(k, time), "IMU's TimeUS");
+    const double dt_s = double(t - microseconds(imu.value(picked[i - 1], time), "IMU's TimeUS")) * 1e-6;
     samples.push_back({t, {imu.value(k, a[0]) * dt_s, imu.value(k, a[1]) * dt_s, imu.value(k, a[2]) * dt_s}});
   }
   return samples;
@@ -229,7 +258,77 @@ std::string head(const std::string& path) {
   return bytes;
 }
 
+// The layouts PX4 1.14's logger writes: each message's fields, largest first, then padding.
+const char* const kFlowFormat =
+    "sensor_optical_flow:uint64_t timestamp;uint64_t timestamp_sample;uint32_t device_id;float[2] pixel_flow;"
+    "float[3] delta_angle;float distance_m;uint32_t integration_timespan_us;uint32_t error_count;float max_flow_rate;"
+    "float min_ground_distance;float max_ground_distance;bool delta_angle_available;bool distance_available;"
+    "uint8_t quality;uint8_t mode;uint8_t[4] _padding0";
+const char* const kRangeFormat =
+    "distance_sensor:uint64_t timestamp;uint32_t device_id;float min_distance;float max_distance;float current_distance;"
+    "float variance;float h_fov;float v_fov;float[4] q;int8_t signal_quality;uint8_t type;uint8_t orientation;"
+    "uint8_t[1] _padding0";
+const char* const kImuFormat =
+    "sensor_combined:uint64_t timestamp;float[3] gyro_rad;uint32_t gyro_integral_dt;int32_t accelerometer_timestamp_relative;"
+    "float[3] accelerometer_m_s2;uint32_t accelerometer_integral_dt;uint8_t accelerometer_clipping;uint8_t gyro_clipping;"
+    "uint8_t accel_calibration_count;uint8_t gyro_calibration_count";
+const char* const kTruthFormat =
+    "vehicle_local_position_groundtruth:uint64_t timestamp;uint64_t timestamp_sample;float x;float y;float z;"
+    "bool xy_valid;bool z_valid;uint8_t[6] _padding0";
+
+// The PX4Flow's and the Lidar Lite v3's data sheets: the flow's limit, the ranges.
+constexpr float kMaxFlowRate = 7.4f, kFlowMinRange = 0.3f, kFlowMaxRange = 5.0f;
+constexpr float kLidarMin = 0.05f, kLidarMax = 40.0f;
+constexpr uint8_t kLaserType = 0, kDownward = 25;  // distance_sensor's MAV_DISTANCE_SENSOR_LASER, ROTATION_DOWNWARD_FACING
+constexpr uint32_t kFlowDevice = 1, kLidarDevice = 2;
+
+/// The calibrated range a row's lidar reading gives, or 0 for none (no return, or a fault).
+float calibratedRange(const Readout& r, const MeasurementOptions& calibration) {
+  if (r.range_m > 0) return float(r.range_m);
+  const double m = (calibration.range_scale * r.range_raw_cm + calibration.range_offset_cm) / 100.0;
+  return r.range_raw_cm > 0 && m > 0 ? float(m) : 0.0f;
+}
+
 }  // namespace
+
+void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration,
+                  const std::vector<LocalPosition>& truth, const std::string& system_name) {
+  ULogWriter w(out, 0);
+  w.info("sys_name", system_name);
+  w.format(kFlowFormat);
+  w.format(kRangeFormat);
+  w.format(kImuFormat);
+  if (!truth.empty()) w.format(kTruthFormat);
+  const uint16_t flow = w.subscribe("sensor_optical_flow"), range = w.subscribe("distance_sensor");
+  const uint16_t imu = w.subscribe("sensor_combined");
+  const uint16_t position = truth.empty() ? 0 : w.subscribe("vehicle_local_position_groundtruth");
+  size_t next_truth = 0;
+  for (size_t k = 0; k < log.size(); ++k) {
+    const Readout& r = log[k];
+    const uint64_t t = uint64_t(r.t_us);
+    for (; next_truth < truth.size() && truth[next_truth].t_us <= r.t_us; ++next_truth) {
+      const LocalPosition& p = truth[next_truth];
+      w.data(position, PackedBytes().u64(uint64_t(p.t_us)).u64(uint64_t(p.t_us)).f32(float(p.x)).f32(float(p.y))
+                           .f32(float(p.z)).u8(1).u8(1).bytes());
+    }
+    const float d = calibratedRange(r, calibration);
+    w.data(range, PackedBytes().u64(t).u32(kLidarDevice).f32(kLidarMin).f32(kLidarMax).f32(d).f32(0).f32(0.01f).f32(0.01f)
+                      .f32(1).f32(0).f32(0).f32(0).i8(d > 0 ? -1 : 0).u8(kLaserType).u8(kDownward).bytes());
+    w.data(flow, PackedBytes().u64(t).u64(t).u32(kFlowDevice).f32(float(r.pixel_flow_x_integral_rad))
+                     .f32(float(r.pixel_flow_y_integral_rad)).f32(float(r.gyro_x_rate_integral_rad))
+                     .f32(float(r.gyro_y_rate_integral_rad)).f32(float(r.gyro_z_rate_integral_rad)).f32(0)
+                     .u32(r.integration_timespan_us).u32(0).f32(kMaxFlowRate).f32(kFlowMinRange).f32(kFlowMaxRange)
+                     .u8(1).u8(0).u8(uint8_t(std::clamp(r.quality, 0, 255))).u8(0).bytes());
+    if (k == 0 || r.imu_samples == 0) continue;  // no accelerometer sum to log
+    const uint32_t dt_us = uint32_t(r.t_us - log[k - 1].t_us);
+    const double dt_s = dt_us * 1e-6, ts_s = r.integration_timespan_us * 1e-6;
+    const auto rate = [&](double angle) { return ts_s > 0 ? float(angle / ts_s) : 0.0f; };
+    w.data(imu, PackedBytes().u64(t).f32(rate(r.gyro_x_rate_integral_rad)).f32(rate(r.gyro_y_rate_integral_rad))
+                    .f32(rate(r.gyro_z_rate_integral_rad)).u32(r.integration_timespan_us).i32(0)
+                    .f32(float(r.imu_dv_x_mps / dt_s)).f32(float(r.imu_dv_y_mps / dt_s)).f32(float(r.imu_dv_z_mps / dt_s))
+                    .u32(dt_us).u8(0).u8(0).u8(0).u8(0).bytes());
+  }
+}
 
 SensorLog fromULog(const ULogFile& file) {
   const ULogTopic* flow = file.topic("sensor_optical_flow");
@@ -257,7 +356,7 @@ std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file) {
     const double xk = truth->value(k, x), yk = truth->value(k, y), zk = truth->value(k, z);
     if (k > 0) travelled += std::sqrt((xk - x0) * (xk - x0) + (yk - y0) * (yk - y0) + (zk - z0) * (zk - z0));
     x0 = xk, y0 = yk, z0 = zk;
-    track.t_us.push_back(int64_t(truth->value(k, time)));
+    track.t_us.push_back(microseconds(truth->value(k, time), "the ground truth's timestamp"));
     track.distance_m.push_back(travelled);
   }
   return track;

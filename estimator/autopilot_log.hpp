@@ -18,9 +18,12 @@
 //   accel  IMU instance 0: AccX..Z (m/s², FRD) times the interval since its previous message
 
 #include <optional>
+#include <ostream>
+#include <vector>
 #include <string>
 
 #include "estimator/dataflash.hpp"
+#include "estimator/measurement.hpp"
 #include "estimator/score.hpp"
 #include "estimator/sensor_log.hpp"
 #include "estimator/ulog.hpp"
@@ -34,6 +37,24 @@ std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file);
 
 /// The readouts of a DataFlash log's OF messages; throws LogError naming the file when it has none.
 SensorLog fromDataFlash(const DataFlashFile& file);
+
+/// A position in PX4's local frame (m: north, east, down), for a ULog's ground truth.
+struct LocalPosition {
+  int64_t t_us = 0;
+  double x = 0, y = 0, z = 0;
+};
+
+/// Writes readouts as PX4 1.14 logs a flow sensor, a rangefinder and an IMU, with the topics,
+/// fields and layouts of PX4's message definitions (float32, as PX4 logs them):
+///   sensor_optical_flow  one sample a row
+///   distance_sensor      the lidar's range calibrated by `calibration`; a row without a return
+///                        logs signal_quality 0
+///   sensor_combined      the accelerometer's sum over a row's interval as its mean over that
+///                        interval (a row without one logs no sample)
+///   vehicle_local_position_groundtruth  `truth`, where given (timestamp, x, y, z, validity)
+/// fromULog reads it back as the same readouts in float32.
+void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration,
+                  const std::vector<LocalPosition>& truth, const std::string& system_name);
 
 /// A flight's log and, where the log carries it, its ground truth.
 struct FlightLog {

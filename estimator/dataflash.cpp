@@ -142,20 +142,27 @@ class Reader {
 
   /// FMTU, UNIT and MULT, where the log has them: each type's units and its instance column.
   static void describe(DataFlashFile& file) {
-    if (const DataFlashMessages* unit = file.find("UNIT"); unit && unit->has("Id")) {
-      for (size_t k = 0; k < unit->payloads.size(); ++k) file.units[char(unit->value(k, "Id"))] = unit->text(k, "Label");
+    // An id is one character; an entry whose id is not (a log that typed it otherwise) is left out.
+    const auto id = [](double v) { return v >= -128 && v <= 127 ? std::optional(char(v)) : std::nullopt; };
+    if (const DataFlashMessages* unit = file.find("UNIT"); unit && unit->has("Id") && unit->format->column("Label") >= 0) {
+      for (size_t k = 0; k < unit->payloads.size(); ++k) {
+        if (const auto c = id(unit->value(k, "Id"))) file.units[*c] = unit->text(k, "Label");
+      }
     }
     if (const DataFlashMessages* mult = file.find("MULT"); mult && mult->has("Id") && mult->has("Mult")) {
-      for (size_t k = 0; k < mult->payloads.size(); ++k) file.multipliers[char(mult->value(k, "Id"))] = mult->value(k, "Mult");
+      for (size_t k = 0; k < mult->payloads.size(); ++k) {
+        if (const auto c = id(mult->value(k, "Id"))) file.multipliers[*c] = mult->value(k, "Mult");
+      }
     }
     const DataFlashMessages* fmtu = file.find("FMTU");
     if (!fmtu || !fmtu->has("FmtType") || fmtu->format->column("UnitIds") < 0) return;
     for (size_t k = 0; k < fmtu->payloads.size(); ++k) {
-      const auto f = file.formats.find(uint8_t(fmtu->value(k, "FmtType")));
+      const double type = fmtu->value(k, "FmtType");
+      const auto f = type >= 0 && type <= 255 ? file.formats.find(uint8_t(type)) : file.formats.end();
       if (f == file.formats.end()) continue;
       f->second->units = fmtu->text(k, "UnitIds");
       const size_t hash = f->second->units.find('#');
-      f->second->instance_column = hash == std::string::npos ? -1 : int(hash);
+      f->second->instance_column = hash < f->second->columns.size() ? int(hash) : -1;
     }
   }
 

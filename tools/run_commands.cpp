@@ -110,7 +110,7 @@ Subcommand addRun(CLI::App& app) {
   struct Options {
     std::string scenario, out;
     std::optional<uint64_t> seed;
-    bool no_limits = false;
+    bool no_limits = false, ulog = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario, write log.csv, truth.csv, result.json");
@@ -118,6 +118,9 @@ Subcommand addRun(CLI::App& app) {
   run->add_option("--out", o->out, "output folder")->required();
   run->add_option("--seed", o->seed, "override the scenario seed");
   run->add_flag("--no-limits", o->no_limits, "run even if the estimate exceeds a day or 8 GB");
+  run->add_flag("--ulog", o->ulog,
+                "also write flight.ulg: the sensor stream as PX4 logs it (sensor_optical_flow, distance_sensor, "
+                "sensor_combined, vehicle_local_position_groundtruth), for Flight Review, PlotJuggler, pyulog and replay");
   return {run, [o] {
             const sim::ScenarioConfig config = loadConfig(o->scenario, o->seed);
             if (const std::string why = sim::exceedsLimits(sim::estimateRun(config), {}); !why.empty() && !o->no_limits) {
@@ -126,9 +129,9 @@ Subcommand addRun(CLI::App& app) {
             const auto start = std::chrono::steady_clock::now();
             sim::Scenario scenario(config);
             const sim::RunResult result = scenario.run();
-            sim::writeRunOutputs(o->out, config, result);
+            sim::writeRunOutputs(o->out, config, result, {.frame = {}, .ulog = o->ulog});
             printSummary(result, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-            fmt::print("wrote {}/{{log.csv,truth.csv,estimates.csv,result.json}}\n", o->out);
+            fmt::print("wrote {}/{{log.csv,truth.csv,estimates.csv,result.json{}}}\n", o->out, o->ulog ? ",flight.ulg" : "");
             return 0;
           }};
 }

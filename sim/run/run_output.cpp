@@ -17,6 +17,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimator/autopilot_log.hpp"
+
 #include "sim/module/lens.hpp"
 
 namespace tunnelsim::sim {
@@ -146,8 +148,14 @@ void createFolder(const std::string& dir) {
   if (ec) throw OutputError(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
 }
 
+void writeFlightULog(std::ostream& out, const ScenarioConfig& config, const RunResult& result) {
+  std::vector<estimator::LocalPosition> truth;
+  for (const TruthSample& t : result.truth) truth.push_back({t.t_us, t.p_world.x(), -t.p_world.y(), -t.p_world.z()});
+  estimator::writePx4ULog(out, result.log, config.estimators.standard, truth, "TunnelSim");
+}
+
 void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
-                     const cv::Mat& frame) {
+                     const RunExtras& extras) {
   createFolder(dir);
   const fs::path base(dir);
   std::error_code ec;
@@ -165,7 +173,12 @@ void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const
   }
   writeFileAtomic((base / "truth.csv").string(), truth.str());
   writeFileAtomic((base / "estimates.csv").string(), estimates.str());
-  if (!frame.empty()) writeImageAtomic((base / "frame.png").string(), frame);
+  if (!extras.frame.empty()) writeImageAtomic((base / "frame.png").string(), extras.frame);
+  if (extras.ulog) {
+    std::ostringstream ulog;
+    writeFlightULog(ulog, config, result);
+    writeFileAtomic((base / "flight.ulg").string(), ulog.str());
+  }
   writeFileAtomic((base / "result.json").string(), resultJson(config, result).dump(2) + "\n");
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // A run's files: log.csv (what the module's logger writes; log_<name>.csv for each extra
-// sensor), truth.csv, estimates.csv, result.json.
+// sensor), truth.csv, estimates.csv, result.json; flight.ulg, the module's log as PX4 logs a
+// flow sensor, when asked for.
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -23,11 +24,21 @@ void writeTruthCsv(std::ostream& out, const std::vector<TruthSample>& truth);
 /// Each estimator's distance at each readout, beside the truth (for plots).
 void writeEstimatesCsv(std::ostream& out, const RunResult& result);
 
-/// Writes the four files, and frame.png when a frame is given, into `dir` (created if needed).
-/// Each file is written under a temporary name and renamed, and result.json comes last, so a
-/// directory with a result.json holds a complete run. Throws OutputError.
+/// The run's log, calibrated range and ground truth as a PX4 ULog (estimator::writePx4ULog),
+/// the truth turned from the world frame (x along the tunnel, z up) into PX4's north-east-down.
+void writeFlightULog(std::ostream& out, const ScenarioConfig& config, const RunResult& result);
+
+/// What a run folder holds besides the four files.
+struct RunExtras {
+  cv::Mat frame;       ///< frame.png, when not empty
+  bool ulog = false;   ///< flight.ulg
+};
+
+/// Writes the four files and the extras into `dir` (created if needed). Each file is written
+/// under a temporary name and renamed, and result.json comes last, so a directory with a
+/// result.json holds a complete run. Throws OutputError.
 void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const RunResult& result,
-                     const cv::Mat& frame = {});
+                     const RunExtras& extras = {});
 
 /// An output file that could not be written (a full disk, a read-only folder): the message
 /// names the file and the system's reason. Nothing already written under its name is touched.

@@ -165,7 +165,7 @@ TEST(EndToEnd, ACrownSensorBesideTheFloorsIsRenderedLoggedAndFused) {
   EXPECT_NEAR(crown_only, r.truth_distance_m, 0.06 * r.truth_distance_m);
   // A replay of the two logs the run writes scores what the run scored.
   const auto dir = test::freshTestDir("crown");
-  writeRunOutputs(dir.string(), c, r, cv::Mat());
+  writeRunOutputs(dir.string(), c, r);
   const std::vector<std::string> extra_paths = extraSensorLogs(dir.string());
   ASSERT_EQ(extra_paths.size(), 1u);
   EXPECT_EQ(std::filesystem::path(extra_paths[0]).filename(), "log_crown.csv");

@@ -342,6 +342,78 @@ TEST_F(Cli, ReplayTakesAnArduPilotDataFlashLogAndADistanceMeasuredByHand) {
   EXPECT_EQ(run("replay " + log.string() + " --distance -3").code, 2);
 }
 
+/// The oracle's number for our field: JSON numbers, booleans, and 64-bit integers as decimal text.
+double oracleNumber(const nlohmann::json& v) {
+  if (v.is_boolean()) return v.get<bool>() ? 1 : 0;
+  if (v.is_string()) return double(std::stoull(v.get<std::string>()));
+  return v.get<double>();
+}
+
+TEST_F(Cli, RunWritesAULogThatAnIndependentReaderReadsFieldForField) {
+  const fs::path oracle = test::sourcePath("tests/tools/ulog_oracle/dump.js");
+  ASSERT_TRUE(fs::exists(oracle.parent_path() / "node_modules/@foxglove/ulog")) << "tools/bootstrap installs the oracle";
+  const Outcome o = run("run " + write("s.yaml", shortScenario(0.5)).string() + " --out " + (dir_ / "out").string() + " --ulog");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const fs::path ulg = dir_ / "out/flight.ulg";
+  const std::string cmd = "node " + oracle.string() + " " + ulg.string() + " > " + (dir_ / "oracle.json").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const nlohmann::json read = nlohmann::json::parse(slurp(dir_ / "oracle.json"));
+  const estimator::ULogFile ours = estimator::readULogFile(ulg.string());
+
+  // Every field of every sample of every topic, Foxglove's reading against ours.
+  EXPECT_EQ(read["info"]["sys_name"], "TunnelSim");
+  ASSERT_EQ(read["topics"].size(), ours.topics.size());
+  size_t compared = 0;
+  for (const nlohmann::json& topic : read["topics"]) {
+    const estimator::ULogTopic* t = ours.topic(topic["name"].get<std::string>(), topic["multi_id"].get<uint8_t>());
+    ASSERT_TRUE(t) << topic["name"];
+    ASSERT_EQ(topic["samples"].size(), t->samples.size()) << t->name;
+    for (size_t k = 0; k < t->samples.size(); ++k) {
+      for (const estimator::ULogField& f : t->format->fields) {
+        if (f.name.rfind("_padding", 0) == 0) continue;
+        const nlohmann::json& v = topic["samples"][k].at(f.name);
+        for (int i = 0; i < f.count; ++i) {
+          const std::string name = f.is_array ? fmt::format("{}[{}]", f.name, i) : f.name;
+          EXPECT_EQ(oracleNumber(f.is_array ? v.at(size_t(i)) : v), t->value(k, name)) << t->name << " " << k << " " << name;
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 500u);  // four topics of 5 to 15 numbers, about ten samples each
+
+  // And what it says is the run's log: the flow fields in float32, the lidar calibrated.
+  const estimator::SensorLog log = estimator::readLogFile((dir_ / "out/log.csv").string());
+  const nlohmann::json* flow = nullptr;
+  const nlohmann::json* range = nullptr;
+  for (const nlohmann::json& topic : read["topics"]) {
+    if (topic["name"] == "sensor_optical_flow") flow = &topic;
+    if (topic["name"] == "distance_sensor") range = &topic;
+  }
+  ASSERT_TRUE(flow && range);
+  ASSERT_EQ((*flow)["samples"].size(), log.size());
+  for (size_t k = 0; k < log.size(); ++k) {
+    const nlohmann::json& f = (*flow)["samples"][k];
+    EXPECT_EQ(oracleNumber(f["timestamp_sample"]), double(log[k].t_us));
+    EXPECT_EQ(f["pixel_flow"][0].get<double>(), float(log[k].pixel_flow_x_integral_rad));
+    EXPECT_EQ(f["pixel_flow"][1].get<double>(), float(log[k].pixel_flow_y_integral_rad));
+    EXPECT_EQ(f["delta_angle"][1].get<double>(), float(log[k].gyro_y_rate_integral_rad));
+    EXPECT_EQ(f["integration_timespan_us"].get<uint32_t>(), log[k].integration_timespan_us);
+    EXPECT_EQ(f["quality"].get<int>(), log[k].quality);
+    const double calibrated = (1.07 * log[k].range_raw_cm - 100) / 100;
+    const double logged = (*range)["samples"][k]["current_distance"].get<double>();
+    EXPECT_EQ(logged, log[k].range_raw_cm > 0 && calibrated > 0 ? float(calibrated) : 0.0f) << k;
+  }
+
+  // Replayed, the ULog gives the run's distances (float32 against the CSV's decimals).
+  const Outcome replay = run("replay " + ulg.string());
+  ASSERT_EQ(replay.code, 0) << replay.err;
+  const nlohmann::json result = nlohmann::json::parse(slurp(dir_ / "out/result.json"));
+  const double standard = result["estimators"]["standard"]["distance_m"].get<double>();
+  EXPECT_NE(replay.out.find(fmt::format("standard                           {:.3f} m", standard)), std::string::npos)
+      << replay.out << standard;
+}
+
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
   const Outcome o = run("config " + test::sourcePath("configs/floor_leds.yaml"));
   ASSERT_EQ(o.code, 0) << o.err;
