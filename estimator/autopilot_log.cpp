@@ -249,6 +249,79 @@ std::vector<Increment> increments(const DataFlashMessages& imu) {
   return samples;
 }
 
+/// A topic of the path, the estimator's own first, else the simulator's ground truth.
+const ULogTopic* pathTopic(const ULogFile& file, const std::string& name) {
+  const ULogTopic* t = file.topic(name);
+  return t && !t->samples.empty() ? t : file.topic(name + "_groundtruth");
+}
+
+FlownPath flownPath(const ULogFile& file) {
+  const ULogTopic* position = pathTopic(file, "vehicle_local_position");
+  const ULogTopic* attitude = pathTopic(file, "vehicle_attitude");
+  if (!position || !attitude) {
+    throw LogError(fmt::format("{}: no path: a ULog needs vehicle_local_position and vehicle_attitude (or their _groundtruth)", file.source));
+  }
+  FlownPath path;
+  const PackedField pt = position->field("timestamp"), x = position->field("x"), y = position->field("y"), z = position->field("z");
+  for (size_t k = 0; k < position->samples.size(); ++k) {
+    path.positions.push_back({microseconds(position->value(k, pt), "vehicle_local_position's timestamp"), position->value(k, x),
+                              position->value(k, y), position->value(k, z)});
+  }
+  const PackedField at = attitude->field("timestamp");
+  const PackedField q[4] = {attitude->field("q[0]"), attitude->field("q[1]"), attitude->field("q[2]"), attitude->field("q[3]")};
+  for (size_t k = 0; k < attitude->samples.size(); ++k) {
+    TimedAttitude a;
+    a.t_us = microseconds(attitude->value(k, at), "vehicle_attitude's timestamp");
+    for (int i = 0; i < 4; ++i) a.q[i] = attitude->value(k, q[i]);
+    path.attitudes.push_back(a);
+  }
+  return path;
+}
+
+/// Roll, pitch, yaw (rad, the aerospace sequence z-y-x) as the quaternion body -> local.
+TimedAttitude fromEuler(int64_t t_us, double roll, double pitch, double yaw) {
+  const double cr = std::cos(roll / 2), sr = std::sin(roll / 2), cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
+  const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
+  return {t_us, {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy}};
+}
+
+FlownPath flownPath(const DataFlashFile& file) {
+  const DataFlashMessages* ekf = file.find("XKF1");
+  const DataFlashMessages* att = file.find("ATT");
+  if (!ekf || !att) throw LogError(fmt::format("{}: no path: a DataFlash log needs XKF1 and ATT", file.source));
+  FlownPath path;
+  const PackedField et = ekf->field("TimeUS"), n = ekf->field("PN"), e = ekf->field("PE"), d = ekf->field("PD");
+  for (const size_t k : instance(*ekf, 0, "C")) {
+    path.positions.push_back({microseconds(ekf->value(k, et), "XKF1's TimeUS"), ekf->value(k, n), ekf->value(k, e), ekf->value(k, d)});
+  }
+  const PackedField t = att->field("TimeUS"), roll = att->field("Roll"), pitch = att->field("Pitch"), yaw = att->field("Yaw");
+  constexpr double kRad = M_PI / 180;  // ATT logs degrees
+  for (size_t k = 0; k < att->payloads.size(); ++k) {
+    path.attitudes.push_back(fromEuler(microseconds(att->value(k, t), "ATT's TimeUS"), att->value(k, roll) * kRad,
+                                       att->value(k, pitch) * kRad, att->value(k, yaw) * kRad));
+  }
+  return path;
+}
+
+/// A path's samples must be finite and in time order, at least two of each.
+void checkPath(const FlownPath& path, const std::string& source) {
+  const auto check = [&](const auto& samples, const char* what, auto finite) {
+    if (samples.size() < 2) throw LogError(fmt::format("{}: the path has {} {} sample(s); it needs two", source, samples.size(), what));
+    for (size_t k = 0; k < samples.size(); ++k) {
+      if (!finite(samples[k])) throw LogError(fmt::format("{}: {} sample {} is not a number", source, what, k + 1));
+      if (k > 0 && samples[k].t_us <= samples[k - 1].t_us) {
+        throw LogError(fmt::format("{}: {} sample {}: timestamp {} is not after the previous {}", source, what, k + 1,
+                                   samples[k].t_us, samples[k - 1].t_us));
+      }
+    }
+  };
+  check(path.positions, "position", [](const TimedPosition& p) { return std::isfinite(p.x + p.y + p.z); });
+  check(path.attitudes, "attitude", [](const TimedAttitude& a) {
+    const double norm = a.q[0] * a.q[0] + a.q[1] * a.q[1] + a.q[2] * a.q[2] + a.q[3] * a.q[3];
+    return std::isfinite(norm) && norm > 0.5 && norm < 2;
+  });
+}
+
 /// A log's content tells its format: ULog's magic, DataFlash's first FMT, else a module CSV.
 std::string head(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -275,6 +348,9 @@ const char* const kImuFormat =
 const char* const kTruthFormat =
     "vehicle_local_position_groundtruth:uint64_t timestamp;uint64_t timestamp_sample;float x;float y;float z;"
     "bool xy_valid;bool z_valid;uint8_t[6] _padding0";
+const char* const kAttitudeTruthFormat =
+    "vehicle_attitude_groundtruth:uint64_t timestamp;uint64_t timestamp_sample;float[4] q;float[4] delta_q_reset;"
+    "uint8_t quat_reset_counter;uint8_t[7] _padding0";
 
 // The PX4Flow's and the Lidar Lite v3's data sheets: the flow's limit, the ranges.
 constexpr float kMaxFlowRate = 7.4f, kFlowMinRange = 0.3f, kFlowMaxRange = 5.0f;
@@ -291,26 +367,37 @@ float calibratedRange(const Readout& r, const MeasurementOptions& calibration) {
 
 }  // namespace
 
-void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration,
-                  const std::vector<LocalPosition>& truth, const std::string& system_name) {
+void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration, const FlownPath& truth,
+                  const std::string& system_name) {
   ULogWriter w(out, 0);
   w.info("sys_name", system_name);
   w.format(kFlowFormat);
   w.format(kRangeFormat);
   w.format(kImuFormat);
-  if (!truth.empty()) w.format(kTruthFormat);
+  const bool has_truth = !truth.positions.empty() || !truth.attitudes.empty();
+  if (has_truth) w.format(kTruthFormat), w.format(kAttitudeTruthFormat);
   const uint16_t flow = w.subscribe("sensor_optical_flow"), range = w.subscribe("distance_sensor");
   const uint16_t imu = w.subscribe("sensor_combined");
-  const uint16_t position = truth.empty() ? 0 : w.subscribe("vehicle_local_position_groundtruth");
-  size_t next_truth = 0;
-  for (size_t k = 0; k < log.size(); ++k) {
-    const Readout& r = log[k];
-    const uint64_t t = uint64_t(r.t_us);
-    for (; next_truth < truth.size() && truth[next_truth].t_us <= r.t_us; ++next_truth) {
-      const LocalPosition& p = truth[next_truth];
+  const uint16_t position = has_truth ? w.subscribe("vehicle_local_position_groundtruth") : 0;
+  const uint16_t attitude = has_truth ? w.subscribe("vehicle_attitude_groundtruth") : 0;
+  // The truth up to a time (all of it at the end), so that the file's data runs in time order.
+  size_t next_position = 0, next_attitude = 0;
+  const auto truthUntil = [&](int64_t until_us) {
+    for (; next_position < truth.positions.size() && truth.positions[next_position].t_us <= until_us; ++next_position) {
+      const TimedPosition& p = truth.positions[next_position];
       w.data(position, PackedBytes().u64(uint64_t(p.t_us)).u64(uint64_t(p.t_us)).f32(float(p.x)).f32(float(p.y))
                            .f32(float(p.z)).u8(1).u8(1).bytes());
     }
+    for (; next_attitude < truth.attitudes.size() && truth.attitudes[next_attitude].t_us <= until_us; ++next_attitude) {
+      const TimedAttitude& a = truth.attitudes[next_attitude];
+      w.data(attitude, PackedBytes().u64(uint64_t(a.t_us)).u64(uint64_t(a.t_us)).f32(float(a.q[0])).f32(float(a.q[1]))
+                           .f32(float(a.q[2])).f32(float(a.q[3])).f32(0).f32(0).f32(0).f32(0).u8(0).bytes());
+    }
+  };
+  for (size_t k = 0; k < log.size(); ++k) {
+    const Readout& r = log[k];
+    const uint64_t t = uint64_t(r.t_us);
+    truthUntil(r.t_us);
     const float d = calibratedRange(r, calibration);
     w.data(range, PackedBytes().u64(t).u32(kLidarDevice).f32(kLidarMin).f32(kLidarMax).f32(d).f32(0).f32(0.01f).f32(0.01f)
                       .f32(1).f32(0).f32(0).f32(0).i8(d > 0 ? -1 : 0).u8(kLaserType).u8(kDownward).bytes());
@@ -328,6 +415,7 @@ void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOpti
                     .f32(float(r.imu_dv_x_mps / dt_s)).f32(float(r.imu_dv_y_mps / dt_s)).f32(float(r.imu_dv_z_mps / dt_s))
                     .u32(dt_us).u8(0).u8(0).u8(0).u8(0).bytes());
   }
+  truthUntil(INT64_MAX);
 }
 
 SensorLog fromULog(const ULogFile& file) {
@@ -373,6 +461,20 @@ SensorLog fromDataFlash(const DataFlashFile& file) {
   } catch (const LogError& e) {
     throw LogError(fmt::format("{}: {}", file.source, e.what()));
   }
+}
+
+FlownPath readFlownPathFile(const std::string& path) {
+  const std::string start = head(path);
+  FlownPath flown;
+  if (isULog(start)) {
+    flown = flownPath(readULogFile(path));
+  } else if (isDataFlash(start)) {
+    flown = flownPath(readDataFlashFile(path));
+  } else {
+    throw LogError(fmt::format("{}: not a PX4 ULog or an ArduPilot DataFlash log", path));
+  }
+  checkPath(flown, path);
+  return flown;
 }
 
 FlightLog readFlightLogFile(const std::string& path, LogReadOptions options, LogReadReport* report) {

@@ -38,12 +38,22 @@ std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file);
 /// The readouts of a DataFlash log's OF messages; throws LogError naming the file when it has none.
 SensorLog fromDataFlash(const DataFlashFile& file);
 
-/// A position in PX4's local frame (m: north, east, down), for a ULog's ground truth.
-struct LocalPosition {
+/// A vehicle's position in PX4's local frame (m: north, east, down).
+struct TimedPosition {
   int64_t t_us = 0;
   double x = 0, y = 0, z = 0;
 };
-
+/// A vehicle's attitude: the quaternion (w, x, y, z) rotating its body frame (forward, right,
+/// down) into the local frame.
+struct TimedAttitude {
+  int64_t t_us = 0;
+  double q[4] = {1, 0, 0, 0};
+};
+/// The path a vehicle flew, as its log holds it: each in time order.
+struct FlownPath {
+  std::vector<TimedPosition> positions;
+  std::vector<TimedAttitude> attitudes;
+};
 /// Writes readouts as PX4 1.14 logs a flow sensor, a rangefinder and an IMU, with the topics,
 /// fields and layouts of PX4's message definitions (float32, as PX4 logs them):
 ///   sensor_optical_flow  one sample a row
@@ -51,10 +61,16 @@ struct LocalPosition {
 ///                        logs signal_quality 0
 ///   sensor_combined      the accelerometer's sum over a row's interval as its mean over that
 ///                        interval (a row without one logs no sample)
-///   vehicle_local_position_groundtruth  `truth`, where given (timestamp, x, y, z, validity)
+///   vehicle_local_position_groundtruth, vehicle_attitude_groundtruth  `truth`, where given
+///                        (the position: timestamp, x, y, z and their validity only)
 /// fromULog reads it back as the same readouts in float32.
 void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration,
-                  const std::vector<LocalPosition>& truth, const std::string& system_name);
+                  const FlownPath& truth, const std::string& system_name);
+
+/// The path in a ULog (vehicle_local_position and vehicle_attitude, else their _groundtruth
+/// topics) or a DataFlash log (XKF1's PN, PE, PD of core 0 and ATT's Roll, Pitch, Yaw), chosen by
+/// content. Throws LogError naming the file when it lacks either, or holds fewer than two of each.
+FlownPath readFlownPathFile(const std::string& path);
 
 /// A flight's log and, where the log carries it, its ground truth.
 struct FlightLog {

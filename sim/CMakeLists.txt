@@ -6,6 +6,7 @@ add_library(tunnelsim_sim
   # the world it moves through
   world/trajectory.cpp
   world/quadrotor.cpp
+  world/recorded_trajectory.cpp
   # what the module carries
   module/camera_sensor.cpp
   module/lens.cpp

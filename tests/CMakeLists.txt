@@ -39,6 +39,7 @@ tunnelsim_test(sim_tests
   sim/test_pmw3901.cpp
   sim/test_config.cpp
   sim/test_trajectory.cpp
+  sim/test_recorded_trajectory.cpp
   sim/test_quadrotor.cpp
   sim/test_sensors.cpp
   sim/test_faults.cpp

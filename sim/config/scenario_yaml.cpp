@@ -8,7 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "estimator/autopilot_log.hpp"
 #include "sim/config/keys.hpp"
+#include "sim/world/recorded_trajectory.hpp"
 
 namespace tunnelsim::sim {
 
@@ -94,6 +96,27 @@ void resolveWorkingDirs(EstimatorsOptions& options, const std::string& base_dir)
   }
 }
 
+/// carrier recorded: the log's path, read now so that a bad log is a config error at its key;
+/// distance_m becomes the path's travel along the tunnel.
+void loadRecordedPath(Binder& b, TrajectoryOptions& t, const std::string& base_dir) {
+  if (t.carrier != Carrier::Recorded) return;
+  const YAML::Node trajectory = b.raw("trajectory");
+  const YAML::Node node = trajectory && trajectory.IsMap() ? trajectory["log"] : YAML::Node();
+  if (t.log.empty()) {
+    b.issue(node ? node : trajectory, "trajectory.log", "expected a PX4 ULog or ArduPilot DataFlash log with carrier: recorded");
+    return;
+  }
+  if (fs::path(t.log).is_relative()) t.log = (fs::path(base_dir) / t.log).lexically_normal().string();
+  try {
+    auto path = std::make_shared<const estimator::FlownPath>(estimator::readFlownPathFile(t.log));
+    const RecordedTrajectory flown(*path, t.facing, t.log_heading, Eigen::Vector3d::Zero());
+    t.distance_m = std::max(0.0, flown.alongTrack(flown.duration_s()));
+    t.recorded = std::move(path);
+  } catch (const std::exception& e) {  // LogError, or a path whose positions and attitudes never overlap
+    b.issue(node, "trajectory.log", e.what());
+  }
+}
+
 }  // namespace
 
 void bind(Binder& b, ScenarioConfig& c) {
@@ -114,6 +137,7 @@ static ScenarioConfig loadScenarioTextUnchecked(const std::string& text, const s
   bind(b, c);
   b.finish();
   resolveWorkingDirs(c.estimators, base_dir);
+  loadRecordedPath(b, c.trajectory, base_dir);
   if (!issues.empty()) {
     std::stable_sort(issues.begin(), issues.end(), [](const ConfigIssue& x, const ConfigIssue& y) {
       return std::tie(x.file, x.line) < std::tie(y.file, y.line);

@@ -44,21 +44,27 @@ void requireNoGait(Binder& b, const TrajectoryOptions& t) {
       {"surge_fraction", t.surge_fraction}};
   for (const auto& [key, value] : gait) {
     if (value != 0) {
-      b.issue(b.raw(key), key, "expected 0 with carrier: quadrotor (a walker's gait; a flight's motion is set under flight:)");
+      b.issue(b.raw(key), key,
+              t.carrier == Carrier::Quadrotor ? "expected 0 with carrier: quadrotor (a walker's gait; a flight's motion is set under flight:)"
+                                              : "expected 0 with carrier: recorded (a walker's gait; the log sets the motion)");
     }
   }
 }
 }  // namespace
 
 void bind(Binder& b, TrajectoryOptions& t) {
-  b.doc("walked or flown").choice("carrier", t.carrier, {{"walker", Carrier::Walker}, {"quadrotor", Carrier::Quadrotor}});
+  b.doc("walked, flown, or the path a real vehicle flew (recorded)")
+      .choice("carrier", t.carrier, {{"walker", Carrier::Walker}, {"quadrotor", Carrier::Quadrotor}, {"recorded", Carrier::Recorded}});
   b.doc("the quadrotor's (carrier: quadrotor)").section("flight", t.flight);
+  b.doc("carrier recorded: a PX4 ULog or ArduPilot DataFlash log whose path is flown (relative to this file)").field("log", t.log);
+  b.doc("carrier recorded: what in the log runs along the tunnel: its net travel, or its north")
+      .choice("log_heading", t.log_heading, {{"travel", LogHeading::Travel}, {"north", LogHeading::North}});
   b.doc("surface looked at").choice("facing", t.facing, facingNames());
   b.doc("camera to that surface, along the optical axis").field("standoff_m", t.standoff_m, Bounds::positive());
   b.doc("overrides standoff_m for the surfaces it names").section("standoff_by_facing_m", t.standoff_by_facing_m);
   b.doc("start position along the tunnel").field("start_x_m", t.start_x_m, Bounds::atLeast(0));
   b.doc("the path's offset across the tunnel (world y) from its axis").field("lateral_offset_m", t.lateral_offset_m, Bounds::between(-1000, 1000));
-  b.doc("travelled along the tunnel axis").field("distance_m", t.distance_m, Bounds::atLeast(0));
+  b.doc("travelled along the tunnel axis (carrier recorded: the log's)").field("distance_m", t.distance_m, Bounds::atLeast(0));
   b.doc("constant or cruise speed").field("speed_mps", t.speed_mps, Bounds::positive());
   b.doc("speed over time").choice("profile", t.profile, {{"constant", SpeedProfile::Constant}, {"trapezoid", SpeedProfile::Trapezoid}});
   b.doc("acceleration and braking (trapezoid)").field("accel_mps2", t.accel_mps2, Bounds::positive());
@@ -73,8 +79,8 @@ void bind(Binder& b, TrajectoryOptions& t) {
   b.doc("speed modulation: v(t)·(1 + surge·sin 2πft), a carrier's gait").field("surge_fraction", t.surge_fraction, Bounds::between(0, 0.9));
   b.doc("the surge's frequency (the gait's steps: heel strikes come twice as often)").field("surge_frequency_hz", t.surge_frequency_hz, Bounds::atLeast(0));
   if (!b.reading()) return;
-  if (t.carrier == Carrier::Quadrotor) requireNoGait(b, t);
-  const bool still = t.carrier == Carrier::Walker || t.flight.hover_s == 0;
+  if (t.carrier != Carrier::Walker) requireNoGait(b, t);
+  const bool still = t.carrier == Carrier::Walker || (t.carrier == Carrier::Quadrotor && t.flight.hover_s == 0);
   if (t.distance_m == 0 && still) {
     b.issue(b.raw("distance_m"), "distance_m", "expected a distance > 0 (or a quadrotor's hover_s > 0)");
   }

@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "estimator/autopilot_log.hpp"
+#include "sim/world/recorded_trajectory.hpp"
 
 #include "sim/module/lens.hpp"
 
@@ -149,8 +150,12 @@ void createFolder(const std::string& dir) {
 }
 
 void writeFlightULog(std::ostream& out, const ScenarioConfig& config, const RunResult& result) {
-  std::vector<estimator::LocalPosition> truth;
-  for (const TruthSample& t : result.truth) truth.push_back({t.t_us, t.p_world.x(), -t.p_world.y(), -t.p_world.z()});
+  estimator::FlownPath truth;
+  for (const PoseSample& p : result.poses) {
+    const auto [position, attitude] = asLogged(p.t_us, p.T_world_camera, config.trajectory.facing);
+    truth.positions.push_back(position);
+    truth.attitudes.push_back(attitude);
+  }
   estimator::writePx4ULog(out, result.log, config.estimators.standard, truth, "TunnelSim");
 }
 

@@ -3,6 +3,7 @@
 // score, and the diagnostics that say why a run went as it did.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -22,6 +23,14 @@ struct TruthSample {
   double speed_mps = 0;
   double range_m = 0;     ///< camera to the surface along the optical axis
 };
+
+/// The camera's pose at a time, as a simulator's ground truth logs it.
+struct PoseSample {
+  int64_t t_us = 0;
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+};
+/// How often a run keeps its pose (the 100 Hz of an autopilot's local position estimate).
+inline constexpr int64_t kPosePeriod_us = 10000;
 
 struct FlowStats {
   double mean_quality = 0;             ///< mean reported quality over readouts
@@ -57,6 +66,7 @@ struct RunResult {
   estimator::SensorLog log;
   std::vector<SensorResult> extra_sensors;  ///< module.extra_sensors, by name: a row at each of the log's reads
   std::vector<TruthSample> truth;
+  std::vector<PoseSample> poses;            ///< every kPosePeriod_us from 0 to the run's end
   std::map<std::string, estimator::DistanceTrack> tracks;
   std::map<std::string, estimator::Score> scores;
   FlowStats flow;

@@ -351,6 +351,7 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
   result.lidar.pulses = module.lidar_pulses;
   if (module.lidar_pulses > 0) result.lidar.no_return_fraction = double(module.lidar_zeros) / module.lidar_pulses;
   if (module.lidar_echoes > 0) result.lidar.mean_excess_m = module.lidar_excess_m / module.lidar_echoes;
+  for (int64_t t_us = 0; t_us <= end_us; t_us += kPosePeriod_us) result.poses.push_back({t_us, trajectory_->T_world_camera(t_us * 1e-6)});
   result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
   result.mean_speed_mps = result.truth_distance_m / trajectory_->duration_s();
   result.surface_speed_mps = faced_flow_mps_;

@@ -1,5 +1,7 @@
 #include "sim/world/trajectory.hpp"
 
+#include "sim/world/recorded_trajectory.hpp"
+
 #include "sim/world/quadrotor.hpp"
 
 #include <algorithm>
@@ -40,6 +42,10 @@ Eigen::Matrix3d Trajectory::restRotation(Facing facing) {
 std::unique_ptr<Trajectory> makeTrajectory(const TrajectoryOptions& options, const Eigen::Vector3d& p_start_world,
                                            uint64_t seed) {
   if (options.carrier == Carrier::Quadrotor) return std::make_unique<Quadrotor>(options, p_start_world, seed);
+  if (options.carrier == Carrier::Recorded) {
+    if (!options.recorded) throw std::invalid_argument("carrier recorded: the trajectory's log has not been read");
+    return std::make_unique<RecordedTrajectory>(*options.recorded, options.facing, options.log_heading, p_start_world);
+  }
   return std::make_unique<Walk>(options, p_start_world);
 }
 

@@ -6,6 +6,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+
+namespace tunnelsim::estimator {
+struct FlownPath;
+}
 
 namespace tunnelsim::sim {
 
@@ -19,10 +24,17 @@ enum class SpeedProfile {
   Trapezoid,  ///< accelerate at accel_mps2, cruise at speed_mps, brake to a stop
 };
 
+/// How a recorded path is turned into the tunnel.
+enum class LogHeading {
+  Travel,  ///< its net horizontal travel, first sample to last, runs along the tunnel
+  North,   ///< as logged: the log's north runs along the tunnel
+};
+
 /// What moves the module.
 enum class Carrier {
   Walker,     ///< hand-carried down the tunnel: a gait's surge, heave, nod and roll
   Quadrotor,  ///< flown: attitude from the airframe's dynamics (flight.hpp)
+  Recorded,   ///< the path a real vehicle flew, from its log (recorded_trajectory.hpp)
 };
 
 /// A quadrotor's flight along the path (trajectory.flight; carrier: quadrotor). The path's
@@ -51,6 +63,9 @@ struct FacingStandoffs {
 struct TrajectoryOptions {
   Carrier carrier = Carrier::Walker;         ///< walked or flown
   QuadrotorOptions flight;                      ///< the quadrotor's (carrier: quadrotor)
+  std::string log;                           ///< carrier recorded: the PX4 ULog or DataFlash log whose path is flown
+  LogHeading log_heading = LogHeading::Travel;  ///< carrier recorded: what in the log runs along the tunnel
+  std::shared_ptr<const estimator::FlownPath> recorded;  ///< that path, read when the scenario is loaded
   Facing facing = Facing::Floor;             ///< surface looked at
   double standoff_m = 1.0;                   ///< camera to that surface, along the optical axis
   FacingStandoffs standoff_by_facing_m;      ///< overrides standoff_m for the surfaces it names

@@ -414,6 +414,23 @@ TEST_F(Cli, RunWritesAULogThatAnIndependentReaderReadsFieldForField) {
       << replay.out << standard;
 }
 
+TEST_F(Cli, AScenarioFliesThePathAnotherRunLogged) {
+  const Outcome a = run("run " + write("a.yaml", shortScenario(0.5)).string() + " --out " + (dir_ / "a").string() + " --ulog");
+  ASSERT_EQ(a.code, 0) << a.err;
+  const std::string flown = "scene: " + test::sourcePath("scenes/concrete_tunnel.yaml") +
+                            "\ntrajectory: {carrier: recorded, log: a/flight.ulg, log_heading: north, facing: floor, standoff_m: 1.0}\n";
+  const Outcome b = run("run " + write("b.yaml", flown).string() + " --out " + (dir_ / "b").string());
+  ASSERT_EQ(b.code, 0) << b.err;
+  const nlohmann::json ra = nlohmann::json::parse(slurp(dir_ / "a/result.json"));
+  const nlohmann::json rb = nlohmann::json::parse(slurp(dir_ / "b/result.json"));
+  // The log holds the camera's pose at 100 Hz, float32: the same walk, the same flow.
+  EXPECT_NEAR(rb["truth_distance_m"].get<double>(), ra["truth_distance_m"].get<double>(), 1e-3);
+  const double sa = ra["estimators"]["standard"]["distance_m"].get<double>(), sb = rb["estimators"]["standard"]["distance_m"].get<double>();
+  EXPECT_NEAR(sb, sa, 0.01) << sa << " " << sb;
+  const Outcome printed = run("config " + (dir_ / "b.yaml").string());
+  EXPECT_NE(printed.out.find("carrier: recorded"), std::string::npos) << printed.out;
+}
+
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {
   const Outcome o = run("config " + test::sourcePath("configs/floor_leds.yaml"));
   ASSERT_EQ(o.code, 0) << o.err;
