@@ -358,13 +358,6 @@ constexpr float kLidarMin = 0.05f, kLidarMax = 40.0f;
 constexpr uint8_t kLaserType = 0, kDownward = 25;  // distance_sensor's MAV_DISTANCE_SENSOR_LASER, ROTATION_DOWNWARD_FACING
 constexpr uint32_t kFlowDevice = 1, kLidarDevice = 2;
 
-/// The calibrated range a row's lidar reading gives, or 0 for none (no return, or a fault).
-float calibratedRange(const Readout& r, const MeasurementOptions& calibration) {
-  if (r.range_m > 0) return float(r.range_m);
-  const double m = (calibration.range_scale * r.range_raw_cm + calibration.range_offset_cm) / 100.0;
-  return r.range_raw_cm > 0 && m > 0 ? float(m) : 0.0f;
-}
-
 }  // namespace
 
 void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration, const FlownPath& truth,
@@ -398,7 +391,7 @@ void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOpti
     const Readout& r = log[k];
     const uint64_t t = uint64_t(r.t_us);
     truthUntil(r.t_us);
-    const float d = calibratedRange(r, calibration);
+    const float d = float(readoutRange_m(r, calibration));
     w.data(range, PackedBytes().u64(t).u32(kLidarDevice).f32(kLidarMin).f32(kLidarMax).f32(d).f32(0).f32(0.01f).f32(0.01f)
                       .f32(1).f32(0).f32(0).f32(0).i8(d > 0 ? -1 : 0).u8(kLaserType).u8(kDownward).bytes());
     w.data(flow, PackedBytes().u64(t).u64(t).u32(kFlowDevice).f32(float(r.pixel_flow_x_integral_rad))

@@ -20,12 +20,16 @@ Real Measurement::angleRad(const Readout& r) const {
   return std::sqrt(x * x + y * y);  // correctly rounded everywhere, unlike hypot: host and flight agree
 }
 
+Real readoutRange_m(const Readout& r, const MeasurementOptions& options) {
+  if (r.range_m > 0) return r.range_m;  // an autopilot's, calibrated already
+  // A raw value the calibration maps to no range at all (below 93 cm raw) can only be a fault.
+  const Real range_m = (options.range_scale * r.range_raw_cm + options.range_offset_cm) / Real(100);
+  return r.range_raw_cm > 0 && range_m > 0 ? range_m : Real(0);
+}
+
 Real Measurement::updateRange(const Readout& r) {
-  if (r.range_m > 0) return range_m_ = r.range_m;  // an autopilot's, calibrated already
-  // 0 is the Lidar Lite's "no return"; a raw value the calibration maps to no range at all
-  // (below 93 cm raw) can only be a fault. Either way the last good range stands.
-  const Real range_m = (options_.range_scale * r.range_raw_cm + options_.range_offset_cm) / Real(100);
-  if (r.range_raw_cm > 0 && range_m > 0) range_m_ = range_m;
+  // 0 is the Lidar Lite's "no return", or a fault: either way the last good range stands.
+  if (const Real range_m = readoutRange_m(r, options_); range_m > 0) range_m_ = range_m;
   return range_m_;
 }
 

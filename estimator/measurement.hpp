@@ -21,6 +21,10 @@ struct MeasurementOptions {
   bool gyro_compensation = false;     ///< subtract the gyro integral from the flow integral
 };
 
+/// The range one readout's lidar gives (m): an autopilot's calibrated range_m as it is, else the
+/// raw reading calibrated; 0 for no return (0) or a reading that calibrates to no range at all.
+Real readoutRange_m(const Readout& r, const MeasurementOptions& options);
+
 /// Turns one readout into the angle θ (rad) and tracks the last valid lidar range.
 class Measurement {
  public:

@@ -4,6 +4,7 @@ add_executable(tunnelsim
   run_commands.cpp
   experiment_commands.cpp
   helper_process.cpp
+  udp_sender.cpp
   bench.cpp
 )
 target_compile_definitions(tunnelsim PRIVATE TUNNELSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -322,26 +322,50 @@ void BM_EstimatorUpdate(benchmark::State& state, const std::string& name) {
   state.SetItemsProcessed(state.iterations());
 }
 
-/// A PX4 ULog of a flow sensor at 400 Hz for 100 s (40,000 sensor_optical_flow samples in
-/// PX4's fields), read: the container alone, and on to readouts. bytes/s is the file's size.
+/// 100 s of a flow sensor read at 400 Hz, with its lidar and accelerometer: 40,000 readouts.
+estimator::SensorLog benchFlight() {
+  estimator::SensorLog log(40000);
+  for (size_t k = 0; k < log.size(); ++k) {
+    estimator::Readout& r = log[k];
+    r.t_us = 2500 * int64_t(k + 1);
+    r.pixel_flow_x_integral_rad = 0.01, r.integration_timespan_us = 2500, r.quality = 200, r.range_raw_cm = 250;
+    r.imu_samples = 1, r.imu_dv_z_mps = -0.0245;
+  }
+  return log;
+}
+
+/// That flight as PX4 logs it (estimator::writePx4ULog), read: the container alone, and on to
+/// readouts. bytes/s is the file's size.
 void BM_ULogRead(benchmark::State& state, bool to_readouts) {
   std::ostringstream out;
-  estimator::ULogWriter w(out, 0);
-  w.format("sensor_optical_flow:uint64_t timestamp;uint64_t timestamp_sample;uint32_t device_id;float[2] pixel_flow;"
-           "float[3] delta_angle;float distance_m;uint32_t integration_timespan_us;uint32_t error_count;"
-           "float max_flow_rate;float min_ground_distance;float max_ground_distance;bool delta_angle_available;"
-           "bool distance_available;uint8_t quality;uint8_t mode;uint8_t[4] _padding0");
-  const uint16_t id = w.subscribe("sensor_optical_flow");
-  for (int k = 1; k <= 40000; ++k) {
-    const uint64_t t = 2500ull * k;
-    w.data(id, estimator::PackedBytes().u64(t).u64(t).u32(1).f32(0.01f).f32(0).f32(0).f32(0).f32(0).f32(1.5f).u32(2500)
-                   .u32(0).f32(7.4f).f32(0.08f).f32(30).u8(1).u8(1).u8(200).u8(0).bytes());
-  }
+  estimator::writePx4ULog(out, benchFlight(), {}, {}, "bench");
   const std::string bytes = out.str();
   for (auto _ : state) {
     const estimator::ULogFile file = estimator::readULog(bytes, "bench.ulg");
     if (to_readouts) benchmark::DoNotOptimize(estimator::fromULog(file).size());
     else benchmark::DoNotOptimize(file.topics.size());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes.size()));
+}
+
+/// That flight as ArduPilot logs it (OF, RFND, IMU a readout), read the same two ways.
+void BM_DataFlashRead(benchmark::State& state, bool to_readouts) {
+  std::ostringstream out;
+  estimator::DataFlashWriter w(out);
+  w.format(105, "OF", "QBffff", "TimeUS,Qual,flowX,flowY,bodyX,bodyY");
+  w.format(106, "RFND", "QBfBBb", "TimeUS,Instance,Dist,Stat,Orient,Quality");
+  w.format(107, "IMU", "QBffffff", "TimeUS,I,GyrX,GyrY,GyrZ,AccX,AccY,AccZ");
+  for (const estimator::Readout& r : benchFlight()) {
+    const uint64_t t = uint64_t(r.t_us);
+    w.write(106, estimator::PackedBytes().u64(t).u8(0).f32(1.675f).u8(4).u8(25).i8(-1).bytes());
+    w.write(107, estimator::PackedBytes().u64(t).u8(0).f32(0).f32(0).f32(0).f32(0).f32(0).f32(-9.8f).bytes());
+    w.write(105, estimator::PackedBytes().u64(t).u8(200).f32(4).f32(0).f32(0).f32(0).bytes());
+  }
+  const std::string bytes = out.str();
+  for (auto _ : state) {
+    const estimator::DataFlashFile file = estimator::readDataFlash(bytes, "bench.bin");
+    if (to_readouts) benchmark::DoNotOptimize(estimator::fromDataFlash(file).size());
+    else benchmark::DoNotOptimize(file.messages.size());
   }
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes.size()));
 }
@@ -479,6 +503,8 @@ int runBenchmarks(const std::string& config_path, std::vector<std::string> args)
   RegisterBenchmark("estimator/prediction_update", BM_PredictionEstimator);
   RegisterBenchmark("estimator/ulog_read_container", BM_ULogRead, false)->Unit(benchmark::kMillisecond);
   RegisterBenchmark("estimator/ulog_read_to_readouts", BM_ULogRead, true)->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("estimator/dataflash_read_container", BM_DataFlashRead, false)->Unit(benchmark::kMillisecond);
+  RegisterBenchmark("estimator/dataflash_read_to_readouts", BM_DataFlashRead, true)->Unit(benchmark::kMillisecond);
   for (const char* name : {"standard", "hold_last", "imu_prediction", "kalman", "plugin", "pipe_cpp", "pipe_python"}) {
     RegisterBenchmark(fmt::format("estimator/{}_update", name).c_str(), BM_EstimatorUpdate, std::string(name));
   }

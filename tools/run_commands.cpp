@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <thread>
 #include <opencv2/imgcodecs.hpp>
 
 #include "estimator/autopilot_log.hpp"
 #include "estimator/estimators.hpp"
+#include "estimator/mavlink.hpp"
 #include "estimator/sensor_log.hpp"
 #include "render/scene_export.hpp"
 #include "sim/config/config_reference.hpp"
@@ -20,6 +22,7 @@
 #include "sim/run/run_output.hpp"
 #include "sim/run/scenario.hpp"
 #include "tools/bench.hpp"
+#include "tools/udp_sender.hpp"
 
 namespace tunnelsim::cli {
 namespace {
@@ -233,6 +236,46 @@ Subcommand addReplay(CLI::App& app) {
           }};
 }
 
+Subcommand addStream(CLI::App& app) {
+  struct Options {
+    std::string log, to = "127.0.0.1:14550", config;
+    double speed = 1;
+    int system_id = 1, component_id = 158;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* stream = app.add_subcommand(
+      "stream", "Send a log's readouts as MAVLink 2 OPTICAL_FLOW_RAD and DISTANCE_SENSOR over UDP, at the sensor's rate");
+  stream->add_option("log", o->log, "the module's log.csv, a PX4 ULog or an ArduPilot DataFlash log")->required();
+  stream->add_option("--to", o->to, "where to send, HOST:PORT (IPv4); it listens on nothing")->capture_default_str();
+  stream->add_option("--speed", o->speed, "time's pace: 1 as logged, 2 twice as fast, 0 as fast as it can send")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  stream->add_option("--config", o->config, "scenario YAML whose lidar calibration (estimators.standard) to use");
+  stream->add_option("--system-id", o->system_id, "MAVLink system id")->check(CLI::Range(1, 255))->capture_default_str();
+  stream->add_option("--component-id", o->component_id, "MAVLink component id")->check(CLI::Range(1, 255))->capture_default_str();
+  return {stream, [o] {
+            const estimator::SensorLog log = estimator::readFlightLogFile(o->log).log;
+            const estimator::MeasurementOptions calibration = o->config.empty() ? estimator::MeasurementOptions{}
+                                                                                 : sim::loadEstimators(o->config).standard;
+            UdpSender udp(o->to);
+            const estimator::MavlinkSender from{uint8_t(o->system_id), uint8_t(o->component_id)};
+            const auto start = std::chrono::steady_clock::now();
+            uint8_t sequence = 0;
+            for (const estimator::Readout& r : log) {
+              if (o->speed > 0) {
+                const double since_s = (r.t_us - log.front().t_us) * 1e-6 / o->speed;
+                std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                          std::chrono::duration<double>(since_s)));
+              }
+              const double range_m = estimator::readoutRange_m(r, calibration);
+              udp.send(estimator::distanceSensor(r, range_m, sequence++, from));
+              udp.send(estimator::opticalFlowRad(r, range_m, sequence++, from));
+            }
+            fmt::print("sent {} readouts from {} to {} as {} MAVLink 2 messages\n", log.size(), o->log, o->to, 2 * log.size());
+            return 0;
+          }};
+}
+
 Subcommand addScene(CLI::App& app) {
   struct Options {
     std::string scene, out;
@@ -276,6 +319,8 @@ Subcommand addBench(CLI::App& app) {
 
 }  // namespace
 
-std::vector<Subcommand> addRunCommands(CLI::App& app) { return {addRun(app), addRender(app), addConfig(app), addReplay(app), addScene(app), addFlightOptions(app), addBench(app)}; }
+std::vector<Subcommand> addRunCommands(CLI::App& app) {
+  return {addRun(app), addRender(app), addConfig(app), addReplay(app), addStream(app), addScene(app), addFlightOptions(app), addBench(app)};
+}
 
 }  // namespace tunnelsim::cli

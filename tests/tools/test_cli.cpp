@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <chrono>
+#include <cstdio>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -350,7 +352,7 @@ double oracleNumber(const nlohmann::json& v) {
 }
 
 TEST_F(Cli, RunWritesAULogThatAnIndependentReaderReadsFieldForField) {
-  const fs::path oracle = test::sourcePath("tests/tools/ulog_oracle/dump.js");
+  const fs::path oracle = test::sourcePath("tests/tools/oracles/dump_ulog.js");
   ASSERT_TRUE(fs::exists(oracle.parent_path() / "node_modules/@foxglove/ulog")) << "tools/bootstrap installs the oracle";
   const Outcome o = run("run " + write("s.yaml", shortScenario(0.5)).string() + " --out " + (dir_ / "out").string() + " --ulog");
   ASSERT_EQ(o.code, 0) << o.err;
@@ -429,6 +431,60 @@ TEST_F(Cli, AScenarioFliesThePathAnotherRunLogged) {
   EXPECT_NEAR(sb, sa, 0.01) << sa << " " << sb;
   const Outcome printed = run("config " + (dir_ / "b.yaml").string());
   EXPECT_NE(printed.out.find("carrier: recorded"), std::string::npos) << printed.out;
+}
+
+TEST_F(Cli, StreamSendsALogAsMavlinkThatAnIndependentDecoderReads) {
+  const fs::path oracle = test::sourcePath("tests/tools/oracles/mavlink_listen.js");
+  ASSERT_TRUE(fs::exists(oracle.parent_path() / "node_modules/node-mavlink")) << "tools/bootstrap installs the oracle";
+  const Outcome o = run("run " + write("s.yaml", shortScenario(0.5)).string() + " --out " + (dir_ / "out").string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const estimator::SensorLog log = estimator::readLogFile((dir_ / "out/log.csv").string());
+  // The decoder listens on a port of the loopback address it picks and says which.
+  FILE* listener = popen(("node " + oracle.string() + " " + std::to_string(2 * log.size()) + " 10").c_str(), "r");
+  ASSERT_TRUE(listener);
+  char line[1 << 16];
+  ASSERT_TRUE(std::fgets(line, sizeof line, listener));
+  const int port = nlohmann::json::parse(line)["port"].get<int>();
+  const auto start = std::chrono::steady_clock::now();
+  const Outcome sent = run("stream " + (dir_ / "out/log.csv").string() + " --to 127.0.0.1:" + std::to_string(port));
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(sent.code, 0) << sent.err;
+  std::string decoded;
+  while (std::fgets(line, sizeof line, listener)) decoded += line;
+  ASSERT_EQ(pclose(listener), 0);
+  const nlohmann::json read = nlohmann::json::parse(decoded);
+  EXPECT_EQ(read["counts"]["invalid"], 0);  // every checksum held
+  EXPECT_EQ(read["counts"]["unknown"], 0);
+  ASSERT_EQ(read["messages"].size(), 2 * log.size());
+  // At the sensor's rate: the last readout goes out no sooner than the log's span after the first.
+  EXPECT_GE(took_s, (log.back().t_us - log.front().t_us) * 1e-6);
+  for (size_t k = 0; k < log.size(); ++k) {
+    const nlohmann::json& range = read["messages"][2 * k];
+    const nlohmann::json& flow = read["messages"][2 * k + 1];
+    EXPECT_EQ(range["magic"], 0xFD);
+    EXPECT_EQ(range["msgid"], 132);
+    EXPECT_EQ(flow["msgid"], 106);
+    EXPECT_EQ(range["seq"], (2 * k) % 256);
+    EXPECT_EQ(flow["seq"], (2 * k + 1) % 256);
+    EXPECT_EQ(flow["sysid"], 1);
+    EXPECT_EQ(flow["compid"], 158);
+    const nlohmann::json& f = flow["fields"];
+    EXPECT_EQ(oracleNumber(f["time_usec"]), double(log[k].t_us));
+    EXPECT_EQ(f["integration_time_us"].get<uint32_t>(), log[k].integration_timespan_us);
+    EXPECT_EQ(f["integrated_x"].get<double>(), float(log[k].pixel_flow_x_integral_rad));
+    EXPECT_EQ(f["integrated_y"].get<double>(), float(log[k].pixel_flow_y_integral_rad));
+    EXPECT_EQ(f["integrated_ygyro"].get<double>(), float(log[k].gyro_y_rate_integral_rad));
+    EXPECT_EQ(f["quality"].get<int>(), log[k].quality);
+    EXPECT_EQ(f["temperature"].get<int>(), std::lround(log[k].gyro_temperature_degc * 100));
+    const double calibrated = (1.07 * log[k].range_raw_cm - 100) / 100;
+    EXPECT_EQ(f["distance"].get<double>(), log[k].range_raw_cm > 0 ? float(calibrated) : -1.0f) << k;
+    const nlohmann::json& r = range["fields"];
+    EXPECT_EQ(r["time_boot_ms"].get<int64_t>(), log[k].t_us / 1000);
+    EXPECT_EQ(r["current_distance"].get<int>(), log[k].range_raw_cm > 0 ? std::lround(calibrated * 100) : 0) << k;
+    EXPECT_EQ(r["orientation"], 25);
+    EXPECT_EQ(r["max_distance"], 4000);
+  }
+  EXPECT_EQ(run("stream " + (dir_ / "out/log.csv").string() + " --to localhost").code, 2);  // an address and a port
 }
 
 TEST_F(Cli, ConfigPrintsTheResolvedScenario) {

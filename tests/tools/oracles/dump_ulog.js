@@ -1,8 +1,8 @@
 // Prints a ULog as Foxglove's reader reads it, as JSON: the information messages, and each
 // subscription's format and every sample's fields (64-bit integers as decimal strings, arrays
-// as arrays). Test-only: the round trip in tests/tools/test_ulog_oracle.cpp compares it with
+// as arrays). Test-only: the round trip in tests/tools/test_cli.cpp compares it with
 // the project's own reader, field for field.
-//   node dump.js FILE.ulg
+//   node dump_ulog.js FILE.ulg
 "use strict";
 const { ULog } = require("@foxglove/ulog");
 const { FileReader } = require("@foxglove/ulog/node");
