@@ -457,6 +457,7 @@ SensorLog fromDataFlash(const DataFlashFile& file) {
 }
 
 FlownPath readFlownPathFile(const std::string& path) {
+  if (!std::ifstream(path)) throw LogError(fmt::format("{}: cannot read", path));
   const std::string start = head(path);
   FlownPath flown;
   if (isULog(start)) {

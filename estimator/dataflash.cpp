@@ -211,13 +211,7 @@ DataFlashFile readDataFlash(std::string bytes, const std::string& source) {
   return Reader(std::make_shared<const std::string>(std::move(bytes)), source).read();
 }
 
-DataFlashFile readDataFlashFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LogError(fmt::format("{}: cannot read", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return readDataFlash(ss.str(), path);
-}
+DataFlashFile readDataFlashFile(const std::string& path) { return readDataFlash(readFileBytes(path), path); }
 
 DataFlashWriter::DataFlashWriter(std::ostream& out) : out_(out) {
   lengths_[kFmtType] = kFmtLength;

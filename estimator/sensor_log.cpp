@@ -8,6 +8,7 @@
 #include <istream>
 #include <map>
 #include <ostream>
+#include <sstream>
 
 #include "estimator/csv.hpp"
 
@@ -261,6 +262,14 @@ SensorLog readLogFile(const std::string& path, LogReadOptions options, LogReadRe
   std::ifstream in(path);
   if (!in) throw LogError(fmt::format("{}: cannot open log", path));
   return readLog(in, path, options, report);
+}
+
+std::string readFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LogError(fmt::format("{}: cannot read", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace tunnelsim::estimator

@@ -58,5 +58,7 @@ std::string logRow(const Readout& r);
 SensorLog readLog(std::istream& in, const std::string& source, LogReadOptions options = {},
                   LogReadReport* report = nullptr);
 SensorLog readLogFile(const std::string& path, LogReadOptions options = {}, LogReadReport* report = nullptr);
+/// A whole file's bytes, as the binary logs' readers take them; LogError "path: cannot read".
+std::string readFileBytes(const std::string& path);
 
 }  // namespace tunnelsim::estimator

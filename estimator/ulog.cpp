@@ -287,13 +287,7 @@ bool isULog(const std::string& head) {
 
 ULogFile readULog(const std::string& bytes, const std::string& source) { return Reader(bytes, source).read(); }
 
-ULogFile readULogFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LogError(fmt::format("{}: cannot read", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return readULog(ss.str(), path);
-}
+ULogFile readULogFile(const std::string& path) { return readULog(readFileBytes(path), path); }
 
 ULogWriter::ULogWriter(std::ostream& out, uint64_t start_us) : out_(out) {
   out_.write(kMagic, sizeof kMagic);
