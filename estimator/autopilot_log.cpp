@@ -322,6 +322,27 @@ void checkPath(const FlownPath& path, const std::string& source) {
   });
 }
 
+/// A path length through geodetic positions (degrees, metres up), on the WGS-84 ellipsoid's
+/// local radii of curvature, a step at least `min_step_us` long (and the last).
+ReferenceTrack geodeticPathLength(const std::vector<std::array<double, 4>>& fixes, int64_t min_step_us) {
+  constexpr double a = 6378137.0, e2 = 6.69437999014e-3, kRad = M_PI / 180;
+  const auto step = [&](const std::array<double, 4>& p, const std::array<double, 4>& q) {
+    const double lat = 0.5 * (p[1] + q[1]) * kRad, s2 = std::sin(lat) * std::sin(lat);
+    const double north = (q[1] - p[1]) * kRad * a * (1 - e2) / std::pow(1 - e2 * s2, 1.5);
+    const double east = (q[2] - p[2]) * kRad * a / std::sqrt(1 - e2 * s2) * std::cos(lat);
+    return std::sqrt(north * north + east * east + (q[3] - p[3]) * (q[3] - p[3]));
+  };
+  ReferenceTrack track{{int64_t(fixes[0][0])}, {0.0}};
+  size_t from = 0;
+  for (size_t k = 1; k < fixes.size(); ++k) {
+    if (fixes[k][0] - fixes[from][0] < min_step_us && k + 1 < fixes.size()) continue;
+    track.t_us.push_back(int64_t(fixes[k][0]));
+    track.distance_m.push_back(track.distance_m.back() + step(fixes[from], fixes[k]));
+    from = k;
+  }
+  return track;
+}
+
 /// A log's content tells its format: ULog's magic, DataFlash's first FMT, else a module CSV.
 std::string head(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -471,13 +492,36 @@ FlownPath readFlownPathFile(const std::string& path) {
   return flown;
 }
 
+std::optional<ReferenceTrack> groundTruthFromDataFlash(const DataFlashFile& file) {
+  const DataFlashMessages* sim = file.find("SIM");
+  const DataFlashMessages* gps = file.find("GPS");
+  const DataFlashMessages* m = sim && !sim->payloads.empty() ? sim : gps;
+  if (!m || m->payloads.empty() || !m->has("Lat") || !m->has("Lng") || !m->has("Alt")) return std::nullopt;
+  const PackedField t = m->field("TimeUS"), lat = m->field("Lat"), lng = m->field("Lng"), alt = m->field("Alt");
+  const auto status = m == gps ? optional(*m, "Status") : std::nullopt;
+  std::vector<std::array<double, 4>> fixes;
+  for (const size_t k : m == gps ? instance(*m, 0, "I") : instance(*m, 0, "")) {
+    if (status && m->value(k, *status) < 3) continue;  // no 3D fix
+    const std::array<double, 4> fix = {double(microseconds(m->value(k, t), "TimeUS")), m->value(k, lat), m->value(k, lng), m->value(k, alt)};
+    if (!std::isfinite(fix[1] + fix[2] + fix[3])) continue;
+    if (!fixes.empty() && fix[0] <= fixes.back()[0]) throw LogError(fmt::format("{}: {} message {}: time not after the previous", file.source, m->format->name, k + 1));
+    fixes.push_back(fix);
+  }
+  if (fixes.size() < 2) return std::nullopt;
+  constexpr int64_t kMinStep_us = 500000;
+  return geodeticPathLength(fixes, kMinStep_us);
+}
+
 FlightLog readFlightLogFile(const std::string& path, LogReadOptions options, LogReadReport* report) {
   const std::string start = head(path);
   if (isULog(start)) {
     const ULogFile file = readULogFile(path);
     return {fromULog(file), groundTruthFromULog(file)};
   }
-  if (isDataFlash(start)) return {fromDataFlash(readDataFlashFile(path)), std::nullopt};
+  if (isDataFlash(start)) {
+    const DataFlashFile file = readDataFlashFile(path);
+    return {fromDataFlash(file), groundTruthFromDataFlash(file)};
+  }
   return {readLogFile(path, options, report), std::nullopt};
 }
 

@@ -37,6 +37,10 @@ std::optional<ReferenceTrack> groundTruthFromULog(const ULogFile& file);
 
 /// The readouts of a DataFlash log's OF messages; throws LogError naming the file when it has none.
 SensorLog fromDataFlash(const DataFlashFile& file);
+/// Ground truth a DataFlash log carries, as a path length: SITL's SIM, else GPS with a 3D fix
+/// (Status 3 or more), through its latitude, longitude and altitude sampled at least 0.5 s
+/// apart, so that the 1 cm steps of a position in 10⁻⁷ degrees do not add up.
+std::optional<ReferenceTrack> groundTruthFromDataFlash(const DataFlashFile& file);
 
 /// A vehicle's position in PX4's local frame (m: north, east, down).
 struct TimedPosition {

@@ -336,7 +336,7 @@ Subcommand addTune(CLI::App& app) {
   tune->add_option("--out", o->out, "output folder: tune.md, best.yaml, evaluations.csv, tune.png")->required();
   return {tune, [o] {
             const sim::TuneSpec spec = sim::loadTune(o->tune);
-            const std::vector<sim::StoredRun> runs = sim::loadStoredRuns(spec.runs_dir);
+            const std::vector<sim::StoredRun> runs = sim::loadTuneRuns(spec);
             const sim::FolderLock held(o->out);
             sim::TuneOptions options;
             options.log = [](const std::string& line) { std::cerr << line << "\n"; };

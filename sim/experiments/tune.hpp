@@ -27,9 +27,19 @@ struct TuneParameter {
 
 enum class TuneStatistic { MeanAbs, MaxAbs, P90Abs };
 
+/// A recorded flight to tune on (a tune file's `flights:`): its log, and what scores it.
+struct TuneFlight {
+  std::string log;               ///< the module's log.csv, a PX4 ULog or a DataFlash log
+  std::string truth;             ///< a truth.csv ("": the log's own ground truth, or distance_m)
+  double distance_m = 0;         ///< a length measured by hand (0: none)
+  std::map<std::string, std::string> labels;  ///< its conditions, for the folds
+  std::string where;             ///< "tune.yaml: flights[2]", for its errors
+};
+
 struct TuneSpec {
   std::string file;
-  std::string runs_dir;          ///< a batch's output folder (runs.jsonl, runs/<id>/)
+  std::string runs_dir;          ///< a batch's output folder (runs.jsonl, runs/<id>/); or
+  std::vector<TuneFlight> flights;  ///< recorded flights
   std::string estimator;         ///< whose options are searched: a name of estimatorNames()
   YAML::Node base;               ///< an `estimators:` block the search starts from (may be null)
   std::vector<TuneParameter> parameters;
@@ -53,6 +63,10 @@ struct StoredRun {
 
 /// Every run of a batch folder that finished, with its log and truth (in id order).
 std::vector<StoredRun> loadStoredRuns(const std::string& dir);
+/// What a tune file tunes on: its batch folder's runs, or its flights, each log read by content
+/// and scored by its truth file, its own ground truth, or a distance measured by hand (a line
+/// from 0 at the first readout to it at the last). Throws LogError naming the flight.
+std::vector<StoredRun> loadTuneRuns(const TuneSpec& spec);
 
 struct TuneSetting {
   std::vector<std::string> values;  ///< one per parameter, in the file's order (YAML scalars)

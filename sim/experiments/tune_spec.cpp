@@ -11,6 +11,7 @@
 #include <limits>
 #include <set>
 
+#include "estimator/autopilot_log.hpp"
 #include "sim/experiments/batch.hpp"
 #include "sim/experiments/batch_tables.hpp"
 #include "sim/experiments/run_records.hpp"
@@ -96,15 +97,49 @@ TuneParameter parseParameter(const YAML::Node& node, size_t index, const YAML::N
   return t;
 }
 
+/// `flights:`, a list of {log, truth | distance_m, labels}; paths relative to the tune file.
+void parseFlights(const YAML::Node& list, const std::string& path, TuneSpec& spec, IssueList& p) {
+  if (!list.IsSequence() || list.size() == 0) {
+    p.add(list, "flights", "expected a list of {log: FILE, truth: truth.csv or distance_m: METRES, labels: {...}}");
+    return;
+  }
+  const fs::path base = fs::path(path).parent_path();
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node f = list[i];
+    const std::string where = fmt::format("flights[{}]", i);
+    if (!f.IsMap() || !f["log"] || !f["log"].IsScalar()) {
+      p.add(f, where, "expected a map with log: FILE");
+      continue;
+    }
+    p.unknownKeys(f, {"log", "truth", "distance_m", "labels"}, where);
+    TuneFlight flight;
+    flight.where = fmt::format("{}: {}", path, where);
+    flight.log = (base / f["log"].as<std::string>()).lexically_normal().string();
+    if (f["truth"]) flight.truth = (base / f["truth"].as<std::string>()).lexically_normal().string();
+    if (f["distance_m"]) flight.distance_m = f["distance_m"].as<double>();
+    if (f["truth"] && f["distance_m"]) p.add(f["distance_m"], where + ".distance_m", "expected truth: or distance_m:, not both");
+    if (f["distance_m"] && !(flight.distance_m > 0)) p.add(f["distance_m"], where + ".distance_m", "expected a distance > 0 (m)");
+    if (const YAML::Node labels = f["labels"]) {
+      if (!labels.IsMap()) p.add(labels, where + ".labels", "expected a map of condition: value");
+      else for (const auto& kv : labels) flight.labels[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    }
+    spec.flights.push_back(flight);
+  }
+}
+
 TuneSpec loadTuneUnchecked(const std::string& path) {
   IssueList p{path, {}};
   const YAML::Node root = loadYamlFile(path, "tune file");
   if (!root.IsMap()) throw ConfigError({{path, 1, "", "expected a map of tune keys"}});
-  p.unknownKeys(root, {"runs", "estimator", "estimators", "parameters", "objective", "folds", "search"}, "");
+  p.unknownKeys(root, {"runs", "flights", "estimator", "estimators", "parameters", "objective", "folds", "search"}, "");
   TuneSpec spec;
   spec.file = path;
-  if (!root["runs"] || !root["runs"].IsScalar()) {
-    p.add(root, "runs", "missing: name a batch's output folder (runs.jsonl and runs/)");
+  if (root["runs"] && root["flights"]) {
+    p.add(root["flights"], "flights", "expected runs: or flights:, not both");
+  } else if (root["flights"]) {
+    parseFlights(root["flights"], path, spec, p);
+  } else if (!root["runs"] || !root["runs"].IsScalar()) {
+    p.add(root, "runs", "missing: name a batch's output folder (runs.jsonl and runs/), or list flights:");
   } else {
     spec.runs_dir = (fs::path(path).parent_path() / root["runs"].as<std::string>()).lexically_normal().string();
   }
@@ -160,8 +195,33 @@ TuneSpec loadTuneUnchecked(const std::string& path) {
     if (s["evaluations"]) spec.evaluations = s["evaluations"].as<int>();
     if (spec.evaluations < 0 || spec.evaluations > 100000) p.add(s["evaluations"], "search.evaluations", "expected 0 to 100000");
   }
+  const bool by_hand = std::any_of(spec.flights.begin(), spec.flights.end(), [](const TuneFlight& f) { return f.distance_m > 0; });
+  if (by_hand && spec.value == "rmse_m") {
+    p.add(root["objective"], "objective.value", "expected error_pct or error_m: a distance measured by hand has no track to take an RMSE along");
+  }
   if (!p.issues.empty()) throw ConfigError(p.issues);
   return spec;
+}
+
+/// A recorded flight as the tuner needs it.
+StoredRun loadFlight(const TuneFlight& f, size_t index) {
+  StoredRun run;
+  run.id = fmt::format("flight{}", index + 1);
+  run.labels = f.labels;
+  estimator::FlightLog flight = estimator::readFlightLogFile(f.log);
+  run.log = std::move(flight.log);
+  if (run.log.size() < 2) throw estimator::LogError(fmt::format("{}: {} has {} readout(s), too few to tune on", f.where, f.log, run.log.size()));
+  if (!f.truth.empty()) {
+    run.truth = estimator::readReferenceFile(f.truth);
+  } else if (f.distance_m > 0) {
+    run.truth.t_us = {run.log.front().t_us, run.log.back().t_us};
+    run.truth.distance_m = {0, f.distance_m};
+  } else if (flight.truth) {
+    run.truth = std::move(*flight.truth);
+  } else {
+    throw estimator::LogError(fmt::format("{}: {} carries no ground truth: give truth: or distance_m:", f.where, f.log));
+  }
+  return run;
 }
 
 }  // namespace
@@ -187,6 +247,13 @@ std::vector<StoredRun> loadStoredRuns(const std::string& dir) {
     runs.push_back(std::move(run));
   }
   if (runs.empty()) throw ConfigError({{dir, 0, "runs", fmt::format("'{}' has no finished runs", dir)}});
+  return runs;
+}
+
+std::vector<StoredRun> loadTuneRuns(const TuneSpec& spec) {
+  if (!spec.runs_dir.empty()) return loadStoredRuns(spec.runs_dir);
+  std::vector<StoredRun> runs;
+  for (size_t i = 0; i < spec.flights.size(); ++i) runs.push_back(loadFlight(spec.flights[i], i));
   return runs;
 }
 

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -138,6 +139,35 @@ TEST(DataFlash, TheSampleAsReadouts) {
   EXPECT_EQ(log[1].imu_samples, 2);
   EXPECT_NEAR(log[1].imu_dv_x_mps, 0.5 * 0.1, 1e-12);
   EXPECT_NEAR(log[1].imu_dv_z_mps, -9.8 * 0.1, 1e-6);
+}
+
+TEST(DataFlash, SitlsSimOrAGpsFixIsTheGroundTruthsPathLength) {
+  // 10 m due north at 51.5°, 0.5 m/s, logged at 10 Hz in 1e-7 degrees: a degree of latitude
+  // there is 111,257.8 m (the meridian arc's series 111132.954 − 559.822 cos 2φ + 1.175 cos 4φ).
+  const double per_degree = 111132.954 - 559.822 * std::cos(2 * 51.5 * M_PI / 180) + 1.175 * std::cos(4 * 51.5 * M_PI / 180);
+  for (const bool sitl : {true, false}) {
+    std::ostringstream out;
+    DataFlashWriter w(out);
+    w.format(105, "OF", "QBffff", "TimeUS,Qual,flowX,flowY,bodyX,bodyY");
+    if (sitl) w.format(81, "SIM", "QccCfLLffff", "TimeUS,Roll,Pitch,Yaw,Alt,Lat,Lng,Q1,Q2,Q3,Q4");
+    else w.format(82, "GPS", "QBBIHBLLf", "TimeUS,I,Status,GMS,GWk,NSats,Lat,Lng,Alt");
+    for (int k = 0; k <= 200; ++k) {
+      const uint64_t t = 100000ull * k + 1000000;
+      const int32_t lat = int32_t(std::lround((51.5 + 0.05 * k / per_degree) * 1e7)), lng = int32_t(-1234567);
+      if (sitl) {
+        w.write(81, PackedBytes().u64(t).i16(0).i16(0).u16(0).f32(12).i32(lat).i32(lng).f32(1).f32(0).f32(0).f32(0).bytes());
+      } else {
+        const uint8_t status = k == 100 ? 1 : 3;  // one sample without a fix, far off: left out
+        w.write(82, PackedBytes().u64(t).u8(0).u8(status).u32(0).u16(0).u8(9).i32(k == 100 ? lat + 900000 : lat).i32(lng).f32(12).bytes());
+      }
+      w.write(105, PackedBytes().u64(t).u8(200).f32(0).f32(0).f32(0).f32(0).bytes());
+    }
+    const auto truth = groundTruthFromDataFlash(readDataFlash(out.str(), "truth.bin"));
+    ASSERT_TRUE(truth.has_value()) << sitl;
+    EXPECT_NEAR(truth->distance_m.back(), 10.0, 0.02) << sitl;  // positions in steps of 1.1 cm
+    EXPECT_EQ(truth->t_us.front(), 1000000);
+    EXPECT_EQ(truth->t_us.back(), 21000000);
+  }
 }
 
 TEST(DataFlash, ALogWithoutFlowNamesTheFile) {

@@ -2,8 +2,12 @@
 // setting is worth on a condition it was not tuned on, and the tune file is checked like any.
 #include <gtest/gtest.h>
 
-#include <fstream>
+#include <fmt/format.h>
 
+#include <fstream>
+#include <sstream>
+
+#include "estimator/autopilot_log.hpp"
 #include "sim/config/scenario_yaml.hpp"
 #include "sim/experiments/tune.hpp"
 #include "support.hpp"
@@ -150,6 +154,83 @@ TEST(Tune, BadTuneFilesNameTheLineAndWhatWasExpected) {
   EXPECT_NE(issues("estimator: kalman\nparameters: [{key: gate_sigma, grid: [3]}]\n").find("runs: missing"),
             std::string::npos);
   EXPECT_EQ(issues("runs: x\nestimator: kalman\nparameters: [{key: gate_sigma, grid: [3]}]\n"), "accepted");
+}
+
+TEST(Tune, RecordedFlightsTuneAsStoredRunsDo) {
+  // The same three runs as flights: a PX4 ULog scored by a length measured by hand, a ULog
+  // with its own ground truth, and a module CSV with its truth file.
+  const std::filesystem::path dir = test::freshTestDir("tunnelsim_tune");
+  std::vector<StoredRun> runs = {storedRun("dark-1", "dark"), storedRun("dark-2", "dark"), storedRun("ramp-1", "ramp")};
+  for (StoredRun& run : runs) {  // as the PX4Flow reports them (int16, 1e-4 rad), which a log.csv holds exactly
+    for (estimator::Readout& r : run.log) r.pixel_flow_y_integral_rad = std::round(r.pixel_flow_y_integral_rad * 1e4) / 1e4;
+  }
+  estimator::FlownPath walked;  // from where it started, at t = 0, as a ground truth topic runs
+  walked.positions.push_back({0, 0, 0, 0});
+  for (size_t k = 0; k < runs[1].truth.t_us.size(); ++k) walked.positions.push_back({runs[1].truth.t_us[k], runs[1].truth.distance_m[k], 0, 0});
+  std::ofstream(dir / "dark1.ulg", std::ios::binary) << [&] {
+    std::ostringstream out;
+    estimator::writePx4ULog(out, runs[0].log, {}, {}, "test");
+    return out.str();
+  }();
+  std::ofstream(dir / "dark2.ulg", std::ios::binary) << [&] {
+    std::ostringstream out;
+    estimator::writePx4ULog(out, runs[1].log, {}, walked, "test");
+    return out.str();
+  }();
+  std::ofstream csv(dir / "ramp1.csv");
+  estimator::writeLog(csv, runs[2].log);
+  csv.close();
+  std::ofstream truth(dir / "ramp1_truth.csv");
+  truth << "t_us,distance_m\n";
+  for (size_t k = 0; k < runs[2].truth.t_us.size(); ++k) truth << runs[2].truth.t_us[k] << "," << fmt::format("{}", runs[2].truth.distance_m[k]) << "\n";
+  truth.close();
+  std::ofstream(dir / "t.yaml") << "flights:\n"
+                                   "  - {log: dark1.ulg, distance_m: " << fmt::format("{}", runs[0].truth.distance_m.back()) << ", labels: {surface: dark}}\n"
+                                   "  - {log: dark2.ulg, labels: {surface: dark}}\n"
+                                   "  - {log: ramp1.csv, truth: ramp1_truth.csv, labels: {surface: ramp}}\n"
+                                   "estimator: hold_last\nparameters: [{key: quality_threshold, grid: [50, 150]}]\n";
+  const TuneSpec spec = loadTune((dir / "t.yaml").string());
+  const std::vector<StoredRun> flights = loadTuneRuns(spec);
+  ASSERT_EQ(flights.size(), 3u);
+  EXPECT_EQ(flights[2].log.size(), runs[2].log.size());
+  TuneSpec same = thresholdSpec();
+  same.fold_by = "surface";
+  const TuneReport from_files = tune(spec, flights), in_memory = tune(same, runs);
+  EXPECT_EQ(from_files.best.values, in_memory.best.values);
+  ASSERT_EQ(from_files.folds.size(), 2u);
+  EXPECT_EQ(from_files.folds[0].best.values, in_memory.folds[0].best.values);
+  // The final errors are the same, whatever gave the truth (float32 logs against doubles).
+  EXPECT_NEAR(from_files.best.objective, in_memory.best.objective, 1e-4);
+
+  std::ofstream(dir / "bad.yaml") << "flights: [{log: dark1.ulg}]\nestimator: hold_last\nparameters: [{key: quality_threshold, grid: [50]}]\n";
+  try {
+    loadTuneRuns(loadTune((dir / "bad.yaml").string()));
+    FAIL() << "no error";
+  } catch (const estimator::LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml: flights[0]: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("carries no ground truth: give truth: or distance_m:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Tune, AFlightsListIsCheckedLikeTheRest) {
+  const std::filesystem::path dir = test::freshTestDir("tunnelsim_tune");
+  auto issues = [&](const std::string& text) {
+    std::ofstream(dir / "t.yaml") << text << "estimator: hold_last\nparameters: [{key: quality_threshold, grid: [50]}]\n";
+    try {
+      loadTune((dir / "t.yaml").string());
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(issues("runs: x\nflights: [{log: a.ulg}]\n").find("expected runs: or flights:, not both"), std::string::npos);
+  EXPECT_NE(issues("flights: [{truth: t.csv}]\n").find("flights[0]: expected a map with log: FILE"), std::string::npos);
+  EXPECT_NE(issues("flights: [{log: a.ulg, truth: t.csv, distance_m: 4}]\n").find("expected truth: or distance_m:, not both"),
+            std::string::npos);
+  EXPECT_NE(issues("flights: [{log: a.ulg, distance_m: -4}]\n").find("expected a distance > 0"), std::string::npos);
+  EXPECT_NE(issues("flights: [{log: a.ulg, distance_m: 4}]\nobjective: {value: rmse_m}\n").find("has no track to take an RMSE along"),
+            std::string::npos);
+  EXPECT_EQ(issues("flights: [{log: a.ulg, distance_m: 4, labels: {surface: x}}]\n"), "accepted");
 }
 
 }  // namespace
