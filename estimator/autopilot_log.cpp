@@ -255,7 +255,7 @@ const ULogTopic* pathTopic(const ULogFile& file, const std::string& name) {
   return t && !t->samples.empty() ? t : file.topic(name + "_groundtruth");
 }
 
-FlownPath flownPath(const ULogFile& file) {
+FlownPath loggedPath(const ULogFile& file) {
   const ULogTopic* position = pathTopic(file, "vehicle_local_position");
   const ULogTopic* attitude = pathTopic(file, "vehicle_attitude");
   if (!position || !attitude) {
@@ -285,7 +285,7 @@ TimedAttitude fromEuler(int64_t t_us, double roll, double pitch, double yaw) {
   return {t_us, {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy}};
 }
 
-FlownPath flownPath(const DataFlashFile& file) {
+FlownPath loggedPath(const DataFlashFile& file) {
   const DataFlashMessages* ekf = file.find("XKF1");
   const DataFlashMessages* att = file.find("ATT");
   if (!ekf || !att) throw LogError(fmt::format("{}: no path: a DataFlash log needs XKF1 and ATT", file.source));
@@ -477,19 +477,24 @@ SensorLog fromDataFlash(const DataFlashFile& file) {
   }
 }
 
+FlownPath flownPath(const ULogFile& file) {
+  FlownPath path = loggedPath(file);
+  checkPath(path, file.source);
+  return path;
+}
+
+FlownPath flownPath(const DataFlashFile& file) {
+  FlownPath path = loggedPath(file);
+  checkPath(path, file.source);
+  return path;
+}
+
 FlownPath readFlownPathFile(const std::string& path) {
   if (!std::ifstream(path)) throw LogError(fmt::format("{}: cannot read", path));
   const std::string start = head(path);
-  FlownPath flown;
-  if (isULog(start)) {
-    flown = flownPath(readULogFile(path));
-  } else if (isDataFlash(start)) {
-    flown = flownPath(readDataFlashFile(path));
-  } else {
-    throw LogError(fmt::format("{}: not a PX4 ULog or an ArduPilot DataFlash log", path));
-  }
-  checkPath(flown, path);
-  return flown;
+  if (isULog(start)) return flownPath(readULogFile(path));
+  if (isDataFlash(start)) return flownPath(readDataFlashFile(path));
+  throw LogError(fmt::format("{}: not a PX4 ULog or an ArduPilot DataFlash log", path));
 }
 
 std::optional<ReferenceTrack> groundTruthFromDataFlash(const DataFlashFile& file) {

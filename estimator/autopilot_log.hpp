@@ -75,6 +75,8 @@ void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOpti
 /// topics) or a DataFlash log (XKF1's PN, PE, PD of core 0 and ATT's Roll, Pitch, Yaw), chosen by
 /// content. Throws LogError naming the file when it lacks either, or holds fewer than two of each.
 FlownPath readFlownPathFile(const std::string& path);
+FlownPath flownPath(const ULogFile& file);
+FlownPath flownPath(const DataFlashFile& file);
 
 /// A flight's log and, where the log carries it, its ground truth.
 struct FlightLog {

@@ -62,7 +62,7 @@ inline void logTarget(const uint8_t* data, size_t size) {
   });
 }
 
-/// A ULog file, every topic's every field read back, and its readouts.
+/// A ULog file, every topic's every field read back, its ground truth, path and readouts.
 inline void ulogTarget(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   expectOnlyInputErrors([&] {
@@ -75,11 +75,12 @@ inline void ulogTarget(const uint8_t* data, size_t size) {
       }
     }
     estimator::groundTruthFromULog(file);
+    expectOnlyInputErrors([&] { estimator::flownPath(file); });
     estimator::fromULog(file);
   });
 }
 
-/// A DataFlash log, every message's every column read back, and its readouts.
+/// A DataFlash log, every message's every column read back, its ground truth, path and readouts.
 inline void dataflashTarget(const uint8_t* data, size_t size) {
   expectOnlyInputErrors([&] {
     const estimator::DataFlashFile file = estimator::readDataFlash(std::string(reinterpret_cast<const char*>(data), size), "fuzz.bin");
@@ -91,6 +92,8 @@ inline void dataflashTarget(const uint8_t* data, size_t size) {
         }
       }
     }
+    estimator::groundTruthFromDataFlash(file);
+    expectOnlyInputErrors([&] { estimator::flownPath(file); });
     estimator::fromDataFlash(file);
   });
 }
