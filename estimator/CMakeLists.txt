@@ -11,6 +11,8 @@ add_library(tunnelsim_estimator
   ulog.cpp
   dataflash.cpp
   autopilot_log.cpp
+  flown_path.cpp
+  px4_ulog.cpp
   mavlink.cpp
   score.cpp
 )
@@ -24,7 +26,7 @@ target_link_libraries(tunnelsim_estimator PRIVATE fmt::fmt ${CMAKE_DL_LIBS})
 set_target_properties(tunnelsim_estimator PROPERTIES EXPORT_NAME estimator)
 install(TARGETS tunnelsim_estimator EXPORT TunnelSimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES estimators.hpp external.hpp hold_last.hpp imu_prediction.hpp kalman.hpp measurement.hpp paper.hpp
-              readout.hpp score.hpp sensor_log.hpp packed_bytes.hpp ulog.hpp dataflash.hpp autopilot_log.hpp mavlink.hpp plugin_abi.h
+              readout.hpp score.hpp sensor_log.hpp packed_bytes.hpp ulog.hpp dataflash.hpp log_fields.hpp autopilot_log.hpp flown_path.hpp px4_ulog.hpp mavlink.hpp plugin_abi.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tunnelsim/estimator)
 set(package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/TunnelSim)
 install(EXPORT TunnelSimTargets NAMESPACE tunnelsim:: DESTINATION ${package_dir})

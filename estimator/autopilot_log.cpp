@@ -8,7 +8,17 @@
 #include <fstream>
 #include <limits>
 
+#include "estimator/log_fields.hpp"
+
 namespace tunnelsim::estimator {
+
+using log_fields::angleOrZero;
+using log_fields::head;
+using log_fields::instance;
+using log_fields::microseconds;
+using log_fields::optional;
+using log_fields::valueOr;
+using log_fields::whole;
 
 namespace {
 
@@ -51,25 +61,6 @@ void matchAccelerometer(SensorLog& log, std::vector<Increment> samples) {
   }
 }
 
-/// A logged time (µs since boot) as an integer: LogError for NaN, a negative time or one past
-/// 2^62 µs (146,000 years), so that differences of two never overflow.
-int64_t microseconds(double v, const char* field) {
-  if (!(v >= 0 && v <= 4.611686018427388e18)) throw LogError(fmt::format("{} is {}, not a time in microseconds", field, v));
-  return static_cast<int64_t>(v);
-}
-
-/// A logged count or level as an integer of type T: LogError when T cannot hold it.
-template <class T>
-T whole(double v, const char* field) {
-  if (!(v >= double(std::numeric_limits<T>::lowest()) && v <= double(std::numeric_limits<T>::max()))) {
-    throw LogError(fmt::format("{} is {}, outside what a {}-bit integer holds", field, v, 8 * sizeof(T)));
-  }
-  return static_cast<T>(v);
-}
-
-/// A gyro's integral, where PX4 writes NaN for an axis its sensor lacks: 0 then.
-double angleOrZero(double v) { return std::isfinite(v) ? v : 0.0; }
-
 /// A flow integral: LogError when it is not a number.
 double finiteFlow(double v, const char* field) {
   if (!std::isfinite(v)) throw LogError(fmt::format("{} is {}, not a flow angle", field, v));
@@ -85,14 +76,6 @@ void append(SensorLog& log, const Readout& r, const std::string& what, size_t k)
 }
 
 // ---- PX4 ULog ----
-
-/// A topic's field resolved once, or absent from this firmware's format.
-std::optional<PackedField> optional(const ULogTopic& t, const std::string& field) {
-  return t.has(field) ? std::optional(t.field(field)) : std::nullopt;
-}
-double valueOr(const ULogTopic& t, size_t k, const std::optional<PackedField>& f, double otherwise) {
-  return f ? t.value(k, *f) : otherwise;
-}
 
 /// The flow topic's fields, resolved once: PX4 1.14 on (sensor_optical_flow) or before (optical_flow).
 struct FlowFields {
@@ -171,23 +154,6 @@ std::vector<Increment> increments(const ULogTopic& imu) {
 
 // ---- ArduPilot DataFlash ----
 
-/// A type's column resolved once, or absent from this firmware's FMT.
-std::optional<PackedField> optional(const DataFlashMessages& m, const std::string& column) {
-  return m.has(column) ? std::optional(m.field(column)) : std::nullopt;
-}
-
-/// The messages of one instance: the FMTU's '#' column, else the named one, else every message.
-std::vector<size_t> instance(const DataFlashMessages& m, int wanted, const std::string& fallback_column) {
-  std::optional<PackedField> column;
-  if (m.format->instance_column >= 0) column = optional(m, m.format->columns[size_t(m.format->instance_column)]);
-  if (!column) column = optional(m, fallback_column);
-  std::vector<size_t> picked;
-  for (size_t k = 0; k < m.payloads.size(); ++k) {
-    if (!column || m.value(k, *column) == wanted) picked.push_back(k);
-  }
-  return picked;
-}
-
 /// OF's rates (rad/s) integrated over the interval since the previous OF message; the first
 /// message takes the interval to the next. ArduPilot divides the PX4Flow's integrals by its
 /// integration time and logs no time, so the interval stands in for it.
@@ -249,79 +215,6 @@ std::vector<Increment> increments(const DataFlashMessages& imu) {
   return samples;
 }
 
-/// A topic of the path, the estimator's own first, else the simulator's ground truth.
-const ULogTopic* pathTopic(const ULogFile& file, const std::string& name) {
-  const ULogTopic* t = file.topic(name);
-  return t && !t->samples.empty() ? t : file.topic(name + "_groundtruth");
-}
-
-FlownPath loggedPath(const ULogFile& file) {
-  const ULogTopic* position = pathTopic(file, "vehicle_local_position");
-  const ULogTopic* attitude = pathTopic(file, "vehicle_attitude");
-  if (!position || !attitude) {
-    throw LogError(fmt::format("{}: no path: a ULog needs vehicle_local_position and vehicle_attitude (or their _groundtruth)", file.source));
-  }
-  FlownPath path;
-  const PackedField pt = position->field("timestamp"), x = position->field("x"), y = position->field("y"), z = position->field("z");
-  for (size_t k = 0; k < position->samples.size(); ++k) {
-    path.positions.push_back({microseconds(position->value(k, pt), "vehicle_local_position's timestamp"), position->value(k, x),
-                              position->value(k, y), position->value(k, z)});
-  }
-  const PackedField at = attitude->field("timestamp");
-  const PackedField q[4] = {attitude->field("q[0]"), attitude->field("q[1]"), attitude->field("q[2]"), attitude->field("q[3]")};
-  for (size_t k = 0; k < attitude->samples.size(); ++k) {
-    TimedAttitude a;
-    a.t_us = microseconds(attitude->value(k, at), "vehicle_attitude's timestamp");
-    for (int i = 0; i < 4; ++i) a.q[i] = attitude->value(k, q[i]);
-    path.attitudes.push_back(a);
-  }
-  return path;
-}
-
-/// Roll, pitch, yaw (rad, the aerospace sequence z-y-x) as the quaternion body -> local.
-TimedAttitude fromEuler(int64_t t_us, double roll, double pitch, double yaw) {
-  const double cr = std::cos(roll / 2), sr = std::sin(roll / 2), cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
-  const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
-  return {t_us, {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy}};
-}
-
-FlownPath loggedPath(const DataFlashFile& file) {
-  const DataFlashMessages* ekf = file.find("XKF1");
-  const DataFlashMessages* att = file.find("ATT");
-  if (!ekf || !att) throw LogError(fmt::format("{}: no path: a DataFlash log needs XKF1 and ATT", file.source));
-  FlownPath path;
-  const PackedField et = ekf->field("TimeUS"), n = ekf->field("PN"), e = ekf->field("PE"), d = ekf->field("PD");
-  for (const size_t k : instance(*ekf, 0, "C")) {
-    path.positions.push_back({microseconds(ekf->value(k, et), "XKF1's TimeUS"), ekf->value(k, n), ekf->value(k, e), ekf->value(k, d)});
-  }
-  const PackedField t = att->field("TimeUS"), roll = att->field("Roll"), pitch = att->field("Pitch"), yaw = att->field("Yaw");
-  constexpr double kRad = M_PI / 180;  // ATT logs degrees
-  for (size_t k = 0; k < att->payloads.size(); ++k) {
-    path.attitudes.push_back(fromEuler(microseconds(att->value(k, t), "ATT's TimeUS"), att->value(k, roll) * kRad,
-                                       att->value(k, pitch) * kRad, att->value(k, yaw) * kRad));
-  }
-  return path;
-}
-
-/// A path's samples must be finite and in time order, at least two of each.
-void checkPath(const FlownPath& path, const std::string& source) {
-  const auto check = [&](const auto& samples, const char* what, auto finite) {
-    if (samples.size() < 2) throw LogError(fmt::format("{}: the path has {} {} sample(s); it needs two", source, samples.size(), what));
-    for (size_t k = 0; k < samples.size(); ++k) {
-      if (!finite(samples[k])) throw LogError(fmt::format("{}: {} sample {} is not a number", source, what, k + 1));
-      if (k > 0 && samples[k].t_us <= samples[k - 1].t_us) {
-        throw LogError(fmt::format("{}: {} sample {}: timestamp {} is not after the previous {}", source, what, k + 1,
-                                   samples[k].t_us, samples[k - 1].t_us));
-      }
-    }
-  };
-  check(path.positions, "position", [](const TimedPosition& p) { return std::isfinite(p.x + p.y + p.z); });
-  check(path.attitudes, "attitude", [](const TimedAttitude& a) {
-    const double norm = a.q[0] * a.q[0] + a.q[1] * a.q[1] + a.q[2] * a.q[2] + a.q[3] * a.q[3];
-    return std::isfinite(norm) && norm > 0.5 && norm < 2;
-  });
-}
-
 /// A path length through geodetic positions (degrees, metres up), on the WGS-84 ellipsoid's
 /// local radii of curvature, a step at least `min_step_us` long (and the last).
 ReferenceTrack geodeticPathLength(const std::vector<std::array<double, 4>>& fixes, int64_t min_step_us) {
@@ -343,94 +236,7 @@ ReferenceTrack geodeticPathLength(const std::vector<std::array<double, 4>>& fixe
   return track;
 }
 
-/// A log's content tells its format: ULog's magic, DataFlash's first FMT, else a module CSV.
-std::string head(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes(8, '\0');
-  in.read(bytes.data(), 8);
-  bytes.resize(static_cast<size_t>(in.gcount()));
-  return bytes;
-}
-
-// The layouts PX4 1.14's logger writes: each message's fields, largest first, then padding.
-const char* const kFlowFormat =
-    "sensor_optical_flow:uint64_t timestamp;uint64_t timestamp_sample;uint32_t device_id;float[2] pixel_flow;"
-    "float[3] delta_angle;float distance_m;uint32_t integration_timespan_us;uint32_t error_count;float max_flow_rate;"
-    "float min_ground_distance;float max_ground_distance;bool delta_angle_available;bool distance_available;"
-    "uint8_t quality;uint8_t mode;uint8_t[4] _padding0";
-const char* const kRangeFormat =
-    "distance_sensor:uint64_t timestamp;uint32_t device_id;float min_distance;float max_distance;float current_distance;"
-    "float variance;float h_fov;float v_fov;float[4] q;int8_t signal_quality;uint8_t type;uint8_t orientation;"
-    "uint8_t[1] _padding0";
-const char* const kImuFormat =
-    "sensor_combined:uint64_t timestamp;float[3] gyro_rad;uint32_t gyro_integral_dt;int32_t accelerometer_timestamp_relative;"
-    "float[3] accelerometer_m_s2;uint32_t accelerometer_integral_dt;uint8_t accelerometer_clipping;uint8_t gyro_clipping;"
-    "uint8_t accel_calibration_count;uint8_t gyro_calibration_count";
-const char* const kTruthFormat =
-    "vehicle_local_position_groundtruth:uint64_t timestamp;uint64_t timestamp_sample;float x;float y;float z;"
-    "bool xy_valid;bool z_valid;uint8_t[6] _padding0";
-const char* const kAttitudeTruthFormat =
-    "vehicle_attitude_groundtruth:uint64_t timestamp;uint64_t timestamp_sample;float[4] q;float[4] delta_q_reset;"
-    "uint8_t quat_reset_counter;uint8_t[7] _padding0";
-
-// The PX4Flow's and the Lidar Lite v3's data sheets: the flow's limit, the ranges.
-constexpr float kMaxFlowRate = 7.4f, kFlowMinRange = 0.3f, kFlowMaxRange = 5.0f;
-constexpr float kLidarMin = 0.05f, kLidarMax = 40.0f;
-constexpr uint8_t kLaserType = 0, kDownward = 25;  // distance_sensor's MAV_DISTANCE_SENSOR_LASER, ROTATION_DOWNWARD_FACING
-constexpr uint32_t kFlowDevice = 1, kLidarDevice = 2;
-
 }  // namespace
-
-void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration, const FlownPath& truth,
-                  const std::string& system_name) {
-  ULogWriter w(out, 0);
-  w.info("sys_name", system_name);
-  w.format(kFlowFormat);
-  w.format(kRangeFormat);
-  w.format(kImuFormat);
-  const bool has_truth = !truth.positions.empty() || !truth.attitudes.empty();
-  if (has_truth) w.format(kTruthFormat), w.format(kAttitudeTruthFormat);
-  const uint16_t flow = w.subscribe("sensor_optical_flow"), range = w.subscribe("distance_sensor");
-  const uint16_t imu = w.subscribe("sensor_combined");
-  const uint16_t position = has_truth ? w.subscribe("vehicle_local_position_groundtruth") : 0;
-  const uint16_t attitude = has_truth ? w.subscribe("vehicle_attitude_groundtruth") : 0;
-  // The truth up to a time (all of it at the end), so that the file's data runs in time order.
-  size_t next_position = 0, next_attitude = 0;
-  const auto truthUntil = [&](int64_t until_us) {
-    for (; next_position < truth.positions.size() && truth.positions[next_position].t_us <= until_us; ++next_position) {
-      const TimedPosition& p = truth.positions[next_position];
-      w.data(position, PackedBytes().u64(uint64_t(p.t_us)).u64(uint64_t(p.t_us)).f32(float(p.x)).f32(float(p.y))
-                           .f32(float(p.z)).u8(1).u8(1).bytes());
-    }
-    for (; next_attitude < truth.attitudes.size() && truth.attitudes[next_attitude].t_us <= until_us; ++next_attitude) {
-      const TimedAttitude& a = truth.attitudes[next_attitude];
-      w.data(attitude, PackedBytes().u64(uint64_t(a.t_us)).u64(uint64_t(a.t_us)).f32(float(a.q[0])).f32(float(a.q[1]))
-                           .f32(float(a.q[2])).f32(float(a.q[3])).f32(0).f32(0).f32(0).f32(0).u8(0).bytes());
-    }
-  };
-  for (size_t k = 0; k < log.size(); ++k) {
-    const Readout& r = log[k];
-    const uint64_t t = uint64_t(r.t_us);
-    truthUntil(r.t_us);
-    const float d = float(readoutRange_m(r, calibration));
-    w.data(range, PackedBytes().u64(t).u32(kLidarDevice).f32(kLidarMin).f32(kLidarMax).f32(d).f32(0).f32(0.01f).f32(0.01f)
-                      .f32(1).f32(0).f32(0).f32(0).i8(d > 0 ? -1 : 0).u8(kLaserType).u8(kDownward).bytes());
-    w.data(flow, PackedBytes().u64(t).u64(t).u32(kFlowDevice).f32(float(r.pixel_flow_x_integral_rad))
-                     .f32(float(r.pixel_flow_y_integral_rad)).f32(float(r.gyro_x_rate_integral_rad))
-                     .f32(float(r.gyro_y_rate_integral_rad)).f32(float(r.gyro_z_rate_integral_rad)).f32(0)
-                     .u32(r.integration_timespan_us).u32(0).f32(kMaxFlowRate).f32(kFlowMinRange).f32(kFlowMaxRange)
-                     .u8(1).u8(0).u8(uint8_t(std::clamp(r.quality, 0, 255))).u8(0).bytes());
-    if (k == 0 || r.imu_samples == 0) continue;  // no accelerometer sum to log
-    const uint32_t dt_us = uint32_t(r.t_us - log[k - 1].t_us);
-    const double dt_s = dt_us * 1e-6, ts_s = r.integration_timespan_us * 1e-6;
-    const auto rate = [&](double angle) { return ts_s > 0 ? float(angle / ts_s) : 0.0f; };
-    w.data(imu, PackedBytes().u64(t).f32(rate(r.gyro_x_rate_integral_rad)).f32(rate(r.gyro_y_rate_integral_rad))
-                    .f32(rate(r.gyro_z_rate_integral_rad)).u32(r.integration_timespan_us).i32(0)
-                    .f32(float(r.imu_dv_x_mps / dt_s)).f32(float(r.imu_dv_y_mps / dt_s)).f32(float(r.imu_dv_z_mps / dt_s))
-                    .u32(dt_us).u8(0).u8(0).u8(0).u8(0).bytes());
-  }
-  truthUntil(INT64_MAX);
-}
 
 SensorLog fromULog(const ULogFile& file) {
   const ULogTopic* flow = file.topic("sensor_optical_flow");
@@ -475,26 +281,6 @@ SensorLog fromDataFlash(const DataFlashFile& file) {
   } catch (const LogError& e) {
     throw LogError(fmt::format("{}: {}", file.source, e.what()));
   }
-}
-
-FlownPath flownPath(const ULogFile& file) {
-  FlownPath path = loggedPath(file);
-  checkPath(path, file.source);
-  return path;
-}
-
-FlownPath flownPath(const DataFlashFile& file) {
-  FlownPath path = loggedPath(file);
-  checkPath(path, file.source);
-  return path;
-}
-
-FlownPath readFlownPathFile(const std::string& path) {
-  if (!std::ifstream(path)) throw LogError(fmt::format("{}: cannot read", path));
-  const std::string start = head(path);
-  if (isULog(start)) return flownPath(readULogFile(path));
-  if (isDataFlash(start)) return flownPath(readDataFlashFile(path));
-  throw LogError(fmt::format("{}: not a PX4 ULog or an ArduPilot DataFlash log", path));
 }
 
 std::optional<ReferenceTrack> groundTruthFromDataFlash(const DataFlashFile& file) {

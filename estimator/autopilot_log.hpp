@@ -18,12 +18,9 @@
 //   accel  IMU instance 0: AccX..Z (m/s², FRD) times the interval since its previous message
 
 #include <optional>
-#include <ostream>
-#include <vector>
 #include <string>
 
 #include "estimator/dataflash.hpp"
-#include "estimator/measurement.hpp"
 #include "estimator/score.hpp"
 #include "estimator/sensor_log.hpp"
 #include "estimator/ulog.hpp"
@@ -41,42 +38,6 @@ SensorLog fromDataFlash(const DataFlashFile& file);
 /// (Status 3 or more), through its latitude, longitude and altitude sampled at least 0.5 s
 /// apart, so that the 1 cm steps of a position in 10⁻⁷ degrees do not add up.
 std::optional<ReferenceTrack> groundTruthFromDataFlash(const DataFlashFile& file);
-
-/// A vehicle's position in PX4's local frame (m: north, east, down).
-struct TimedPosition {
-  int64_t t_us = 0;
-  double x = 0, y = 0, z = 0;
-};
-/// A vehicle's attitude: the quaternion (w, x, y, z) rotating its body frame (forward, right,
-/// down) into the local frame.
-struct TimedAttitude {
-  int64_t t_us = 0;
-  double q[4] = {1, 0, 0, 0};
-};
-/// The path a vehicle flew, as its log holds it: each in time order.
-struct FlownPath {
-  std::vector<TimedPosition> positions;
-  std::vector<TimedAttitude> attitudes;
-};
-/// Writes readouts as PX4 1.14 logs a flow sensor, a rangefinder and an IMU, with the topics,
-/// fields and layouts of PX4's message definitions (float32, as PX4 logs them):
-///   sensor_optical_flow  one sample a row
-///   distance_sensor      the lidar's range calibrated by `calibration`; a row without a return
-///                        logs signal_quality 0
-///   sensor_combined      the accelerometer's sum over a row's interval as its mean over that
-///                        interval (a row without one logs no sample)
-///   vehicle_local_position_groundtruth, vehicle_attitude_groundtruth  `truth`, where given
-///                        (the position: timestamp, x, y, z and their validity only)
-/// fromULog reads it back as the same readouts in float32.
-void writePx4ULog(std::ostream& out, const SensorLog& log, const MeasurementOptions& calibration,
-                  const FlownPath& truth, const std::string& system_name);
-
-/// The path in a ULog (vehicle_local_position and vehicle_attitude, else their _groundtruth
-/// topics) or a DataFlash log (XKF1's PN, PE, PD of core 0 and ATT's Roll, Pitch, Yaw), chosen by
-/// content. Throws LogError naming the file when it lacks either, or holds fewer than two of each.
-FlownPath readFlownPathFile(const std::string& path);
-FlownPath flownPath(const ULogFile& file);
-FlownPath flownPath(const DataFlashFile& file);
 
 /// A flight's log and, where the log carries it, its ground truth.
 struct FlightLog {

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "estimator/autopilot_log.hpp"
+#include "estimator/px4_ulog.hpp"
 #include "estimator/estimators.hpp"
 #include "estimator/score.hpp"
 #include "sim/config/scenario_yaml.hpp"

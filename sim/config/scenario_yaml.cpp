@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "estimator/autopilot_log.hpp"
+#include "estimator/flown_path.hpp"
 #include "sim/config/keys.hpp"
 #include "sim/world/recorded_trajectory.hpp"
 

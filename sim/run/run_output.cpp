@@ -17,7 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "estimator/autopilot_log.hpp"
+#include "estimator/px4_ulog.hpp"
 #include "sim/world/recorded_trajectory.hpp"
 
 #include "sim/module/lens.hpp"

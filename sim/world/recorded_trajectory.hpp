@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "estimator/autopilot_log.hpp"
+#include "estimator/flown_path.hpp"
 #include "sim/world/trajectory.hpp"
 
 namespace tunnelsim::sim {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "estimator/autopilot_log.hpp"
+#include "estimator/px4_ulog.hpp"
 #include "sim/config/scenario_yaml.hpp"
 #include "sim/experiments/tune.hpp"
 #include "support.hpp"

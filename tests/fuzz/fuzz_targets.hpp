@@ -18,6 +18,7 @@
 #include "sim/config/scenario_yaml.hpp"
 #include "sim/experiments/fit.hpp"
 #include "estimator/autopilot_log.hpp"
+#include "estimator/flown_path.hpp"
 #include "estimator/dataflash.hpp"
 #include "estimator/ulog.hpp"
 
