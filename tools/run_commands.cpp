@@ -132,7 +132,7 @@ Subcommand addRun(CLI::App& app) {
             const auto start = std::chrono::steady_clock::now();
             sim::Scenario scenario(config);
             const sim::RunResult result = scenario.run();
-            sim::writeRunOutputs(o->out, config, result, {.frame = {}, .ulog = o->ulog});
+            sim::writeRunOutputs(o->out, config, result, {.frame = {}, .ulog_truth = o->ulog ? scenario.poses() : std::vector<sim::PoseSample>{}});
             printSummary(result, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
             fmt::print("wrote {}/{{log.csv,truth.csv,estimates.csv,result.json{}}}\n", o->out, o->ulog ? ",flight.ulg" : "");
             return 0;

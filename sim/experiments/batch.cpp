@@ -116,7 +116,7 @@ nlohmann::json runOne(const BatchSpec& spec, const BatchRun& run, const BatchOpt
     record["result"] = resultJson(config, result);
     if (o.write_runs) {
       const cv::Mat frame = scenario.view(0.5 * scenario.duration_s()).frame;
-      writeRunOutputs((fs::path(o.out_dir) / "runs" / run.id).string(), config, result, {frame});
+      writeRunOutputs((fs::path(o.out_dir) / "runs" / run.id).string(), config, result, {.frame = frame, .ulog_truth = {}});
     }
     record["status"] = "ok";
   } catch (const ScenarioCancelled&) {

@@ -149,9 +149,10 @@ void createFolder(const std::string& dir) {
   if (ec) throw OutputError(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
 }
 
-void writeFlightULog(std::ostream& out, const ScenarioConfig& config, const RunResult& result) {
+void writeFlightULog(std::ostream& out, const ScenarioConfig& config, const RunResult& result,
+                     const std::vector<PoseSample>& poses) {
   estimator::FlownPath truth;
-  for (const PoseSample& p : result.poses) {
+  for (const PoseSample& p : poses) {
     const auto [position, attitude] = asLogged(p.t_us, p.T_world_camera, config.trajectory.facing);
     truth.positions.push_back(position);
     truth.attitudes.push_back(attitude);
@@ -179,9 +180,9 @@ void writeRunOutputs(const std::string& dir, const ScenarioConfig& config, const
   writeFileAtomic((base / "truth.csv").string(), truth.str());
   writeFileAtomic((base / "estimates.csv").string(), estimates.str());
   if (!extras.frame.empty()) writeImageAtomic((base / "frame.png").string(), extras.frame);
-  if (extras.ulog) {
+  if (!extras.ulog_truth.empty()) {
     std::ostringstream ulog;
-    writeFlightULog(ulog, config, result);
+    writeFlightULog(ulog, config, result, extras.ulog_truth);
     writeFileAtomic((base / "flight.ulg").string(), ulog.str());
   }
   writeFileAtomic((base / "result.json").string(), resultJson(config, result).dump(2) + "\n");

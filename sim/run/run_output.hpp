@@ -26,12 +26,13 @@ void writeEstimatesCsv(std::ostream& out, const RunResult& result);
 
 /// The run's log, calibrated range and ground truth as a PX4 ULog (estimator::writePx4ULog),
 /// the truth turned from the world frame (x along the tunnel, z up) into PX4's north-east-down.
-void writeFlightULog(std::ostream& out, const ScenarioConfig& config, const RunResult& result);
+void writeFlightULog(std::ostream& out, const ScenarioConfig& config, const RunResult& result,
+                     const std::vector<PoseSample>& truth);
 
 /// What a run folder holds besides the four files.
 struct RunExtras {
   cv::Mat frame;       ///< frame.png, when not empty
-  bool ulog = false;   ///< flight.ulg
+  std::vector<PoseSample> ulog_truth;  ///< flight.ulg, with this ground truth, when not empty (Scenario::poses)
 };
 
 /// Writes the four files and the extras into `dir` (created if needed). Each file is written

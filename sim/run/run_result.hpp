@@ -66,7 +66,6 @@ struct RunResult {
   estimator::SensorLog log;
   std::vector<SensorResult> extra_sensors;  ///< module.extra_sensors, by name: a row at each of the log's reads
   std::vector<TruthSample> truth;
-  std::vector<PoseSample> poses;            ///< every kPosePeriod_us from 0 to the run's end
   std::map<std::string, estimator::DistanceTrack> tracks;
   std::map<std::string, estimator::Score> scores;
   FlowStats flow;

@@ -153,6 +153,13 @@ void Scenario::addExtraSensors(render::GlWorkspaces* workspaces) {
 
 Scenario::~Scenario() = default;
 
+std::vector<PoseSample> Scenario::poses(int64_t period_us) const {
+  const int64_t end_us = static_cast<int64_t>(std::llround(duration_s() * 1e6));
+  std::vector<PoseSample> poses;
+  for (int64_t t_us = 0; t_us <= end_us; t_us += period_us) poses.push_back({t_us, trajectory_->T_world_camera(t_us * 1e-6)});
+  return poses;
+}
+
 double Scenario::duration_s() const {
   return runDuration_s(trajectory_->duration_s(), config_.module.readout_rate_hz);
 }
@@ -351,7 +358,6 @@ RunResult Scenario::run(const std::atomic<bool>* cancel, std::atomic<int64_t>* f
   result.lidar.pulses = module.lidar_pulses;
   if (module.lidar_pulses > 0) result.lidar.no_return_fraction = double(module.lidar_zeros) / module.lidar_pulses;
   if (module.lidar_echoes > 0) result.lidar.mean_excess_m = module.lidar_excess_m / module.lidar_echoes;
-  for (int64_t t_us = 0; t_us <= end_us; t_us += kPosePeriod_us) result.poses.push_back({t_us, trajectory_->T_world_camera(t_us * 1e-6)});
   result.truth_distance_m = trajectory_->alongTrack(trajectory_->duration_s());
   result.mean_speed_mps = result.truth_distance_m / trajectory_->duration_s();
   result.surface_speed_mps = faced_flow_mps_;

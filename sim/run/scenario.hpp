@@ -48,6 +48,9 @@ class Scenario {
   render::Renderer& renderer() { return *renderer_; }
   /// Duration simulated: the trajectory plus one readout period to flush the last frames.
   double duration_s() const;
+  /// The camera's pose every `period_us` from 0 to the run's end, as a simulator's ground truth
+  /// logs it (run --ulog's flight.ulg).
+  std::vector<PoseSample> poses(int64_t period_us = kPosePeriod_us) const;
 
   /// Simulates the whole run; checks `cancel` every frame and throws ScenarioCancelled;
   /// counts each frame into `frames_done` when given.
