@@ -160,13 +160,14 @@ std::vector<Increment> increments(const ULogTopic& imu) {
 SensorLog flowReadouts(const DataFlashMessages& of) {
   const PackedField time = of.field("TimeUS"), quality = of.field("Qual"), fx = of.field("flowX"), fy = of.field("flowY");
   const auto bx = optional(of, "bodyX"), by = optional(of, "bodyY");
-  SensorLog log;
   const size_t n = of.payloads.size();
+  std::vector<int64_t> t_us(n);
+  for (size_t k = 0; k < n; ++k) t_us[k] = microseconds(of.value(k, time), "OF's TimeUS");
+  SensorLog log;
   for (size_t k = 0; k < n; ++k) {
     Readout r;
-    r.t_us = microseconds(of.value(k, time), "OF's TimeUS");
-    const auto at = [&](size_t j) { return microseconds(of.value(j, time), "OF's TimeUS"); };
-    const int64_t dt_us = k > 0 ? r.t_us - at(k - 1) : n > 1 ? at(1) - r.t_us : 0;
+    r.t_us = t_us[k];
+    const int64_t dt_us = k > 0 ? t_us[k] - t_us[k - 1] : n > 1 ? t_us[1] - t_us[0] : 0;
     const double dt_s = std::max<int64_t>(dt_us, 0) * 1e-6;
     r.integration_timespan_us = uint32_t(std::clamp<int64_t>(dt_us, 0, UINT32_MAX));
     r.pixel_flow_x_integral_rad = finiteFlow(of.value(k, fx), "OF's flowX") * dt_s;
