@@ -123,7 +123,8 @@ Subcommand addRun(CLI::App& app) {
   run->add_flag("--no-limits", o->no_limits, "run even if the estimate exceeds a day or 8 GB");
   run->add_flag("--ulog", o->ulog,
                 "also write flight.ulg: the sensor stream as PX4 logs it (sensor_optical_flow, distance_sensor, "
-                "sensor_combined, vehicle_local_position_groundtruth), for Flight Review, PlotJuggler, pyulog and replay");
+                "sensor_combined, and the camera's pose as vehicle_local_position_groundtruth and vehicle_attitude_groundtruth), "
+                "for Flight Review, PlotJuggler, pyulog, replay and carrier: recorded");
   return {run, [o] {
             const sim::ScenarioConfig config = loadConfig(o->scenario, o->seed);
             if (const std::string why = sim::exceedsLimits(sim::estimateRun(config), {}); !why.empty() && !o->no_limits) {
@@ -206,7 +207,8 @@ Subcommand addReplay(CLI::App& app) {
                    "drop rows with values the module cannot write (counted on stderr) instead of failing");
   return {replay, [o] {
             estimator::LogReadReport read;
-            // A ULog or a module CSV, by content; a ULog's own ground truth scores it when no --truth is given.
+            // A module CSV, a ULog or a DataFlash log, by content; the log's own ground truth scores it
+            // when neither --truth nor --distance is given.
             estimator::FlightLog flight = estimator::readFlightLogFile(o->log, {o->skip_bad_rows}, &read);
             const estimator::SensorLog& log = flight.log;
             std::vector<estimator::SensorLog> extra;
